@@ -1,0 +1,1 @@
+//! The upper agent of QDSEGA (in progress).

@@ -1,0 +1,3 @@
+//! The handstand of a 10-link manipulator (paper §6).
+
+pub mod arm;

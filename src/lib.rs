@@ -1,0 +1,29 @@
+//! # qdsega
+//!
+//! A reference reproduction of QDSEGA — *Q-learning with dynamic structuring of exploration
+//! space based on genetic algorithm* — from K. Ito and F. Matsuno, *Necessity of Body Image
+//! in Applying Reinforcement Learning to Redundant Robots*.
+//!
+//! The crate follows the paper's structure:
+//!
+//! * [`equations`] — the paper's equations (1)–(6), one module each;
+//! * [`qtable`] — the dense Q-table those equations act on;
+//! * [`engine`] — the upper agent: the generation loop of the paper's Fig. 3 over any
+//!   [`engine::Body`] (the lower agents);
+//! * [`handstand`] — the 10-link manipulator of §6 (Figs. 6–7);
+//! * [`reachable`] — the Clarabel cross-check of the handstand's static-torque limits;
+//! * [`snake`] — the 5-link snake robot of §7 (Figs. 9–10);
+//! * [`claims`], [`config`], [`io`], [`plot`], [`rng`] — the reproduction machinery.
+
+pub mod claims;
+pub mod cli;
+pub mod config;
+pub mod engine;
+pub mod equations;
+pub mod handstand;
+pub mod io;
+pub mod plot;
+pub mod qtable;
+pub mod reachable;
+pub mod rng;
+pub mod snake;

@@ -1,0 +1,5 @@
+//! Clarabel cross-check of the static-torque limits.
+
+pub mod graph;
+pub mod lp;
+pub mod socp;
