@@ -23,11 +23,7 @@ pub struct RangeError {
 
 impl RangeError {
     /// A new error for `field` holding `value`, which must be `allowed`.
-    pub fn new(
-        field: impl Into<String>,
-        value: impl std::fmt::Debug,
-        allowed: impl Into<String>,
-    ) -> Self {
+    pub fn new(field: impl Into<String>, value: impl std::fmt::Debug, allowed: impl Into<String>) -> Self {
         Self {
             field: field.into(),
             value: format!("{value:?}"),
@@ -43,12 +39,7 @@ impl RangeError {
 }
 
 /// Fails with a [`RangeError`] unless `ok`.
-pub fn require(
-    ok: bool,
-    field: &str,
-    value: impl std::fmt::Debug,
-    allowed: &str,
-) -> Result<(), RangeError> {
+pub fn require(ok: bool, field: &str, value: impl std::fmt::Debug, allowed: &str) -> Result<(), RangeError> {
     if ok {
         Ok(())
     } else {
@@ -98,22 +89,12 @@ pub fn in_open(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), RangeErr
 
 /// Fails unless `value` is finite and `> 0`.
 pub fn positive(field: &str, value: f64) -> Result<(), RangeError> {
-    require(
-        value.is_finite() && value > 0.0,
-        field,
-        value,
-        "finite and > 0",
-    )
+    require(value.is_finite() && value > 0.0, field, value, "finite and > 0")
 }
 
 /// Fails unless `value` is finite and `>= 0`.
 pub fn non_negative(field: &str, value: f64) -> Result<(), RangeError> {
-    require(
-        value.is_finite() && value >= 0.0,
-        field,
-        value,
-        "finite and >= 0",
-    )
+    require(value.is_finite() && value >= 0.0, field, value, "finite and >= 0")
 }
 
 /// Fails unless `value >= min`.

@@ -18,12 +18,14 @@
 pub mod claims;
 pub mod cli;
 pub mod config;
-pub mod engine;
+// pub mod engine; (waiting for equations)
 pub mod equations;
 pub mod handstand;
 pub mod io;
 pub mod plot;
 pub mod qtable;
 pub mod reachable;
+pub mod repro;
 pub mod rng;
 pub mod snake;
+pub mod stats;

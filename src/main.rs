@@ -1,1 +1,7 @@
-fn main() {}
+//! The `qdsega` command line; see `qdsega --help`.
+
+use clap::Parser;
+
+fn main() -> std::process::ExitCode {
+    qdsega::cli::main_with(qdsega::cli::Cli::parse())
+}

@@ -1,1 +1,17 @@
-//! The upper agent of QDSEGA (in progress).
+//! The upper agent of QDSEGA, generic over the body it drives.
+//!
+//! * [`body`] — the roles: [`Body`] (the lower agents) and [`Task`] (reward and goal);
+//! * [`params`] — Q-learning, fitness and GA parameters;
+//! * [`ga`] — selection and reproduction (§4.10);
+//! * [`executor`] — the generation loop of Fig. 3, its records, observers and resumable
+//!   state.
+
+pub mod body;
+pub mod executor;
+pub mod ga;
+pub mod observers;
+pub mod params;
+
+pub use body::{Body, Levels, MoveResult, Reward, Task};
+pub use executor::{Behaviour, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Space};
+pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, Selection};

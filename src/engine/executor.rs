@@ -1,0 +1,471 @@
+//! The generation loop of the upper agent (the paper's Fig. 3).
+//!
+//! One generation: population → distinct phenotypes (the actions) → Q-table whose states
+//! are the initial state plus the states the actions lead to (§4.7) → Q-learning episodes
+//! with eq. (1), a penalty ending the trial → fitness of every action by eqs. (2)–(6) with
+//! this generation's usage counts → selection and reproduction → the next population.
+//!
+//! All randomness comes from two ChaCha streams of the run's seed (GA and learning), held
+//! in [`RunState`] so that a run saved after any generation and resumed continues exactly
+//! as an uninterrupted one would.
+
+use std::collections::BTreeMap;
+
+use rand::Rng as _;
+use serde::{Deserialize, Serialize};
+
+use super::body::{Body, Levels, MoveResult, Task};
+use super::ga;
+use super::params::{Exploration, GaParams, LearningParams};
+use crate::config::{RangeError, Validate};
+use crate::equations::{eq1_update, eq23_normalise, eq4_fit_q, eq5_fit_u, eq6_fitness};
+use crate::qtable::QTable;
+use crate::rng::{self, Rng};
+
+/// Stream numbers of a run's generators (split by purpose, never by thread).
+const STREAM_GA: u64 = 0;
+const STREAM_LEARNING: u64 = 1;
+
+/// Everything the upper agent is configured by.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct QdsegaParams {
+    /// Q-learning and fitness.
+    pub learning: LearningParams,
+    /// Genetic algorithm.
+    pub ga: GaParams,
+}
+
+impl Validate for QdsegaParams {
+    fn validate(&self) -> Result<(), RangeError> {
+        self.learning.validate().map_err(|e| e.within("learning"))?;
+        self.ga.validate().map_err(|e| e.within("ga"))
+    }
+}
+
+/// The exploration space of one generation: the Q-table's states and actions (§4.7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Space {
+    /// States: index 0 is the initial state, then every distinct action state in
+    /// lexicographic order (an action equal to the initial state maps to state 0).
+    pub states: Vec<Levels>,
+    /// Distinct phenotypes of the population, in lexicographic order.
+    pub actions: Vec<Levels>,
+    /// The state each action leads to when realised (position control: its own levels).
+    pub state_of_action: Vec<usize>,
+}
+
+impl Space {
+    /// The space of `population` from the initial interior state `initial`.
+    pub fn new(initial: &[u8], population: &[Levels]) -> Self {
+        let distinct: std::collections::BTreeSet<&Levels> = population.iter().collect();
+        let actions: Vec<Levels> = distinct.into_iter().cloned().collect();
+        let mut states = vec![initial.to_vec()];
+        let mut index: BTreeMap<&[u8], usize> = BTreeMap::new();
+        index.insert(initial, 0);
+        let mut state_of_action = Vec::with_capacity(actions.len());
+        for a in &actions {
+            let s = match index.get(a.as_slice()) {
+                Some(&s) => s,
+                None => {
+                    states.push(a.clone());
+                    index.insert(a.as_slice(), states.len() - 1);
+                    states.len() - 1
+                }
+            };
+            state_of_action.push(s);
+        }
+        Self { states, actions, state_of_action }
+    }
+
+    /// Index of the action whose phenotype is `levels`.
+    pub fn action_index(&self, levels: &[u8]) -> Option<usize> {
+        self.actions.binary_search_by(|a| a.as_slice().cmp(levels)).ok()
+    }
+}
+
+/// What one generation measured (one row of the per-generation CSV).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GenerationRecord {
+    /// Generation number, from 1.
+    pub generation: usize,
+    /// The paper's gain (§6.3): task reward per step over this generation's learning
+    /// episodes (shaping excluded).
+    pub gain: f64,
+    /// Task reward per step of the greedy rollout on the learned Q-table.
+    pub greedy_gain: f64,
+    /// Whether the greedy rollout reached the goal.
+    pub greedy_goal: bool,
+    /// Steps of the greedy rollout.
+    pub greedy_steps: usize,
+    /// N_s: states of the Q-table.
+    pub q_states: usize,
+    /// N_a: actions of the Q-table = distinct phenotypes of the population.
+    pub q_actions: usize,
+    /// N_s × N_a, the paper's "size of Q-table".
+    pub q_size: usize,
+    /// Learning steps taken.
+    pub steps: u64,
+    /// Penalties received (each ends its trial).
+    pub penalties: u64,
+    /// Episodes that reached the goal.
+    pub goal_episodes: u64,
+    /// Largest fitness of an action (eq. 6).
+    pub best_fitness: f64,
+    /// Mean fitness over the population's individuals.
+    pub mean_fitness: f64,
+}
+
+/// A greedy rollout of the learned policy from the initial state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Behaviour {
+    /// Interior states visited, the initial state first.
+    pub states: Vec<Levels>,
+    /// Task reward of each step.
+    pub rewards: Vec<f64>,
+    /// Whether it reached the goal.
+    pub reached_goal: bool,
+    /// Whether it ended in a penalty (the last desired state was not realised; it is not in
+    /// `states`).
+    pub penalised: Option<Levels>,
+}
+
+/// Everything one generation produced, handed to observers.
+#[derive(Debug, Clone)]
+pub struct GenerationOutcome {
+    /// The record.
+    pub record: GenerationRecord,
+    /// The Q-table's states and actions.
+    pub space: Space,
+    /// The learned Q-table.
+    pub q: QTable,
+    /// Fitness of each action of `space` (eq. 6).
+    pub fitness: Vec<f64>,
+    /// Usage counts N_u of each action.
+    pub usage: Vec<u64>,
+    /// The greedy behaviour on the learned table.
+    pub behaviour: Behaviour,
+}
+
+/// Watches the generation loop (progress, writers, checkpoints).
+pub trait Observer {
+    /// Called after every generation with its outcome and the run state *after* it (the
+    /// next population), from which the run can be resumed.
+    fn observe(&mut self, outcome: &GenerationOutcome, state: &RunState) -> Result<(), ObserverError>;
+}
+
+/// An observer's failure (e.g. a writer's I/O error); it stops the run.
+#[derive(Debug, thiserror::Error)]
+#[error("observer failed: {0}")]
+pub struct ObserverError(#[from] pub Box<dyn std::error::Error + Send + Sync>);
+
+/// The resumable state of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunState {
+    /// Generations completed.
+    pub generation: usize,
+    /// The population the next generation will learn on.
+    pub population: Vec<Levels>,
+    /// GA stream.
+    pub rng_ga: Rng,
+    /// Learning (exploration) stream.
+    pub rng_learning: Rng,
+    /// Records of the completed generations.
+    pub records: Vec<GenerationRecord>,
+}
+
+/// The upper agent driving `body` on `task`.
+pub struct Qdsega<B: Body, T: Task<B>> {
+    /// The lower agents.
+    pub body: B,
+    /// The task.
+    pub task: T,
+    params: QdsegaParams,
+    state: RunState,
+}
+
+impl<B: Body, T: Task<B>> Qdsega<B, T> {
+    /// A new run from `seed`: the first population is drawn from the GA stream.
+    pub fn new(body: B, task: T, params: QdsegaParams, seed: u64) -> Self {
+        let mut rng_ga = rng::stream(seed, STREAM_GA);
+        let (initial, _) = body.initial();
+        let population = ga::initial_population(&params.ga, &initial, body.levels(), &mut rng_ga);
+        let state = RunState {
+            generation: 0,
+            population,
+            rng_ga,
+            rng_learning: rng::stream(seed, STREAM_LEARNING),
+            records: Vec::new(),
+        };
+        Self { body, task, params, state }
+    }
+
+    /// Resumes a run from a saved state.
+    pub fn resume(body: B, task: T, params: QdsegaParams, state: RunState) -> Self {
+        Self { body, task, params, state }
+    }
+
+    /// The resumable state.
+    pub fn state(&self) -> &RunState {
+        &self.state
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &QdsegaParams {
+        &self.params
+    }
+
+    /// Whether every configured generation has run.
+    pub fn finished(&self) -> bool {
+        self.state.generation >= self.params.ga.generations
+    }
+
+    /// Runs the remaining generations, calling every observer after each; returns the last
+    /// generation's outcome (`None` if none was left to run).
+    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Option<GenerationOutcome>, ObserverError> {
+        let mut last = None;
+        while !self.finished() {
+            let outcome = self.generation();
+            for o in observers.iter_mut() {
+                o.observe(&outcome, &self.state)?;
+            }
+            last = Some(outcome);
+        }
+        Ok(last)
+    }
+
+    /// Runs one generation and moves to the next population.
+    pub fn generation(&mut self) -> GenerationOutcome {
+        let lp = &self.params.learning;
+        let (initial, initial_physical) = self.body.initial();
+        let space = Space::new(&initial, &self.state.population);
+        let (n_s, n_a) = (space.states.len(), space.actions.len());
+        let mut q = QTable::zeros(n_s, n_a);
+        let mut usage = vec![0u64; n_a];
+        let (mut steps, mut penalties, mut goals, mut task_reward) = (0u64, 0u64, 0u64, 0.0f64);
+
+        for _ in 0..lp.episodes {
+            let mut s = 0usize;
+            let mut physical = initial_physical.clone();
+            for _ in 0..lp.max_steps {
+                let a = choose(q.row(s), lp.exploration, &mut self.state.rng_learning);
+                usage[a] += 1;
+                steps += 1;
+                match self.body.try_move(&space.states[s], &physical, &space.actions[a]) {
+                    MoveResult::Penalty => {
+                        eq1_update::update(&mut q, s, a, lp.penalty, None, lp.alpha, lp.gamma);
+                        penalties += 1;
+                        break;
+                    }
+                    MoveResult::Realised(next) => {
+                        let r = self.task.reward(&physical, &next, &space.actions[a]);
+                        task_reward += r.task;
+                        let s2 = space.state_of_action[a];
+                        let goal = self.task.is_goal(&space.actions[a], &next);
+                        eq1_update::update(&mut q, s, a, r.total(), (!goal).then_some(s2), lp.alpha, lp.gamma);
+                        physical = next;
+                        s = s2;
+                        if goal {
+                            goals += 1;
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+
+        // Fitness, eqs. (2)–(6).
+        let q_norm = eq23_normalise::normalise(&q, lp.p);
+        let w = eq4_fit_q::weights(lp.weights, n_s);
+        let fit_q = eq4_fit_q::fit_q(&q_norm, &w);
+        let fit_u = eq5_fit_u::fit_u(&usage);
+        let fitness = eq6_fitness::fitness(&fit_q, &fit_u, lp.k_f);
+        let individual_fitness: Vec<f64> = self
+            .state
+            .population
+            .iter()
+            .map(|g| space.action_index(g).map_or(0.0, |a| fitness[a]))
+            .collect();
+
+        let behaviour = self.greedy(&space, &q);
+        let greedy_gain = if behaviour.rewards.is_empty() {
+            0.0
+        } else {
+            behaviour.rewards.iter().sum::<f64>() / behaviour.rewards.len() as f64
+        };
+        let record = GenerationRecord {
+            generation: self.state.generation + 1,
+            gain: if steps > 0 { task_reward / steps as f64 } else { 0.0 },
+            greedy_gain,
+            greedy_goal: behaviour.reached_goal,
+            greedy_steps: behaviour.rewards.len() + usize::from(behaviour.penalised.is_some()),
+            q_states: n_s,
+            q_actions: n_a,
+            q_size: q.size(),
+            steps,
+            penalties,
+            goal_episodes: goals,
+            best_fitness: fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            mean_fitness: individual_fitness.iter().sum::<f64>() / individual_fitness.len().max(1) as f64,
+        };
+
+        let next = ga::next_population(
+            &self.params.ga,
+            &self.state.population,
+            &individual_fitness,
+            self.body.levels(),
+            &mut self.state.rng_ga,
+        );
+        self.state.population = next;
+        self.state.generation += 1;
+        self.state.records.push(record.clone());
+        GenerationOutcome { record, space, q, fitness, usage, behaviour }
+    }
+
+    /// The greedy rollout on `q` (ties: lowest action index, [`QTable::argmax`]).
+    pub fn greedy(&mut self, space: &Space, q: &QTable) -> Behaviour {
+        let (initial, mut physical) = self.body.initial();
+        let mut b = Behaviour { states: vec![initial], rewards: Vec::new(), reached_goal: false, penalised: None };
+        let mut s = 0usize;
+        for _ in 0..self.params.learning.max_steps {
+            let a = q.argmax(s);
+            match self.body.try_move(&space.states[s], &physical, &space.actions[a]) {
+                MoveResult::Penalty => {
+                    b.penalised = Some(space.actions[a].clone());
+                    break;
+                }
+                MoveResult::Realised(next) => {
+                    b.rewards.push(self.task.reward(&physical, &next, &space.actions[a]).task);
+                    s = space.state_of_action[a];
+                    b.states.push(space.actions[a].clone());
+                    let goal = self.task.is_goal(&space.actions[a], &next);
+                    physical = next;
+                    if goal {
+                        b.reached_goal = true;
+                        break;
+                    }
+                }
+            }
+        }
+        b
+    }
+}
+
+/// The exploring choice of an action from a state's row of Q.
+pub fn choose(row: &[f64], exploration: Exploration, rng: &mut Rng) -> usize {
+    match exploration {
+        Exploration::EpsilonGreedy { epsilon } => {
+            if rng.random_bool(epsilon) {
+                rng.random_range(0..row.len())
+            } else {
+                // Greedy, ties broken uniformly at random (index order would favour the
+                // lexicographically first actions).
+                let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let ties = row.iter().filter(|&&v| v == best).count();
+                let k = if ties > 1 { rng.random_range(0..ties) } else { 0 };
+                row.iter().enumerate().filter(|(_, &v)| v == best).nth(k).map_or(0, |(i, _)| i)
+            }
+        }
+        Exploration::Boltzmann { temperature } => {
+            let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let weights: Vec<f64> = row.iter().map(|v| ((v - best) / temperature).exp()).collect();
+            let total: f64 = weights.iter().sum();
+            let mut x = rng.random_range(0.0..total);
+            for (i, w) in weights.iter().enumerate() {
+                x -= w;
+                if x < 0.0 {
+                    return i;
+                }
+            }
+            row.len() - 1
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::body::Reward;
+
+    #[test]
+    fn space_dedupes_and_maps_initial() {
+        // ENG.R1: population {[1,0], [0,0], [1,0], [2,2]} from initial [0,0]: actions are the
+        // 3 distinct phenotypes in lexicographic order; [0,0] is the initial state (0).
+        let pop = vec![vec![1u8, 0], vec![0, 0], vec![1, 0], vec![2, 2]];
+        let s = Space::new(&[0, 0], &pop);
+        assert_eq!(s.actions, vec![vec![0u8, 0], vec![1, 0], vec![2, 2]]);
+        assert_eq!(s.states, vec![vec![0u8, 0], vec![1, 0], vec![2, 2]]);
+        assert_eq!(s.state_of_action, vec![0, 1, 2]);
+        assert_eq!(s.action_index(&[2, 2]), Some(2));
+        assert_eq!(s.action_index(&[3, 3]), None);
+    }
+
+    #[test]
+    fn choose_rules() {
+        // ENG.R6: ε = 0 only ever picks maxima, each of the tied ones sometimes; ε = 1 picks
+        // every action sometimes; Boltzmann with a tiny temperature is greedy.
+        let mut rng = rng::stream(9, 0);
+        let row = [0.5, 1.0, -1.0, 1.0];
+        let mut seen = [0usize; 4];
+        for _ in 0..400 {
+            seen[choose(&row, Exploration::EpsilonGreedy { epsilon: 0.0 }, &mut rng)] += 1;
+        }
+        assert_eq!((seen[0], seen[2]), (0, 0));
+        assert!(seen[1] > 100 && seen[3] > 100, "{seen:?}");
+        let mut seen = [0usize; 4];
+        for _ in 0..400 {
+            seen[choose(&row, Exploration::EpsilonGreedy { epsilon: 1.0 }, &mut rng)] += 1;
+        }
+        assert!(seen.iter().all(|&n| n > 50), "{seen:?}");
+        for _ in 0..50 {
+            let a = choose(&[0.0, 2.0, 1.0], Exploration::Boltzmann { temperature: 1e-3 }, &mut rng);
+            assert_eq!(a, 1);
+        }
+    }
+
+    /// One joint, three levels; every move is realised; reaching level 2 is the goal.
+    struct Line;
+    impl Body for Line {
+        type Physical = ();
+        fn n_joints(&self) -> usize {
+            1
+        }
+        fn levels(&self) -> usize {
+            3
+        }
+        fn initial(&self) -> (Levels, ()) {
+            (vec![0], ())
+        }
+        fn try_move(&mut self, _c: &[u8], _p: &(), _d: &[u8]) -> MoveResult<()> {
+            MoveResult::Realised(())
+        }
+    }
+    struct ToTwo;
+    impl Task<Line> for ToTwo {
+        fn reward(&self, _f: &(), _t: &(), to: &[u8]) -> Reward {
+            Reward { task: if to == [2] { 1.0 } else { 0.0 }, shaping: 0.0 }
+        }
+        fn is_goal(&self, levels: &[u8], _p: &()) -> bool {
+            levels == [2]
+        }
+    }
+
+    #[test]
+    fn goal_is_terminal() {
+        // ENG.R9, ENG.R10: with α = 1 the goal action's Q from the start is exactly the goal
+        // reward (no bootstrap), and the goal state's row stays at its initial zero because
+        // no trial goes on from the goal.
+        let params = QdsegaParams {
+            learning: LearningParams { alpha: 1.0, episodes: 50, ..Default::default() },
+            ga: GaParams { population: 3, initial: crate::engine::InitialPopulation::Uniform, ..Default::default() },
+        };
+        let mut q = Qdsega::new(Line, ToTwo, params, 1);
+        // Force the population to hold every level.
+        q.state.population = vec![vec![0], vec![1], vec![2]];
+        let out = q.generation();
+        let goal_action = out.space.action_index(&[2]).unwrap();
+        let goal_state = out.space.state_of_action[goal_action];
+        assert_eq!(out.q.get(0, goal_action), 1.0);
+        assert!(out.q.row(goal_state).iter().all(|&v| v == 0.0), "goal row updated: {:?}", out.q.row(goal_state));
+    }
+}

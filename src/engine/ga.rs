@@ -1,0 +1,187 @@
+//! The structural dynamics of QDSEGA: selection and reproduction of actions (§4.6, §4.10).
+//!
+//! An individual's genotype is its phenotype — a vector of joint levels, one desired
+//! interior state. The paper leaves the operators "conventional"; ours are tournament (or
+//! roulette) selection with elitism over distinct phenotypes, uniform crossover and per-gene
+//! mutation, all drawing from the one generator passed in.
+
+use rand::Rng as _;
+
+use super::body::Levels;
+use super::params::{GaParams, InitialPopulation, Mutation, Selection};
+use crate::rng::Rng;
+
+/// The first population: `params.population` individuals of `n_joints` genes with levels
+/// `0..levels`, drawn as [`InitialPopulation`] says around `initial`.
+pub fn initial_population(params: &GaParams, initial: &[u8], levels: usize, rng: &mut Rng) -> Vec<Levels> {
+    (0..params.population)
+        .map(|_| match params.initial {
+            InitialPopulation::Uniform => initial.iter().map(|_| rng.random_range(0..levels) as u8).collect(),
+            InitialPopulation::AroundInitial { gene_rate } => {
+                let mut g = initial.to_vec();
+                for gene in &mut g {
+                    if rng.random_bool(gene_rate) {
+                        *gene = mutate_gene(*gene, levels, params.mutation, rng);
+                    }
+                }
+                g
+            }
+        })
+        .collect()
+}
+
+/// One gene's mutation; the result always differs from `level` when `levels ≥ 2`.
+pub fn mutate_gene(level: u8, levels: usize, mutation: Mutation, rng: &mut Rng) -> u8 {
+    if levels < 2 {
+        return level;
+    }
+    let top = (levels - 1) as i32;
+    match mutation {
+        Mutation::Uniform => {
+            // A uniformly random level other than the current one.
+            let r = rng.random_range(0..levels - 1) as u8;
+            if r >= level {
+                r + 1
+            } else {
+                r
+            }
+        }
+        Mutation::Step { max } => {
+            let max = i32::from(max).min(top).max(1);
+            let mut step = rng.random_range(1..=max);
+            if rng.random_bool(0.5) {
+                step = -step;
+            }
+            // Reflect at the ends so the range is kept and the gene still changes.
+            let mut v = i32::from(level) + step;
+            if v < 0 {
+                v = -v;
+            }
+            if v > top {
+                v = 2 * top - v;
+            }
+            v.clamp(0, top) as u8
+        }
+    }
+}
+
+/// The next population from `population` and the fitness of each individual (`fitness[i]`
+/// belongs to `population[i]`).
+///
+/// Elitism keeps the `params.elite` fittest *distinct* phenotypes (ties: the first in
+/// population order); the rest are children of selected parents, crossed over with
+/// probability `params.crossover` and mutated per gene.
+pub fn next_population(params: &GaParams, population: &[Levels], fitness: &[f64], levels: usize, rng: &mut Rng) -> Vec<Levels> {
+    debug_assert_eq!(population.len(), fitness.len());
+    let mut next: Vec<Levels> = Vec::with_capacity(params.population);
+    let mut order: Vec<usize> = (0..population.len()).collect();
+    order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]).then(a.cmp(&b)));
+    for &i in &order {
+        if next.len() >= params.elite {
+            break;
+        }
+        if !next.contains(&population[i]) {
+            next.push(population[i].clone());
+        }
+    }
+    while next.len() < params.population {
+        let a = select(params.selection, fitness, rng);
+        let mut child = population[a].clone();
+        if rng.random_bool(params.crossover) {
+            let b = select(params.selection, fitness, rng);
+            for (gene, other) in child.iter_mut().zip(&population[b]) {
+                if rng.random_bool(0.5) {
+                    *gene = *other;
+                }
+            }
+        }
+        for gene in &mut child {
+            if rng.random_bool(params.mutation_rate) {
+                *gene = mutate_gene(*gene, levels, params.mutation, rng);
+            }
+        }
+        next.push(child);
+    }
+    next
+}
+
+/// Index of one selected parent.
+pub fn select(selection: Selection, fitness: &[f64], rng: &mut Rng) -> usize {
+    let n = fitness.len();
+    match selection {
+        Selection::Tournament { size } => {
+            let mut best = rng.random_range(0..n);
+            for _ in 1..size {
+                let c = rng.random_range(0..n);
+                if fitness[c] > fitness[best] {
+                    best = c;
+                }
+            }
+            best
+        }
+        Selection::Roulette => {
+            let total: f64 = fitness.iter().map(|f| f.max(0.0)).sum();
+            if total <= 0.0 || !total.is_finite() {
+                return rng.random_range(0..n);
+            }
+            let mut x = rng.random_range(0.0..total);
+            for (i, f) in fitness.iter().enumerate() {
+                x -= f.max(0.0);
+                if x < 0.0 {
+                    return i;
+                }
+            }
+            n - 1
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::stream;
+
+    #[test]
+    fn mutation_changes_the_gene_and_keeps_the_range() {
+        // GA.R1: a mutated gene differs from the old one and stays in 0..levels.
+        let mut rng = stream(1, 0);
+        for &m in &[Mutation::Uniform, Mutation::Step { max: 3 }] {
+            for level in 0..19u8 {
+                for _ in 0..50 {
+                    let v = mutate_gene(level, 19, m, &mut rng);
+                    assert!(v < 19 && v != level, "{m:?}: {level} -> {v}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn elites_are_the_fittest_distinct_phenotypes() {
+        // GA.R2: with elite 2, the two fittest distinct phenotypes survive unchanged.
+        let params = GaParams { population: 4, elite: 2, ..Default::default() };
+        let pop = vec![vec![0u8, 0], vec![1, 1], vec![1, 1], vec![2, 2]];
+        let fit = [0.1, 0.9, 0.9, 0.5];
+        let next = next_population(&params, &pop, &fit, 3, &mut stream(3, 0));
+        assert_eq!(next.len(), 4);
+        assert_eq!(next[0], vec![1, 1]);
+        assert_eq!(next[1], vec![2, 2]);
+    }
+
+    #[test]
+    fn tournament_prefers_the_fitter() {
+        // GA.R3: a tournament of size 4 over fitness [0, 1] picks index 1 with probability
+        // 1 − (1/2)^4 = 15/16.
+        let mut rng = stream(5, 0);
+        let n = 16_000;
+        let wins = (0..n).filter(|_| select(Selection::Tournament { size: 4 }, &[0.0, 1.0], &mut rng) == 1).count();
+        let rate = wins as f64 / n as f64;
+        assert!((rate - 15.0 / 16.0).abs() < 0.01, "rate {rate}");
+    }
+
+    #[test]
+    fn around_initial_with_rate_zero_is_all_initial() {
+        let params = GaParams { initial: InitialPopulation::AroundInitial { gene_rate: 0.0 }, population: 5, ..Default::default() };
+        let pop = initial_population(&params, &[3, 4], 19, &mut stream(0, 0));
+        assert!(pop.iter().all(|g| g == &vec![3u8, 4]));
+    }
+}

@@ -1,0 +1,205 @@
+//! Parameters of the upper agent: Q-learning (§4.8), fitness (§4.9) and the GA (§4.10).
+//!
+//! Every field documents its meaning, unit and default; the defaults are our choices where
+//! the paper gives none (see `spec/engine.md` and REPORT.md, *Deviations and
+//! interpretations*).
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::{at_least, in_closed, in_closed_open, in_open, in_open_closed, non_negative, require, RangeError, Validate};
+use crate::equations::eq4_fit_q::WeightScheme;
+
+/// How the learner explores during the generation's episodes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Exploration {
+    /// With probability `epsilon` a uniformly random action, otherwise a greedy one (ties
+    /// broken uniformly at random).
+    EpsilonGreedy {
+        /// Probability of a random action, in [0, 1].
+        epsilon: f64,
+    },
+    /// Boltzmann (softmax) selection with temperature `temperature` (> 0), in units of Q.
+    Boltzmann {
+        /// Softmax temperature.
+        temperature: f64,
+    },
+}
+
+/// Q-learning and fitness parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LearningParams {
+    /// Learning rate α of eq. (1), in (0, 1]. Default 0.5.
+    pub alpha: f64,
+    /// Discount rate γ of eq. (1), in [0, 1). Default 0.9.
+    pub gamma: f64,
+    /// Exploration policy. Default ε-greedy with ε = 0.2.
+    pub exploration: Exploration,
+    /// Learning episodes (trials) per generation, ≥ 1. Default 200.
+    pub episodes: usize,
+    /// Steps (actions) at most per episode, ≥ 1. Default 20.
+    pub max_steps: usize,
+    /// Reward of a penalty (a move the lower agents cannot realise); ends the trial. < 0.
+    /// Default −1.
+    pub penalty: f64,
+    /// Ratio p of eqs. (2)–(3): where a zero Q-value lands in [0, 1], in (0, 1). Default 0.5.
+    pub p: f64,
+    /// Weights w_j of eq. (4). Default: see [`WeightScheme::default`].
+    pub weights: WeightScheme,
+    /// k_f of eq. (6), ≥ 0: weight of the usage fitness. Default 1.
+    pub k_f: f64,
+}
+
+impl Default for LearningParams {
+    fn default() -> Self {
+        Self {
+            alpha: 0.5,
+            gamma: 0.9,
+            exploration: Exploration::EpsilonGreedy { epsilon: 0.2 },
+            episodes: 200,
+            max_steps: 20,
+            penalty: -1.0,
+            p: 0.5,
+            weights: WeightScheme::default(),
+            k_f: 1.0,
+        }
+    }
+}
+
+impl Validate for LearningParams {
+    fn validate(&self) -> Result<(), RangeError> {
+        in_open_closed("alpha", self.alpha, 0.0, 1.0)?;
+        in_closed_open("gamma", self.gamma, 0.0, 1.0)?;
+        match self.exploration {
+            Exploration::EpsilonGreedy { epsilon } => in_closed("exploration.epsilon", epsilon, 0.0, 1.0)?,
+            Exploration::Boltzmann { temperature } => {
+                require(temperature.is_finite() && temperature > 0.0, "exploration.temperature", temperature, "finite and > 0")?
+            }
+        }
+        at_least("episodes", self.episodes, 1)?;
+        at_least("max_steps", self.max_steps, 1)?;
+        require(self.penalty.is_finite() && self.penalty < 0.0, "penalty", self.penalty, "finite and < 0")?;
+        in_open("p", self.p, 0.0, 1.0)?;
+        if let WeightScheme::Blend { special } = self.weights {
+            in_closed("weights.special", special, 0.0, 1.0)?;
+        }
+        non_negative("k_f", self.k_f)
+    }
+}
+
+/// How the first generation's population is drawn ("structured randomly", §4.5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum InitialPopulation {
+    /// Every gene uniformly random over its levels.
+    Uniform,
+    /// The body's initial state with every gene mutated with probability `gene_rate` (by the
+    /// configured mutation): random actions the body can take from where it starts.
+    AroundInitial {
+        /// Per-gene probability of a mutation, in [0, 1].
+        gene_rate: f64,
+    },
+}
+
+/// How a gene mutates.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Mutation {
+    /// Replace the level by a uniformly random *other* level.
+    Uniform,
+    /// Move the level by a uniformly random non-zero step in [−max, max], reflected at the
+    /// ends of the range.
+    Step {
+        /// Largest step, in levels, ≥ 1.
+        max: u8,
+    },
+}
+
+/// Selection scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Selection {
+    /// Tournament: the fittest of `size` individuals drawn uniformly with replacement
+    /// (ties: the one drawn first).
+    Tournament {
+        /// Tournament size, ≥ 1.
+        size: usize,
+    },
+    /// Fitness-proportional (roulette wheel); all-zero fitness falls back to uniform.
+    Roulette,
+}
+
+/// Genetic-algorithm parameters (§4.6, §4.10).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaParams {
+    /// Population size (individuals = selectable actions), ≥ 1. Default 100.
+    pub population: usize,
+    /// Generations to run, ≥ 1. Default 20.
+    pub generations: usize,
+    /// How the first population is drawn.
+    pub initial: InitialPopulation,
+    /// Selection scheme. Default tournament of 2.
+    pub selection: Selection,
+    /// Individuals copied unchanged into the next generation, fittest first (distinct
+    /// phenotypes), ≤ population. Default 2.
+    pub elite: usize,
+    /// Probability that a child is a uniform crossover of two parents, in [0, 1].
+    /// Default 0.5.
+    pub crossover: f64,
+    /// Per-gene mutation probability, in [0, 1]. Default 0.05.
+    pub mutation_rate: f64,
+    /// Mutation operator. Default steps of up to 2 levels.
+    pub mutation: Mutation,
+}
+
+impl Default for GaParams {
+    fn default() -> Self {
+        Self {
+            population: 100,
+            generations: 20,
+            initial: InitialPopulation::AroundInitial { gene_rate: 0.1 },
+            selection: Selection::Tournament { size: 2 },
+            elite: 2,
+            crossover: 0.5,
+            mutation_rate: 0.05,
+            mutation: Mutation::Step { max: 2 },
+        }
+    }
+}
+
+impl Validate for GaParams {
+    fn validate(&self) -> Result<(), RangeError> {
+        at_least("population", self.population, 1)?;
+        at_least("generations", self.generations, 1)?;
+        if let InitialPopulation::AroundInitial { gene_rate } = self.initial {
+            in_closed("initial.gene_rate", gene_rate, 0.0, 1.0)?;
+        }
+        if let Selection::Tournament { size } = self.selection {
+            at_least("selection.size", size, 1)?;
+        }
+        require(self.elite <= self.population, "elite", self.elite, "<= population")?;
+        in_closed("crossover", self.crossover, 0.0, 1.0)?;
+        in_closed("mutation_rate", self.mutation_rate, 0.0, 1.0)?;
+        if let Mutation::Step { max } = self.mutation {
+            require(max >= 1, "mutation.max", max, ">= 1")?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid() {
+        LearningParams::default().validate().unwrap();
+        GaParams::default().validate().unwrap();
+    }
+
+    #[test]
+    fn out_of_range_names_the_field() {
+        let bad = LearningParams { gamma: 1.0, ..Default::default() };
+        assert_eq!(bad.validate().unwrap_err().field, "gamma");
+        let bad = GaParams { elite: 101, ..Default::default() };
+        assert_eq!(bad.validate().unwrap_err().field, "elite");
+    }
+}

@@ -1,0 +1,161 @@
+//! What every reproduction shares: options, errors, config loading and output writers.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+use crate::claims::{self, Claim, ClaimsError};
+use crate::config::{self, ConfigError, Validate};
+use crate::engine::{GenerationRecord, ObserverError};
+use crate::io::{write_atomic, IoError};
+use crate::plot::PlotError;
+
+/// Names of the reproductions, in the order `reproduce all` runs them.
+pub const NAMES: [&str; 3] = ["handstand", "reachable", "snake"];
+
+/// How a reproduction is run (from the command line).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOptions {
+    /// Output root; results go to `<out>/<name>/`.
+    pub out: PathBuf,
+    /// A config file replacing the embedded default.
+    pub config: Option<PathBuf>,
+    /// Overrides the config's figure seed.
+    pub seed: Option<u64>,
+    /// Overrides the config's multi-seed range.
+    pub seeds: Option<Range<u64>>,
+    /// Resume the figure run from its checkpoint, if one is there.
+    pub resume: bool,
+    /// No progress output.
+    pub quiet: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            out: PathBuf::from("reproductions"),
+            config: None,
+            seed: None,
+            seeds: None,
+            resume: false,
+            quiet: false,
+        }
+    }
+}
+
+impl RunOptions {
+    /// `<out>/<name>`.
+    pub fn dir(&self, name: &str) -> PathBuf {
+        self.out.join(name)
+    }
+}
+
+/// A reproduction that could not run to the end.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproError {
+    /// Bad configuration.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// File I/O.
+    #[error(transparent)]
+    Io(#[from] IoError),
+    /// An observer (writer, checkpoint) failed.
+    #[error(transparent)]
+    Observer(#[from] ObserverError),
+    /// A figure could not be drawn.
+    #[error("figure: {0}")]
+    Plot(#[from] PlotError),
+    /// Claims could not be written.
+    #[error(transparent)]
+    Claims(#[from] ClaimsError),
+    /// A cross-check found the lower agents and the independent check in disagreement.
+    #[error("cross-check failed: {0}")]
+    CrossCheck(String),
+    /// Anything else the run found wrong, in words.
+    #[error("{0}")]
+    Other(String),
+}
+
+/// The config: from `opts.config` if given, else the embedded `default_text`.
+pub fn load_config<T: DeserializeOwned + Validate>(
+    opts: &RunOptions,
+    default_name: &str,
+    default_text: &str,
+) -> Result<T, ConfigError> {
+    match &opts.config {
+        Some(path) => config::load(path),
+        None => config::parse(default_name, default_text),
+    }
+}
+
+/// Parses a seed range `A..B` (B exclusive) or `A..=B`.
+pub fn parse_seed_range(text: &str) -> Result<Range<u64>, String> {
+    let bad = || format!("`{text}` is not a seed range: write A..B (B exclusive) or A..=B, e.g. 1..21");
+    let (a, b, inclusive) = if let Some((a, b)) = text.split_once("..=") {
+        (a, b, true)
+    } else if let Some((a, b)) = text.split_once("..") {
+        (a, b, false)
+    } else {
+        return Err(bad());
+    };
+    let a: u64 = a.trim().parse().map_err(|_| bad())?;
+    let mut b: u64 = b.trim().parse().map_err(|_| bad())?;
+    if inclusive {
+        b = b.checked_add(1).ok_or_else(bad)?;
+    }
+    if b <= a {
+        return Err(format!("seed range `{text}` is empty"));
+    }
+    Ok(a..b)
+}
+
+/// Writes a text file atomically.
+pub fn write_text(path: &Path, text: &str) -> Result<(), ReproError> {
+    Ok(write_atomic(path, text.as_bytes())?)
+}
+
+/// Writes a value as pretty RON, atomically.
+pub fn write_ron<T: Serialize>(path: &Path, value: &T) -> Result<(), ReproError> {
+    let text = ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default())
+        .map_err(|e| ReproError::Other(format!("{}: {e}", path.display())))?;
+    write_text(path, &text)
+}
+
+/// Writes rows of serialisable records as CSV (header from the field names), atomically.
+pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<(), ReproError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)
+            .map_err(|e| ReproError::Other(format!("{}: {e}", path.display())))?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| ReproError::Other(format!("{}: {e}", path.display())))?;
+    Ok(write_atomic(path, &bytes)?)
+}
+
+/// Writes the per-generation records.
+pub fn write_records(path: &Path, records: &[GenerationRecord]) -> Result<(), ReproError> {
+    write_csv(path, records)
+}
+
+/// Writes `claims.csv` and returns the claims.
+pub fn write_claims(dir: &Path, claims: Vec<Claim>) -> Result<Vec<Claim>, ReproError> {
+    claims::write(&dir.join("claims.csv"), &claims)?;
+    Ok(claims)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seed_ranges() {
+        assert_eq!(parse_seed_range("1..21"), Ok(1..21));
+        assert_eq!(parse_seed_range("1..=20"), Ok(1..21));
+        assert!(parse_seed_range("5..5").is_err());
+        assert!(parse_seed_range("x..3").unwrap_err().contains("x..3"));
+    }
+}

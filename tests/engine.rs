@@ -1,0 +1,123 @@
+//! Integration tests of the upper agent (spec/engine.md) on a toy body.
+
+use qdsega::engine::{Body, GaParams, LearningParams, MoveResult, Qdsega, QdsegaParams, Reward, RunState, Task};
+
+/// Two joints with 5 levels each; a move is realised iff it changes the levels by at most 2
+/// in total (L1), else the lower agents answer with a penalty; the goal is [4, 4].
+#[derive(Clone)]
+struct Grid;
+
+impl Body for Grid {
+    type Physical = Vec<u8>;
+    fn n_joints(&self) -> usize {
+        2
+    }
+    fn levels(&self) -> usize {
+        5
+    }
+    fn initial(&self) -> (Vec<u8>, Vec<u8>) {
+        (vec![0, 0], vec![0, 0])
+    }
+    fn try_move(&mut self, current: &[u8], _p: &Vec<u8>, desired: &[u8]) -> MoveResult<Vec<u8>> {
+        let d: i32 = current.iter().zip(desired).map(|(a, b)| (i32::from(*a) - i32::from(*b)).abs()).sum();
+        if d <= 2 {
+            MoveResult::Realised(desired.to_vec())
+        } else {
+            MoveResult::Penalty
+        }
+    }
+}
+
+struct Corner {
+    shaping: f64,
+}
+
+impl Task<Grid> for Corner {
+    fn reward(&self, from: &Vec<u8>, to: &Vec<u8>, _l: &[u8]) -> Reward {
+        let h = |v: &Vec<u8>| f64::from(v[0] + v[1]) / 8.0;
+        Reward { task: if to == &vec![4, 4] { 1.0 } else { 0.0 }, shaping: self.shaping * (h(to) - h(from)) }
+    }
+    fn is_goal(&self, levels: &[u8], _p: &Vec<u8>) -> bool {
+        levels == [4, 4]
+    }
+}
+
+fn params(generations: usize) -> QdsegaParams {
+    QdsegaParams {
+        learning: LearningParams { episodes: 30, max_steps: 10, ..Default::default() },
+        ga: GaParams { population: 12, generations, ..Default::default() },
+    }
+}
+
+#[test]
+fn same_seed_same_records() {
+    // ENG.R5: the same seed and parameters give identical records and populations.
+    let run = |seed| {
+        let mut q = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(6), seed);
+        q.run(&mut []).unwrap();
+        q.state().clone()
+    };
+    assert_eq!(run(3), run(3));
+    assert_ne!(run(3).population, run(4).population);
+}
+
+#[test]
+fn resume_equals_uninterrupted() {
+    // ENG.R4: saving the state after generation 3 (through RON, as the checkpoint does) and
+    // resuming gives the same final state as running straight through.
+    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    straight.run(&mut []).unwrap();
+
+    let mut first = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    for _ in 0..3 {
+        first.generation();
+    }
+    let text = ron::to_string(first.state()).unwrap();
+    let state: RunState = ron::from_str(&text).unwrap();
+    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, params(7), state);
+    resumed.run(&mut []).unwrap();
+    assert_eq!(resumed.state(), straight.state());
+}
+
+#[test]
+fn usage_counts_sum_to_steps_and_gain_counts_task_reward_only() {
+    // ENG.R3 and ENG.R7: Σ N_u = steps; the gain is task reward per step, so with the goal
+    // out of reach (no individual can reach [4, 4] from [0, 0] in one generation unless the
+    // population holds a path) shaping alone never makes it positive.
+    let mut q = Qdsega::new(Grid, Corner { shaping: 5.0 }, params(1), 2);
+    let out = q.generation();
+    assert_eq!(out.usage.iter().sum::<u64>(), out.record.steps);
+    let goal_reachable = out.record.goal_episodes > 0;
+    assert_eq!(out.record.gain > 0.0, goal_reachable, "{:?}", out.record);
+    assert_eq!(out.record.q_size, out.record.q_states * out.record.q_actions);
+}
+
+#[test]
+fn penalties_end_trials_and_are_learned() {
+    // ENG.R2: an action the body cannot realise from the initial state gets Q < 0 there and
+    // every penalty ends its trial (so penalties ≤ episodes).
+    let mut q = Qdsega::new(Grid, Corner { shaping: 0.0 }, params(1), 5);
+    let out = q.generation();
+    assert!(out.record.penalties <= 30);
+    for (a, levels) in out.space.actions.iter().enumerate() {
+        let d: u32 = levels.iter().map(|&l| u32::from(l)).sum();
+        if d > 2 && out.usage[a] > 0 {
+            // Used from somewhere; from the initial state it can only have been penalised.
+            assert!(out.q.get(0, a) <= 0.0, "action {levels:?} from the start: {}", out.q.get(0, a));
+        }
+    }
+}
+
+#[test]
+fn the_toy_task_is_learned() {
+    // ENG.R8: on the toy grid, QDSEGA finds a realisable path to the goal within 15
+    // generations for most seeds — a smoke test that learning and structuring work together.
+    let solved = (0..10u64)
+        .filter(|&seed| {
+            let mut q = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(15), seed);
+            let last = q.run(&mut []).unwrap().unwrap();
+            last.behaviour.reached_goal
+        })
+        .count();
+    assert!(solved >= 7, "solved {solved} of 10");
+}
