@@ -1,1 +1,863 @@
-//! (in progress)
+//! Deterministic SVG figures: the paper's Figs. 6, 7, 9 and 10 and the generic charts around
+//! them.
+//!
+//! Every function returns the SVG text; callers write it with [`crate::io::write_atomic`].
+//! The bytes are a pure function of the input — no timestamps, ids are counters, numbers are
+//! printed in a fixed format and the layout avoids platform maths functions — so the same
+//! data gives the same file on any machine.
+//!
+//! Text is written as SVG `<text>` in a generic sans-serif family and laid out with a fixed
+//! width estimate: no font is read when a figure is made, so installed fonts cannot change the
+//! output (only the viewer picks the face it renders with).
+//!
+//! | function | figure |
+//! | --- | --- |
+//! | [`two_axis_chart`] | Fig. 7: gain (left axis) and Q-table size (right axis) against generation, with median + IQR bands |
+//! | [`xy_chart`] | any single-axis chart, e.g. success rate against torque limit |
+//! | [`panels`] | Fig. 9: one small chart per joint, sharing one legend |
+//! | [`stick_figures`] | Fig. 6: poses of the manipulator at one common scale |
+//! | [`plane`] | Fig. 10: body outlines and CoM path in the plane; also the reachable-tip figure |
+
+mod layout;
+mod svg;
+
+use layout::{Fonts, Plot, Range, Rect, VAxis, INK, MAIN_FONTS, PANEL_FONTS};
+use svg::{Anchor, Fill, Font, Stroke, Svg};
+
+/// Width of every figure, in pixels.
+pub const WIDTH: f64 = 800.0;
+/// Height of the single-chart figures ([`xy_chart`], [`two_axis_chart`], [`plane`]); grids of
+/// panels or frames grow with their number of rows.
+pub const HEIGHT: f64 = 500.0;
+
+/// Why a figure could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlotError {
+    /// A data value is NaN or infinite.
+    #[error("series `{series}` contains a non-finite value (NaN or infinity)")]
+    NonFinite {
+        /// The series, band, frame or layer that holds it.
+        series: String,
+    },
+    /// The figure has no parts at all (no panels, no frames).
+    #[error("nothing to draw: {what}")]
+    Empty {
+        /// What is missing.
+        what: String,
+    },
+    /// Inconsistent input: a bad axis range, zero columns, mismatched band lengths, …
+    #[error("invalid figure input: {what}")]
+    Invalid {
+        /// What is wrong.
+        what: String,
+    },
+}
+
+/// How a series is drawn; its colour comes from a fixed colour-blind-safe palette by its
+/// index in the chart (so series `i` of every panel has the same colour).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// Solid line.
+    Line,
+    /// Dotted line.
+    Dotted,
+    /// Dashed line.
+    Dashed,
+    /// Open circles at the points, no line.
+    Circles,
+    /// Solid line with a filled dot at each point.
+    LineWithCircles,
+}
+
+/// A named sequence of `[x, y]` points. An empty name leaves it out of the legend.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub name: String,
+    /// The data, in drawing order.
+    pub points: Vec<[f64; 2]>,
+    /// How it is drawn.
+    pub style: Style,
+}
+
+impl Series {
+    /// A series from its parts.
+    pub fn new(name: impl Into<String>, points: Vec<[f64; 2]>, style: Style) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            style,
+        }
+    }
+}
+
+/// A shaded band between `lo` and `hi` over `x` (e.g. the interquartile range over seeds).
+///
+/// Band `k` of an axis takes the colour of series `k` of that axis, so a median line and its
+/// band pair up by index. An empty name leaves it out of the legend.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    /// Legend text.
+    pub name: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Lower edge, one per abscissa.
+    pub lo: Vec<f64>,
+    /// Upper edge, one per abscissa.
+    pub hi: Vec<f64>,
+}
+
+/// An axis: its label and its range (`None`: the data's extent plus 5 % padding, or `0..1`
+/// when there is no data).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// Axis label.
+    pub label: String,
+    /// Fixed `(lo, hi)`, or `None` for automatic.
+    pub range: Option<(f64, f64)>,
+}
+
+impl Axis {
+    /// An axis ranged automatically from the data.
+    pub fn auto(label: impl Into<String>) -> Self {
+        Self {
+            label: label.into(),
+            range: None,
+        }
+    }
+
+    /// An axis with the fixed range `lo..hi`.
+    pub fn fixed(label: impl Into<String>, lo: f64, hi: f64) -> Self {
+        Self {
+            label: label.into(),
+            range: Some((lo, hi)),
+        }
+    }
+}
+
+/// One small chart of a [`panels`] grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// Panel heading (e.g. the joint's name).
+    pub title: String,
+    /// Horizontal axis.
+    pub x: Axis,
+    /// Vertical axis.
+    pub y: Axis,
+    /// The panel's series; same-named series across panels share one legend entry.
+    pub series: Vec<Series>,
+}
+
+/// One pose of a [`stick_figures`] figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Caption under the pose (e.g. the step number).
+    pub label: String,
+    /// Joint positions from the base (first point) to the tip (last point).
+    pub polyline: Vec<[f64; 2]>,
+    /// Index into `polyline` of a joint to ring in red (e.g. one at its torque limit).
+    pub highlight: Option<usize>,
+}
+
+// ---------------------------------------------------------------------------------------
+// Input checks: every value drawn passes through one of these first, so rendering never
+// sees NaN or infinity.
+
+fn finite_points<'a>(
+    name: &str,
+    points: impl IntoIterator<Item = &'a [f64; 2]>,
+) -> Result<(), PlotError> {
+    if points
+        .into_iter()
+        .all(|p| p[0].is_finite() && p[1].is_finite())
+    {
+        Ok(())
+    } else {
+        Err(PlotError::NonFinite {
+            series: name.to_owned(),
+        })
+    }
+}
+
+/// The name used in errors: the series' own, or its position if it has none.
+fn display_name(name: &str, kind: &str, index: usize) -> String {
+    if name.is_empty() {
+        format!("{kind} #{index}")
+    } else {
+        name.to_owned()
+    }
+}
+
+fn check_series(series: &[Series]) -> Result<(), PlotError> {
+    for (i, s) in series.iter().enumerate() {
+        finite_points(&display_name(&s.name, "series", i), &s.points)?;
+    }
+    Ok(())
+}
+
+fn check_bands(bands: &[Band]) -> Result<(), PlotError> {
+    for (i, b) in bands.iter().enumerate() {
+        let name = display_name(&b.name, "band", i);
+        if b.lo.len() != b.x.len() || b.hi.len() != b.x.len() {
+            return Err(PlotError::Invalid {
+                what: format!(
+                    "band `{name}` has {} x, {} lo and {} hi values",
+                    b.x.len(),
+                    b.lo.len(),
+                    b.hi.len()
+                ),
+            });
+        }
+        if !b.x.iter().chain(&b.lo).chain(&b.hi).all(|v| v.is_finite()) {
+            return Err(PlotError::NonFinite { series: name });
+        }
+    }
+    Ok(())
+}
+
+fn check_columns(columns: usize, count: usize, what: &str) -> Result<(), PlotError> {
+    if count == 0 {
+        return Err(PlotError::Empty {
+            what: format!("no {what}"),
+        });
+    }
+    if columns == 0 {
+        return Err(PlotError::Invalid {
+            what: "zero columns".to_owned(),
+        });
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// Cartesian charts: `xy_chart`, `two_axis_chart` and each of `panels` go through `chart`.
+
+/// The data of one vertical axis.
+struct Layer<'a> {
+    axis: &'a Axis,
+    series: &'a [Series],
+    bands: &'a [Band],
+}
+
+impl Layer<'_> {
+    fn check(&self) -> Result<(), PlotError> {
+        check_series(self.series)?;
+        check_bands(self.bands)
+    }
+
+    fn xs(&self) -> impl Iterator<Item = f64> + '_ {
+        let s = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p[0]));
+        s.chain(self.bands.iter().flat_map(|b| b.x.iter().copied()))
+    }
+
+    fn ys(&self) -> impl Iterator<Item = f64> + '_ {
+        let s = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p[1]));
+        s.chain(
+            self.bands
+                .iter()
+                .flat_map(|b| b.lo.iter().chain(&b.hi).copied()),
+        )
+    }
+
+    fn range(&self) -> Result<Range, PlotError> {
+        Range::for_axis(self.axis, self.ys())
+    }
+}
+
+/// How a chart's legend is shown.
+enum LegendAt {
+    /// Boxed, in the emptiest corner of the plot.
+    Inside,
+    /// Not in the chart (the caller draws a shared one).
+    Outside,
+}
+
+/// One cartesian chart: a horizontal axis and one or two vertical ones.
+struct Chart<'a> {
+    title: &'a str,
+    x: &'a Axis,
+    left: Layer<'a>,
+    right: Option<Layer<'a>>,
+    legend: LegendAt,
+}
+
+impl Chart<'_> {
+    /// Draws the chart (title, axes, data, legend) into `cell`.
+    fn draw(&self, svg: &mut Svg, cell: &Rect, fonts: &Fonts) -> Result<(), PlotError> {
+        let Chart {
+            title,
+            x,
+            left,
+            right,
+            legend,
+        } = self;
+        let right = right.as_ref();
+        left.check()?;
+        if let Some(r) = right {
+            r.check()?;
+        }
+        let xs = left.xs().chain(right.into_iter().flat_map(|r| r.xs()));
+        let plot = Plot {
+            rect: layout::plot_rect(cell, fonts, true, right.is_some()),
+            x: Range::for_axis(x, xs)?,
+            y: left.range()?,
+        };
+        let right_axis = match right {
+            Some(r) => Some((
+                r,
+                VAxis {
+                    label: &r.axis.label,
+                    range: r.range()?,
+                },
+            )),
+            None => None,
+        };
+
+        layout::title(svg, cell, title, fonts.title);
+        layout::axes(
+            svg,
+            &plot,
+            &x.label,
+            &left.axis.label,
+            right_axis.as_ref().map(|(_, a)| a),
+            fonts,
+        );
+        let mut drawn = layout::draw_data(svg, &plot, left.series, left.bands, 0);
+        let mut entries = layout::entries(left.series, left.bands, 0, "");
+        if let Some((layer, axis)) = &right_axis {
+            let first = left.series.len();
+            let rplot = Plot {
+                y: axis.range,
+                ..plot
+            };
+            drawn.extend(layout::draw_data(
+                svg,
+                &rplot,
+                layer.series,
+                layer.bands,
+                first,
+            ));
+            entries.extend(layout::entries(
+                layer.series,
+                layer.bands,
+                first,
+                " (right axis)",
+            ));
+        }
+        if let LegendAt::Inside = legend {
+            layout::legend_inside(svg, &plot.rect, &entries, &drawn, fonts.legend);
+        }
+        Ok(())
+    }
+}
+
+fn whole_figure() -> Rect {
+    Rect {
+        x0: 0.0,
+        y0: 0.0,
+        x1: WIDTH,
+        y1: HEIGHT,
+    }
+}
+
+/// A chart with two vertical axes sharing one horizontal axis (Fig. 7: gain on the left,
+/// Q-table size on the right, against generation; bands for the multi-seed IQR).
+///
+/// Right-axis series take the palette colours after the left ones and are marked
+/// "(right axis)" in the legend.
+#[allow(clippy::too_many_arguments)] // one argument per part of the figure, mirrored left/right
+pub fn two_axis_chart(
+    title: &str,
+    x: &Axis,
+    left: &Axis,
+    right: &Axis,
+    left_series: &[Series],
+    right_series: &[Series],
+    left_bands: &[Band],
+    right_bands: &[Band],
+) -> Result<String, PlotError> {
+    let chart = Chart {
+        title,
+        x,
+        left: Layer {
+            axis: left,
+            series: left_series,
+            bands: left_bands,
+        },
+        right: Some(Layer {
+            axis: right,
+            series: right_series,
+            bands: right_bands,
+        }),
+        legend: LegendAt::Inside,
+    };
+    let mut svg = Svg::new(WIDTH, HEIGHT);
+    chart.draw(&mut svg, &whole_figure(), &MAIN_FONTS)?;
+    Ok(svg.finish())
+}
+
+/// A single-axis chart of series over optional shaded bands.
+pub fn xy_chart(
+    title: &str,
+    x: &Axis,
+    y: &Axis,
+    series: &[Series],
+    bands: &[Band],
+) -> Result<String, PlotError> {
+    let chart = Chart {
+        title,
+        x,
+        left: Layer {
+            axis: y,
+            series,
+            bands,
+        },
+        right: None,
+        legend: LegendAt::Inside,
+    };
+    let mut svg = Svg::new(WIDTH, HEIGHT);
+    chart.draw(&mut svg, &whole_figure(), &MAIN_FONTS)?;
+    Ok(svg.finish())
+}
+
+/// Height of the figure title band.
+fn header_height(fonts: &Fonts) -> f64 {
+    2.2 * fonts.title + 4.0
+}
+
+/// Height of one [`panels`] row.
+const PANEL_HEIGHT: f64 = 240.0;
+
+/// A grid of small charts, `columns` wide, with one legend for all of them under the title
+/// (Fig. 9: one panel per joint — desired states as [`Style::Circles`], the reference
+/// [`Style::Dotted`], the response [`Style::Line`]).
+pub fn panels(title: &str, panels: &[Panel], columns: usize) -> Result<String, PlotError> {
+    check_columns(columns, panels.len(), "panels")?;
+    let columns = columns.min(panels.len());
+    let rows = panels.len().div_ceil(columns);
+
+    // One legend entry per name, in order of first appearance.
+    let mut entries: Vec<layout::Entry> = Vec::new();
+    for p in panels {
+        for e in layout::entries(&p.series, &[], 0, "") {
+            if !entries.iter().any(|known| known.text == e.text) {
+                entries.push(e);
+            }
+        }
+    }
+    let legend = layout::LegendRows::new(&entries, WIDTH, MAIN_FONTS.legend);
+    let top = header_height(&MAIN_FONTS) + legend.height();
+    let height = top + rows as f64 * PANEL_HEIGHT + 6.0;
+
+    let mut svg = Svg::new(WIDTH, height);
+    layout::title(&mut svg, &whole_figure(), title, MAIN_FONTS.title);
+    legend.draw(&mut svg, header_height(&MAIN_FONTS));
+    let cell_w = WIDTH / columns as f64;
+    for (i, p) in panels.iter().enumerate() {
+        let (row, col) = (i / columns, i % columns);
+        let cell = Rect {
+            x0: col as f64 * cell_w,
+            y0: top + row as f64 * PANEL_HEIGHT,
+            x1: (col + 1) as f64 * cell_w,
+            y1: top + (row + 1) as f64 * PANEL_HEIGHT,
+        };
+        let chart = Chart {
+            title: &p.title,
+            x: &p.x,
+            left: Layer {
+                axis: &p.y,
+                series: &p.series,
+                bands: &[],
+            },
+            right: None,
+            legend: LegendAt::Outside,
+        };
+        chart.draw(&mut svg, &cell, &PANEL_FONTS)?;
+    }
+    Ok(svg.finish())
+}
+
+// ---------------------------------------------------------------------------------------
+// Figures in the plane, at equal aspect ratio.
+
+const LINK: &str = "#333333";
+const FAINT: &str = "#bbbbbb";
+
+/// Poses of a linkage in a grid, `columns` wide, all at one scale and equal aspect ratio
+/// (Fig. 6). Each frame shows the ground (`y = 0`) and the vertical through the origin, the
+/// links, the joints, the base as a triangle and the tip as a dot; a scale bar closes the
+/// figure.
+pub fn stick_figures(title: &str, frames: &[Frame], columns: usize) -> Result<String, PlotError> {
+    check_columns(columns, frames.len(), "frames")?;
+    for (i, f) in frames.iter().enumerate() {
+        let name = display_name(&f.label, "frame", i);
+        finite_points(&name, &f.polyline)?;
+        if let Some(h) = f.highlight.filter(|&h| h >= f.polyline.len()) {
+            return Err(PlotError::Invalid {
+                what: format!(
+                    "frame `{name}` highlights joint {h} of {}",
+                    f.polyline.len()
+                ),
+            });
+        }
+    }
+    let columns = columns.min(frames.len());
+    let rows = frames.len().div_ceil(columns);
+
+    // One range for all frames, origin included so the ground and vertical always show.
+    let all = || {
+        frames
+            .iter()
+            .flat_map(|f| &f.polyline)
+            .chain(std::iter::once(&[0.0, 0.0]))
+    };
+    let (mut xr, mut yr) = (
+        Range::auto(all().map(|p| p[0])),
+        Range::auto(all().map(|p| p[1])),
+    );
+    const MARGIN: f64 = 10.0;
+    const PAD: f64 = 10.0;
+    const CAPTION: f64 = 18.0;
+    let cell_w = (WIDTH - 2.0 * MARGIN) / columns as f64;
+    let pw = cell_w - 2.0 * PAD;
+    // Cells take the data's shape, within limits so very tall or flat poses stay legible.
+    let ph = (pw * yr.span() / xr.span()).clamp(0.4 * pw, 1.6 * pw);
+    let unit = Rect {
+        x0: 0.0,
+        y0: 0.0,
+        x1: pw,
+        y1: ph,
+    };
+    layout::equal_aspect(&mut xr, &mut yr, &unit);
+    let cell_h = ph + 2.0 * PAD + CAPTION;
+    let top = header_height(&MAIN_FONTS);
+    let height = top + rows as f64 * cell_h + 40.0;
+
+    let mut svg = Svg::new(WIDTH, height);
+    layout::title(&mut svg, &whole_figure(), title, MAIN_FONTS.title);
+    let mut plot = Plot {
+        rect: unit,
+        x: xr,
+        y: yr,
+    };
+    for (i, f) in frames.iter().enumerate() {
+        let (row, col) = (i / columns, i % columns);
+        let cell = Rect {
+            x0: MARGIN + col as f64 * cell_w,
+            y0: top + row as f64 * cell_h,
+            x1: MARGIN + (col + 1) as f64 * cell_w,
+            y1: top + (row + 1) as f64 * cell_h,
+        };
+        plot.rect = Rect {
+            x0: cell.x0 + PAD,
+            y0: cell.y0 + PAD,
+            x1: cell.x1 - PAD,
+            y1: cell.y0 + PAD + ph,
+        };
+        svg.rect(&cell.inset(2.0), None, Some(&Stroke::solid("#dddddd", 1.0)));
+        draw_origin_lines(&mut svg, &plot);
+        draw_linkage(&mut svg, &plot, f);
+        let caption = ((cell.x0 + cell.x1) * 0.5, plot.rect.y1 + PAD + 11.0);
+        svg.text(caption, &f.label, &Font::new(11.0, Anchor::Middle), INK);
+    }
+    // Scale bar: a round length near a quarter of a frame's width.
+    let (len, label) = layout::round_length(0.25 * xr.span());
+    let (x0, y) = (MARGIN + PAD, height - 18.0);
+    let x1 = x0 + len * plot.scale_x();
+    let bar = Stroke::solid(INK, 1.5);
+    svg.line((x0, y), (x1, y), &bar);
+    svg.line((x0, y - 4.0), (x0, y + 4.0), &bar);
+    svg.line((x1, y - 4.0), (x1, y + 4.0), &bar);
+    svg.text(
+        (x1 + 8.0, y + 4.0),
+        &format!("scale: {label}"),
+        &Font::new(11.0, Anchor::Start),
+        INK,
+    );
+    Ok(svg.finish())
+}
+
+/// The ground `y = 0` (solid) and the vertical `x = 0` (dashed) across `plot`.
+fn draw_origin_lines(svg: &mut Svg, plot: &Plot) {
+    let r = plot.rect;
+    let (ox, oy) = plot.px([0.0, 0.0]);
+    svg.line((r.x0, oy), (r.x1, oy), &Stroke::solid("#999999", 1.2));
+    let dashed = Stroke {
+        dash: Some("4 3"),
+        ..Stroke::solid(FAINT, 1.0)
+    };
+    svg.line((ox, r.y0), (ox, r.y1), &dashed);
+}
+
+fn draw_linkage(svg: &mut Svg, plot: &Plot, f: &Frame) {
+    let pts: Vec<_> = f.polyline.iter().map(|&p| plot.px(p)).collect();
+    let Some((&base, rest)) = pts.split_first() else {
+        return;
+    };
+    svg.polyline(&pts, &Stroke::solid(LINK, 2.4));
+    let white = Fill {
+        colour: "#ffffff",
+        opacity: 1.0,
+    };
+    if let Some((&tip, joints)) = rest.split_last() {
+        for &j in joints {
+            svg.circle(j, 2.3, Some(&white), Some(&Stroke::solid(LINK, 1.1)));
+        }
+        let tip_fill = Fill {
+            colour: layout::colour(0),
+            opacity: 1.0,
+        };
+        svg.circle(tip, 3.2, Some(&tip_fill), None);
+    }
+    let (bx, by) = base;
+    let support = [(bx, by), (bx - 6.0, by + 9.0), (bx + 6.0, by + 9.0)];
+    let grey = Fill {
+        colour: "#777777",
+        opacity: 1.0,
+    };
+    svg.polygon(&support, Some(&grey), Some(&Stroke::solid(LINK, 1.0)));
+    if let Some(h) = f.highlight.and_then(|h| pts.get(h)) {
+        svg.circle(*h, 5.5, None, Some(&Stroke::solid(layout::colour(1), 2.0)));
+    }
+}
+
+/// Most outlines that get a number; the others are numbered only if they fall on the stride.
+const NUMBERED_OUTLINES: usize = 10;
+
+/// Motion in the plane at equal aspect ratio (Fig. 10): an optional shaded `polygon` (e.g. the
+/// reachable-tip bound), sample `points` as grey dots, body `outlines` fading from faint
+/// (first) to solid (last) and numbered from 1 at their first point, a `path` (e.g. the CoM
+/// or tip trajectory) and labelled `markers` (e.g. the goal).
+pub fn plane(
+    title: &str,
+    outlines: &[Vec<[f64; 2]>],
+    path: &[[f64; 2]],
+    markers: &[(String, [f64; 2])],
+    polygon: Option<&[[f64; 2]]>,
+    points: &[[f64; 2]],
+) -> Result<String, PlotError> {
+    for (i, o) in outlines.iter().enumerate() {
+        finite_points(&format!("outline #{i}"), o)?;
+    }
+    finite_points("path", path)?;
+    for (i, (label, p)) in markers.iter().enumerate() {
+        finite_points(&display_name(label, "marker", i), [p])?;
+    }
+    let polygon = polygon.unwrap_or(&[]);
+    finite_points("polygon", polygon)?;
+    finite_points("points", points)?;
+
+    let all = || {
+        outlines
+            .iter()
+            .flatten()
+            .chain(path)
+            .chain(markers.iter().map(|(_, p)| p))
+            .chain(polygon)
+            .chain(points)
+    };
+    let cell = whole_figure();
+    let rect = layout::plot_rect(&cell, &MAIN_FONTS, true, false);
+    let (mut x, mut y) = (
+        Range::auto(all().map(|p| p[0])),
+        Range::auto(all().map(|p| p[1])),
+    );
+    layout::equal_aspect(&mut x, &mut y, &rect);
+    let plot = Plot { rect, x, y };
+
+    let mut svg = Svg::new(WIDTH, HEIGHT);
+    layout::title(&mut svg, &cell, title, MAIN_FONTS.title);
+    layout::axes(&mut svg, &plot, "x", "y", None, &MAIN_FONTS);
+    let px = |pts: &[[f64; 2]]| pts.iter().map(|&p| plot.px(p)).collect::<Vec<_>>();
+
+    let blue = layout::colour(0);
+    let shade = Fill {
+        colour: blue,
+        opacity: 0.08,
+    };
+    svg.begin_clip(&rect);
+    svg.polygon(&px(polygon), Some(&shade), Some(&Stroke::solid(blue, 1.4)));
+    let dot = Fill {
+        colour: "#888888",
+        opacity: 0.55,
+    };
+    for &p in points {
+        svg.circle(plot.px(p), 1.6, Some(&dot), None);
+    }
+    let n = outlines.len();
+    let stride = n.div_ceil(NUMBERED_OUTLINES).max(1);
+    for (i, o) in outlines.iter().enumerate() {
+        // Earlier outlines fade so the direction of motion reads at a glance.
+        let opacity = if n > 1 {
+            0.25 + 0.75 * i as f64 / (n - 1) as f64
+        } else {
+            1.0
+        };
+        let pts = px(o);
+        svg.polyline(
+            &pts,
+            &Stroke {
+                opacity,
+                ..Stroke::solid(LINK, 2.0)
+            },
+        );
+        if let Some(&head) = pts.first() {
+            let fill = Fill {
+                colour: LINK,
+                opacity,
+            };
+            svg.circle(head, 2.4, Some(&fill), None);
+            if i % stride == 0 || i + 1 == n {
+                let at = (head.0 + 4.0, head.1 - 5.0);
+                svg.text(
+                    at,
+                    &(i + 1).to_string(),
+                    &Font::new(10.0, Anchor::Start),
+                    INK,
+                );
+            }
+        }
+    }
+    svg.polyline(&px(path), &Stroke::solid(layout::colour(1), 2.0));
+    svg.end_group();
+    let green = Fill {
+        colour: layout::colour(2),
+        opacity: 1.0,
+    };
+    for (label, p) in markers {
+        let (mx, my) = plot.px(*p);
+        let diamond = [
+            (mx, my - 7.0),
+            (mx + 7.0, my),
+            (mx, my + 7.0),
+            (mx - 7.0, my),
+        ];
+        svg.polygon(&diamond, Some(&green), Some(&Stroke::solid("#ffffff", 1.0)));
+        // Labels go right of the marker unless that would run off the figure.
+        // (Bold text runs about a fifth wider than the estimate.)
+        let fits_right = mx + 10.0 + 1.2 * svg::text_width(label, MAIN_FONTS.legend) < WIDTH - 8.0;
+        let (x, anchor) = if fits_right {
+            (mx + 10.0, Anchor::Start)
+        } else {
+            (mx - 10.0, Anchor::End)
+        };
+        let font = Font {
+            bold: true,
+            ..Font::new(MAIN_FONTS.legend, anchor)
+        };
+        svg.text((x, my - 8.0), label, &font, INK);
+    }
+    Ok(svg.finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(name: &str, points: Vec<[f64; 2]>) -> Series {
+        Series::new(name, points, Style::Line)
+    }
+
+    #[test]
+    fn empty_chart_gets_default_ranges() {
+        let svg = xy_chart(
+            "t",
+            &Axis::auto("x"),
+            &Axis::auto("y"),
+            &[line("a", vec![])],
+            &[],
+        )
+        .expect("empty series are allowed");
+        // The default 0..1 range is ticked 0.0 … 1.0.
+        assert!(svg.contains(">0.0</text>") && svg.contains(">1.0</text>"));
+    }
+
+    #[test]
+    fn unnamed_series_are_named_by_position_in_errors() {
+        let err = xy_chart(
+            "t",
+            &Axis::auto("x"),
+            &Axis::auto("y"),
+            &[line("", vec![[0.0, f64::NAN]])],
+            &[],
+        );
+        assert_eq!(
+            err,
+            Err(PlotError::NonFinite {
+                series: "series #0".to_owned()
+            })
+        );
+    }
+
+    #[test]
+    fn bad_inputs_are_rejected() {
+        let band = Band {
+            name: "iqr".into(),
+            x: vec![0.0, 1.0],
+            lo: vec![0.0],
+            hi: vec![1.0, 2.0],
+        };
+        let e = xy_chart("t", &Axis::auto("x"), &Axis::auto("y"), &[], &[band]);
+        assert!(matches!(e, Err(PlotError::Invalid { .. })));
+        let e = xy_chart("t", &Axis::fixed("x", 1.0, 1.0), &Axis::auto("y"), &[], &[]);
+        assert!(matches!(e, Err(PlotError::Invalid { .. })));
+        let e = xy_chart(
+            "t",
+            &Axis::fixed("x", f64::NEG_INFINITY, 1.0),
+            &Axis::auto("y"),
+            &[],
+            &[],
+        );
+        assert!(matches!(e, Err(PlotError::Invalid { .. })));
+        assert!(matches!(panels("t", &[], 2), Err(PlotError::Empty { .. })));
+        let frame = Frame {
+            label: "f".into(),
+            polyline: vec![[0.0, 0.0]],
+            highlight: Some(1),
+        };
+        assert!(matches!(
+            stick_figures("t", std::slice::from_ref(&frame), 0),
+            Err(PlotError::Invalid { .. })
+        ));
+        assert!(matches!(
+            stick_figures("t", &[frame], 1),
+            Err(PlotError::Invalid { .. })
+        ));
+    }
+
+    #[test]
+    fn right_axis_series_are_marked_in_the_legend() {
+        let svg = two_axis_chart(
+            "t",
+            &Axis::auto("generation"),
+            &Axis::auto("gain"),
+            &Axis::auto("size"),
+            &[line("gain", vec![[0.0, 1.0], [1.0, 2.0]])],
+            &[line("Q-table size", vec![[0.0, 10.0], [1.0, 900.0]])],
+            &[],
+            &[],
+        )
+        .expect("valid chart");
+        assert!(svg.contains(">Q-table size (right axis)</text>"));
+    }
+
+    #[test]
+    fn far_out_data_stays_short() {
+        let s = line("far", vec![[0.0, 0.0], [1.0, 1.0e200]]);
+        let svg = xy_chart(
+            "t",
+            &Axis::auto("x"),
+            &Axis::fixed("y", 0.0, 1.0),
+            &[s],
+            &[],
+        )
+        .expect("valid chart");
+        assert!(svg.len() < 20_000);
+    }
+}
