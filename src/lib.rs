@@ -18,7 +18,7 @@
 pub mod claims;
 pub mod cli;
 pub mod config;
-// pub mod engine; (waiting for equations)
+pub mod engine;
 pub mod equations;
 pub mod handstand;
 pub mod io;

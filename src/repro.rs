@@ -159,3 +159,89 @@ mod tests {
         assert!(parse_seed_range("x..3").unwrap_err().contains("x..3"));
     }
 }
+
+/// Each claim's rate over seeds: one `<id>-rate` claim per claim of `figure`, passing when
+/// the 95% Wilson interval's lower end is at least `min_rate`. `per_seed[k]` holds seed k's
+/// claims in the same order as `figure`.
+pub fn rate_claims(figure: &[Claim], per_seed: &[&[Claim]], min_rate: f64) -> Vec<Claim> {
+    figure
+        .iter()
+        .enumerate()
+        .map(|(i, base)| {
+            let passed = per_seed.iter().filter(|c| c.get(i).is_some_and(|c| c.verdict == claims::Verdict::Pass)).count();
+            let rate = crate::stats::Rate::wilson(passed, per_seed.len());
+            Claim::new(
+                &format!("{}-rate", base.id),
+                &base.source,
+                &base.paper,
+                format!("{rate}"),
+                format!("95% CI lower end ≥ {min_rate}"),
+                rate.lo >= min_rate,
+            )
+        })
+        .collect()
+}
+
+/// Median line and interquartile band across runs of `value(run, generation)`, over the
+/// generations every run has.
+pub fn median_band(
+    name: &str,
+    runs: &[&[GenerationRecord]],
+    value: &dyn Fn(&GenerationRecord) -> f64,
+) -> (crate::plot::Series, crate::plot::Band) {
+    use crate::stats::quantile;
+    let gens = runs.iter().map(|r| r.len()).min().unwrap_or(0);
+    let x: Vec<f64> = (1..=gens).map(|g| g as f64).collect();
+    let column = |g: usize| -> Vec<f64> { runs.iter().map(|r| value(&r[g])).collect() };
+    let q = |g: usize, p: f64| quantile(&column(g), p).unwrap_or(0.0);
+    let med = (0..gens).map(|g| [x[g], q(g, 0.5)]).collect();
+    let band = crate::plot::Band {
+        name: format!("{name} (interquartile)"),
+        x: x.clone(),
+        lo: (0..gens).map(|g| q(g, 0.25)).collect(),
+        hi: (0..gens).map(|g| q(g, 0.75)).collect(),
+    };
+    (crate::plot::Series { name: format!("{name} (median)"), points: med, style: crate::plot::Style::Line }, band)
+}
+
+/// Fig. 7-style chart of one run: gain (left) and Q-table size (right) against generation.
+pub fn gain_size_chart(title: &str, records: &[GenerationRecord]) -> Result<String, ReproError> {
+    use crate::plot::{two_axis_chart, Axis, Series, Style};
+    let gain = Series {
+        name: "gain (task reward per step)".into(),
+        points: records.iter().map(|r| [r.generation as f64, r.gain]).collect(),
+        style: Style::LineWithCircles,
+    };
+    let size = Series {
+        name: "Q-table size N_s × N_a".into(),
+        points: records.iter().map(|r| [r.generation as f64, r.q_size as f64]).collect(),
+        style: Style::Dashed,
+    };
+    Ok(two_axis_chart(
+        title,
+        &Axis::auto("generation"),
+        &Axis::auto("gain"),
+        &Axis::auto("Q-table size"),
+        &[gain],
+        &[size],
+        &[],
+        &[],
+    )?)
+}
+
+/// The same across runs: medians with interquartile bands.
+pub fn gain_size_bands(title: &str, runs: &[&[GenerationRecord]]) -> Result<String, ReproError> {
+    use crate::plot::{two_axis_chart, Axis};
+    let (gs, gb) = median_band("gain", runs, &|r| r.gain);
+    let (ss, sb) = median_band("Q-table size", runs, &|r| r.q_size as f64);
+    Ok(two_axis_chart(
+        title,
+        &Axis::auto("generation"),
+        &Axis::auto("gain"),
+        &Axis::auto("Q-table size"),
+        &[gs],
+        &[ss],
+        &[gb],
+        &[sb],
+    )?)
+}

@@ -62,7 +62,7 @@ fn out_of_range_values_name_file_line_field_and_range() {
         ("(qdsega: (learning: (p: 0.0)))", "qdsega.learning.p", 1, "(0, 1)"),
         ("(qdsega: (learning: (k_f: -1.0)))", "qdsega.learning.k_f", 1, ">= 0"),
         ("(qdsega: (ga: (population: 0)))", "qdsega.ga.population", 1, ">= 1"),
-        ("(arm: (levels: 1))", "arm.levels", 1, ">= 2"),
+        ("(arm: (levels: 1))", "arm.levels", 1, "[2, 256]"),
         ("(qdsega: (learning: (alpha: NaN)))", "qdsega.learning.alpha", 1, "finite"),
     ];
     let dir = tempfile::tempdir().unwrap();

@@ -47,20 +47,11 @@ pub fn mutate_gene(level: u8, levels: usize, mutation: Mutation, rng: &mut Rng) 
             }
         }
         Mutation::Step { max } => {
-            let max = i32::from(max).min(top).max(1);
-            let mut step = rng.random_range(1..=max);
-            if rng.random_bool(0.5) {
-                step = -step;
-            }
-            // Reflect at the ends so the range is kept and the gene still changes.
-            let mut v = i32::from(level) + step;
-            if v < 0 {
-                v = -v;
-            }
-            if v > top {
-                v = 2 * top - v;
-            }
-            v.clamp(0, top) as u8
+            // A uniformly random other level at most `max` away, within the range.
+            let l = i32::from(level);
+            let (lo, hi) = ((l - i32::from(max)).max(0), (l + i32::from(max)).min(top));
+            let r = rng.random_range(lo..hi);
+            (if r >= l { r + 1 } else { r }) as u8
         }
     }
 }

@@ -105,8 +105,8 @@ pub enum InitialPopulation {
 pub enum Mutation {
     /// Replace the level by a uniformly random *other* level.
     Uniform,
-    /// Move the level by a uniformly random non-zero step in [−max, max], reflected at the
-    /// ends of the range.
+    /// Replace the level by a uniformly random other level at most `max` away (within the
+    /// range of levels).
     Step {
         /// Largest step, in levels, ≥ 1.
         max: u8,
@@ -132,7 +132,7 @@ pub enum Selection {
 pub struct GaParams {
     /// Population size (individuals = selectable actions), ≥ 1. Default 100.
     pub population: usize,
-    /// Generations to run, ≥ 1. Default 20.
+    /// Generations to run, ≥ 1. Default 60.
     pub generations: usize,
     /// How the first population is drawn.
     pub initial: InitialPopulation,
@@ -146,7 +146,7 @@ pub struct GaParams {
     pub crossover: f64,
     /// Per-gene mutation probability, in [0, 1]. Default 0.05.
     pub mutation_rate: f64,
-    /// Mutation operator. Default steps of up to 2 levels.
+    /// Mutation operator. Default uniform (any other level).
     pub mutation: Mutation,
 }
 
@@ -154,13 +154,13 @@ impl Default for GaParams {
     fn default() -> Self {
         Self {
             population: 100,
-            generations: 20,
+            generations: 60,
             initial: InitialPopulation::AroundInitial { gene_rate: 0.1 },
             selection: Selection::Tournament { size: 2 },
             elite: 2,
             crossover: 0.5,
             mutation_rate: 0.05,
-            mutation: Mutation::Step { max: 2 },
+            mutation: Mutation::Uniform,
         }
     }
 }

@@ -101,7 +101,7 @@ pub struct TaskParams {
     /// Task reward on reaching the goal, > 0. Default 1.
     pub goal_reward: f64,
     /// Weight k_Φ of the potential-based tip-height shaping, ≥ 0 (0 = sparse goal reward
-    /// only). Default 1.
+    /// only). Default 20 (found the goal in more pilot runs than 1, 5 or 10; REPORT.md).
     pub shaping: f64,
 }
 
@@ -110,7 +110,7 @@ impl Default for TaskParams {
         Self {
             goal_height: 0.95,
             goal_reward: 1.0,
-            shaping: 1.0,
+            shaping: 20.0,
         }
     }
 }
@@ -140,7 +140,7 @@ pub struct Handstand {
 impl Handstand {
     /// The task for `arm`; `gamma` is the learner's discount (for the shaping term).
     pub fn new(arm: Arm, params: TaskParams, gamma: f64) -> Self {
-        let length = arm.n_links() as f64 * arm.link_length();
+        let length = arm.n_links() as f64 * arm.params().link_length;
         Self {
             arm,
             params,

@@ -17,13 +17,14 @@ use super::arm::{Arm, ArmParams, MoveCheck, ReferencePose};
 use super::body::{ArmBody, Handstand, TaskParams};
 use crate::claims::Claim;
 use crate::config::{at_least, in_closed, positive, require, RangeError, Validate};
-use crate::engine::observers::{Checkpoint, Collect, Progress};
+use crate::engine::observers::{Checkpoint, Progress};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
 use crate::plot::{self, Axis, Band, Frame, Series, Style};
 use crate::repro::{
-    load_config, write_claims, write_csv, write_records, write_ron, write_text, ReproError, RunOptions,
+    gain_size_bands, gain_size_chart, load_config, rate_claims, write_claims, write_csv, write_records, write_ron, write_text,
+    ReproError, RunOptions,
 };
-use crate::stats::{quantile, Rate};
+use crate::stats::Rate;
 
 /// The embedded default configuration.
 pub const DEFAULT_CONFIG: &str = include_str!("../../reproductions/handstand/config.ron");
@@ -58,7 +59,7 @@ pub struct Sweep {
 impl Default for Sweep {
     fn default() -> Self {
         Self {
-            references: (1..=8).map(|k| ReferencePose::FirstKHorizontal { k }).collect(),
+            references: [1, 2, 3, 4, 5, 6, 8, 10].into_iter().map(|k| ReferencePose::FirstKHorizontal { k }).collect(),
             seeds: 10,
         }
     }
@@ -219,20 +220,11 @@ pub fn run_seed(
         Some(state) => Qdsega::resume(body, task, cfg.qdsega.clone(), state),
         None => Qdsega::new(body, task, cfg.qdsega.clone(), seed),
     };
-    let mut collect = Collect::default();
-    {
-        let mut all: Vec<&mut dyn Observer> = observers.iter_mut().map(|o| &mut **o).collect();
-        all.push(&mut collect);
-        q.run(&mut all)?;
-    }
+    let last = q.run(observers)?;
     let records = q.state().records.clone();
-    let behaviour = match collect.outcomes.last() {
-        Some(o) => o.behaviour.clone(),
-        None => {
-            return Err(ReproError::Other(
-                "the run had no generation left to run (already finished?)".into(),
-            ))
-        }
+    let behaviour = match last {
+        Some(o) => o.behaviour,
+        None => return Err(ReproError::Other("the run had no generation left to run (already finished?)".into())),
     };
     let claims = judge(cfg, &records, &behaviour, &mut q.body);
     let distinct_moves = q.body.visited().len();
@@ -464,21 +456,8 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
 
     // 4. Claims: the figure seed's, then each claim's rate over seeds.
     let mut claims = single.claims.clone();
-    for (i, base) in single.claims.iter().enumerate() {
-        let passed = results
-            .iter()
-            .filter(|r| r.claims[i].verdict == crate::claims::Verdict::Pass)
-            .count();
-        let rate = Rate::wilson(passed, results.len());
-        claims.push(Claim::new(
-            &format!("{}-rate", base.id),
-            &base.source,
-            &base.paper,
-            format!("{rate}"),
-            format!("95% CI lower end ≥ {}", cfg.claims.min_rate),
-            rate.lo >= cfg.claims.min_rate,
-        ));
-    }
+    let per_seed: Vec<&[Claim]> = results.iter().map(|r| r.claims.as_slice()).collect();
+    claims.extend(rate_claims(&single.claims, &per_seed, cfg.claims.min_rate));
     let claims = write_claims(&dir, claims)?;
     if !opts.quiet {
         eprintln!(
@@ -598,89 +577,13 @@ pub fn fig6(arm: &Arm, b: &Behaviour) -> Result<String, ReproError> {
 
 /// Fig. 7: gain and Q-table size against generation.
 pub fn fig7(records: &[GenerationRecord]) -> Result<String, ReproError> {
-    let gain = Series {
-        name: "gain (task reward per step)".into(),
-        points: records.iter().map(|r| [r.generation as f64, r.gain]).collect(),
-        style: Style::LineWithCircles,
-    };
-    let size = Series {
-        name: "Q-table size N_s × N_a".into(),
-        points: records.iter().map(|r| [r.generation as f64, r.q_size as f64]).collect(),
-        style: Style::Dashed,
-    };
-    Ok(plot::two_axis_chart(
-        "Fig. 7 — gain and size of the exploration subset",
-        &Axis {
-            label: "generation".into(),
-            range: None,
-        },
-        &Axis {
-            label: "gain".into(),
-            range: None,
-        },
-        &Axis {
-            label: "Q-table size".into(),
-            range: None,
-        },
-        &[gain],
-        &[size],
-        &[],
-        &[],
-    )?)
+    gain_size_chart("Fig. 7 — gain and size of the exploration subset", records)
 }
 
 /// Fig. 7 across seeds: medians with interquartile bands.
 pub fn fig7_seeds(results: &[SeedResult]) -> Result<String, ReproError> {
-    let gens = results.iter().map(|r| r.records.len()).min().unwrap_or(0);
-    let x: Vec<f64> = (1..=gens).map(|g| g as f64).collect();
-    let column = |g: usize, f: &dyn Fn(&GenerationRecord) -> f64| -> Vec<f64> {
-        results.iter().map(|r| f(&r.records[g])).collect()
-    };
-    let band = |name: &str, f: &dyn Fn(&GenerationRecord) -> f64| -> (Series, Band) {
-        let med: Vec<[f64; 2]> = (0..gens)
-            .map(|g| [x[g], quantile(&column(g, f), 0.5).unwrap_or(0.0)])
-            .collect();
-        let lo = (0..gens)
-            .map(|g| quantile(&column(g, f), 0.25).unwrap_or(0.0))
-            .collect();
-        let hi = (0..gens)
-            .map(|g| quantile(&column(g, f), 0.75).unwrap_or(0.0))
-            .collect();
-        (
-            Series {
-                name: format!("{name} (median)"),
-                points: med,
-                style: Style::Line,
-            },
-            Band {
-                name: format!("{name} (interquartile)"),
-                x: x.clone(),
-                lo,
-                hi,
-            },
-        )
-    };
-    let (gs, gb) = band("gain", &|r| r.gain);
-    let (ss, sb) = band("Q-table size", &|r| r.q_size as f64);
-    Ok(plot::two_axis_chart(
-        &format!("Fig. 7 across {} seeds", results.len()),
-        &Axis {
-            label: "generation".into(),
-            range: None,
-        },
-        &Axis {
-            label: "gain".into(),
-            range: None,
-        },
-        &Axis {
-            label: "Q-table size".into(),
-            range: None,
-        },
-        &[gs],
-        &[ss],
-        &[gb],
-        &[sb],
-    )?)
+    let runs: Vec<&[GenerationRecord]> = results.iter().map(|r| r.records.as_slice()).collect();
+    gain_size_bands(&format!("Fig. 7 across {} seeds", results.len()), &runs)
 }
 
 fn sweep_figure(rows: &[SweepRow]) -> Result<String, ReproError> {
