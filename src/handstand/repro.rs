@@ -371,23 +371,10 @@ struct SweepRow {
     ci_hi: f64,
 }
 
-/// Runs the reproduction; returns its claims.
-pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
-    let started = Instant::now();
-    let mut cfg: HandstandConfig = load_config(opts, "reproductions/handstand/config.ron (built in)", DEFAULT_CONFIG)?;
-    if let Some(s) = opts.seed {
-        cfg.seed = s;
-    }
-    if let Some(r) = &opts.seeds {
-        cfg.seeds = SeedRange {
-            first: r.start,
-            count: (r.end - r.start) as usize,
-        };
-    }
+/// The figure run: the figure seed with progress and a checkpoint after every generation;
+/// writes `generations.csv`, `behaviour.ron`, `fig6.svg` and `fig7.svg`.
+pub fn figure(cfg: &HandstandConfig, opts: &RunOptions) -> Result<(SeedResult, ArmBody), ReproError> {
     let dir = opts.dir(NAME);
-    let reference = cfg.reference.clone();
-
-    // 1. The figure seed, with progress and a checkpoint after every generation.
     let checkpoint_path = dir.join("checkpoint.ron");
     let resume = if opts.resume && checkpoint_path.exists() {
         let text = crate::io::read_text(&checkpoint_path)?;
@@ -399,20 +386,38 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     };
     let mut progress = Progress::new("handstand", cfg.qdsega.ga.generations, opts.quiet);
     let mut checkpoint = Checkpoint { path: checkpoint_path };
-    let t0 = Instant::now();
-    let (single, body) = run_seed(
-        &cfg,
-        &reference,
-        cfg.seed,
-        &mut [&mut progress, &mut checkpoint],
-        resume,
-    )?;
+    let (single, body) = run_seed(cfg, &cfg.reference, cfg.seed, &mut [&mut progress, &mut checkpoint], resume)?;
     drop(progress);
-    let single_time = t0.elapsed();
     write_records(&dir.join("generations.csv"), &single.records)?;
     write_behaviour(&dir.join("behaviour.ron"), &body.arm, &single.behaviour)?;
     write_text(&dir.join("fig6.svg"), &fig6(&body.arm, &single.behaviour)?)?;
     write_text(&dir.join("fig7.svg"), &fig7(&single.records)?)?;
+    Ok((single, body))
+}
+
+/// The configuration `opts` asks for (file or built-in, with the seed overrides).
+pub fn config(opts: &RunOptions) -> Result<HandstandConfig, ReproError> {
+    let mut cfg: HandstandConfig = load_config(opts, "reproductions/handstand/config.ron (built in)", DEFAULT_CONFIG)?;
+    if let Some(s) = opts.seed {
+        cfg.seed = s;
+    }
+    if let Some(r) = &opts.seeds {
+        cfg.seeds = SeedRange { first: r.start, count: (r.end - r.start) as usize };
+    }
+    Ok(cfg)
+}
+
+/// Runs the reproduction; returns its claims.
+pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
+    let started = Instant::now();
+    let cfg = config(opts)?;
+    let dir = opts.dir(NAME);
+    let reference = cfg.reference.clone();
+
+    // 1. The figure seed, with progress and a checkpoint after every generation.
+    let t0 = Instant::now();
+    let (single, _body) = figure(&cfg, opts)?;
+    let single_time = t0.elapsed();
 
     // 2. Many seeds, in parallel; each seed's result depends only on its seed.
     let t1 = Instant::now();
