@@ -1,1 +1,744 @@
-//! Arm statics (in progress).
+//! Statics of the handstand manipulator (paper §6, design notes MODEL.md §2).
+//!
+//! # Model
+//!
+//! A planar serial arm of $n$ identical links (length $l$, mass $m$, centre of mass at
+//! mid-link) in a vertical plane with gravity $-g\,\hat y$; the base (joint 1) is fixed at
+//! the origin. Joint 1 is measured from the horizontal ($+x$), joints $2..n$ relative to the
+//! previous link, counter-clockwise positive. The absolute angle of link $k$ and the joint
+//! positions are
+//!
+//! $$ \theta_k = \sum_{j \le k} q_j, \qquad p_0 = 0, \quad p_k = p_{k-1} + l\,(\cos\theta_k, \sin\theta_k). $$
+//!
+//! Joint $i$ sits at $p_{i-1}$; link $k$'s centre of mass is $c_k = p_{k-1} + \tfrac{l}{2}(\cos\theta_k, \sin\theta_k)$.
+//!
+//! # Static torques and sign convention
+//!
+//! $\tau_i$ is the torque the motor of joint $i$ exerts on the outer chain (links $i..n$) to
+//! hold it still against gravity, **counter-clockwise positive** (the direction of increasing
+//! $q_i$). Moment balance of the outer chain about joint $i$ gives
+//!
+//! $$ \tau_i = \sum_{j \ge i} m g\,(x_{c_j} - x_{p_{i-1}}) = m g l \sum_{k \ge i} \left(n - k + \tfrac12\right) \cos\theta_k , $$
+//!
+//! which is also $\tau_i = \partial U / \partial q_i$ with $U = \sum_j m g\, y_{c_j}$ (the
+//! generalised force that balances gravity). The second form is a suffix sum, so all $n$
+//! torques cost $O(n)$: $\tau_n = \tfrac12 m g l\cos\theta_n$, $\tau_i = \tau_{i+1} + m g l (n - i + \tfrac12)\cos\theta_i$.
+//! Units: torques are in units of $m g l$ times the configured values (with the default
+//! $m = g = l = 1$, in $m g l$). Examples: the straight horizontal 10-link arm needs
+//! $\tau_1 = \sum_{k=1}^{10}(k - \tfrac12) = 50$; with the first 3 links horizontal and 7 hanging,
+//! $\tau_1 = (0.5 + 1.5 + 2.5) + 7 \cdot 3 = 25.5$.
+//!
+//! # Stepping-motor moves
+//!
+//! A move from configuration $a$ to $b$ (level indices) drives every joint toward its target
+//! at one common constant angular speed; each joint stops when it reaches its target, the
+//! arm when all have. With $\Delta_i = b_i - a_i$ (in levels), $K = \max_i |\Delta_i|$ and the
+//! path parameter $s \in [0, K]$ (levels travelled by the longest-moving joint), joint $i$
+//! is at level $a_i + \operatorname{sgn}(\Delta_i)\min(s, |\Delta_i|)$. The path is sampled
+//! at every integer $s$ (these are all grid configurations and include every joint's stop,
+//! the start and the end) and, between consecutive integers, at $M - 1$ evenly spaced
+//! interior points, $M = \lceil \delta / h \rceil$ for level step $\delta$ and requested
+//! resolution $h$ (so samples are at most $h$ apart in the longest-moving joint). A move is
+//! realised iff every sample satisfies $|\tau_i| \le \tau_{\max}$ for every joint.
+//!
+//! # Tolerance
+//!
+//! The limit test is $|\tau_i| \le \tau_{\max}(1 + \varepsilon)$ with
+//! [`LIMIT_REL_TOL`] $= 10^{-9}$: a pose whose torque equals the limit in exact arithmetic
+//! (the reference pose itself, and poses tied with it) is accepted whatever the rounding of
+//! the two sums.
+//!
+//! # Non-finite and out-of-range input
+//!
+//! Nothing here panics. Angle slices shorter than $n$ are padded with $0$ (a straight
+//! continuation), longer ones are truncated; configurations shorter than $n$ are padded with
+//! the $0°$ level. A level index beyond `levels - 1` is extrapolated linearly
+//! ($\text{min} + \text{level}\cdot\text{step}$). A NaN angle gives NaN torques,
+//! [`Arm::max_abs_torque`] then returns NaN, and every limit test fails on NaN (a NaN torque
+//! or a NaN limit blocks the move). [`Arm::new`] does not validate: call
+//! [`Validate::validate`] on the parameters first.
+
+use crate::config::{at_least, positive, require, RangeError, Validate};
+
+/// Relative tolerance of the torque-limit test: $|\tau| \le \tau_{\max}(1 + 10^{-9})$ passes.
+///
+/// Chosen far above the rounding error of the torque sums ($\sim 10^{-15}$ relative) and far
+/// below any physically meaningful margin, so exact ties with the limit count as holdable.
+pub const LIMIT_REL_TOL: f64 = 1e-9;
+
+/// Most interior samples per level step, whatever resolution is asked for.
+pub const MAX_SUBSTEPS: usize = 1000;
+
+/// Resolution used when the requested one is NaN or not positive (degrees).
+pub const DEFAULT_MAX_STEP_DEG: f64 = 1.0;
+
+/// Geometry, mass and discretisation of the handstand arm.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct ArmParams {
+    /// Number of links $n$. Default 10 (paper §6.2). Must be ≥ 1.
+    pub n_links: usize,
+    /// Link length $l$ (length unit). Default 1 (normalised, MODEL.md §2). Must be > 0.
+    pub link_length: f64,
+    /// Link mass $m$ (mass unit). Default 1 (normalised). Must be > 0.
+    pub link_mass: f64,
+    /// Gravitational acceleration $g$ (acceleration unit). Default 1 (normalised, so
+    /// $m g l = 1$). Must be > 0.
+    pub gravity: f64,
+    /// Discrete levels per joint. Default 19 (paper §6: $19^{10}$ states). In `[2, 256]`
+    /// (levels are `u8` indices).
+    pub levels: usize,
+    /// Angle of level 0, degrees. Default −90 (paper §6).
+    pub min_deg: f64,
+    /// Angle between consecutive levels, degrees. Default 10 (−90…+90 in 19 levels).
+    /// Must be > 0. The levels must include −90°, 0° and +90° (hanging and handstand).
+    pub step_deg: f64,
+}
+
+impl Default for ArmParams {
+    fn default() -> Self {
+        Self {
+            n_links: 10,
+            link_length: 1.0,
+            link_mass: 1.0,
+            gravity: 1.0,
+            levels: 19,
+            min_deg: -90.0,
+            step_deg: 10.0,
+        }
+    }
+}
+
+impl ArmParams {
+    /// The paper's arm with `n_links` links instead of 10 (a reduced arm).
+    pub fn with_links(n_links: usize) -> Self {
+        Self {
+            n_links,
+            ..Self::default()
+        }
+    }
+}
+
+/// Level index of `deg` for a grid starting at `min_deg` with step `step_deg`, if it is one.
+fn level_of(min_deg: f64, step_deg: f64, levels: usize, deg: f64) -> Option<u8> {
+    if !(deg.is_finite() && step_deg.is_finite() && step_deg > 0.0 && min_deg.is_finite()) {
+        return None;
+    }
+    let x = (deg - min_deg) / step_deg;
+    let r = x.round();
+    if (x - r).abs() > 1e-9 || r < 0.0 || r >= levels.min(256) as f64 {
+        return None;
+    }
+    u8::try_from(r as usize).ok()
+}
+
+impl Validate for ArmParams {
+    fn validate(&self) -> Result<(), RangeError> {
+        at_least("n_links", self.n_links, 1)?;
+        positive("link_length", self.link_length)?;
+        positive("link_mass", self.link_mass)?;
+        positive("gravity", self.gravity)?;
+        require(
+            (2..=256).contains(&self.levels),
+            "levels",
+            self.levels,
+            "in [2, 256]",
+        )?;
+        require(self.min_deg.is_finite(), "min_deg", self.min_deg, "finite")?;
+        positive("step_deg", self.step_deg)?;
+        for (deg, what) in [(-90.0, "-90"), (0.0, "0"), (90.0, "+90")] {
+            require(
+                level_of(self.min_deg, self.step_deg, self.levels, deg).is_some(),
+                "step_deg",
+                self.step_deg,
+                &format!("such that {what} degrees is one of the levels (with min_deg and levels)"),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// The pose whose joint-1 torque defines the torque limit (paper Fig. 5c).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum ReferencePose {
+    /// The first `k` links horizontal (pointing $+x$), the remaining $n - k$ hanging straight
+    /// down. `k = 0` is the hanging arm (limit 0), `k = n` the straight horizontal arm.
+    FirstKHorizontal {
+        /// Number of horizontal links, in `[0, n]`.
+        k: usize,
+    },
+    /// Joint angles in degrees, one per joint (same convention as the configuration).
+    Angles(Vec<f64>),
+}
+
+impl Default for ReferencePose {
+    /// `FirstKHorizontal { k: 3 }`: our choice (MODEL.md §2), 25.5 $mgl$ for 10 links.
+    fn default() -> Self {
+        ReferencePose::FirstKHorizontal { k: 3 }
+    }
+}
+
+impl ReferencePose {
+    /// The pose's joint angles (radians) for an arm of `n_links` links, or why it does not fit.
+    pub fn angles(&self, n_links: usize) -> Result<Vec<f64>, RangeError> {
+        match self {
+            ReferencePose::FirstKHorizontal { k } => {
+                require(*k <= n_links, "k", k, &format!("in [0, {n_links}]"))?;
+                let mut q = vec![0.0; n_links];
+                if *k < n_links {
+                    // Link k+1 (1-based) points straight down: relative -90 deg after a
+                    // horizontal link, absolute -90 deg when it is the first link.
+                    q[*k] = -std::f64::consts::FRAC_PI_2;
+                }
+                Ok(q)
+            }
+            ReferencePose::Angles(deg) => {
+                require(
+                    deg.len() == n_links,
+                    "Angles",
+                    deg.len(),
+                    &format!("{n_links} angles (one per joint)"),
+                )?;
+                require(
+                    deg.iter().all(|d| d.is_finite()),
+                    "Angles",
+                    deg,
+                    "finite angles",
+                )?;
+                Ok(deg.iter().map(|d| d.to_radians()).collect())
+            }
+        }
+    }
+}
+
+/// Outcome of checking one stepping-motor move against the torque limit.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum MoveCheck {
+    /// Every sample of the path is within the limit.
+    Realised,
+    /// The first sample (in path order, index into [`Arm::move_samples`]) that exceeds the
+    /// limit; `joint` is the lowest-index (0-based: 0 is the paper's joint 1) joint over the
+    /// limit there, `torque` its signed static torque (NaN if the pose was not finite).
+    Blocked {
+        /// Sample index along the path.
+        sample: usize,
+        /// 0-based joint index.
+        joint: usize,
+        /// Signed torque of that joint.
+        torque: f64,
+    },
+}
+
+impl MoveCheck {
+    /// `true` for [`MoveCheck::Realised`].
+    pub fn is_realised(&self) -> bool {
+        matches!(self, MoveCheck::Realised)
+    }
+}
+
+/// The handstand arm: parameters plus precomputed per-link weights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arm {
+    params: ArmParams,
+    /// $m g l$.
+    mgl: f64,
+    /// $w_k = m g l (n - k - \tfrac12)$ for 0-based link $k$.
+    weights: Vec<f64>,
+}
+
+/// How one move is traversed: per joint its start level, direction and distance (levels).
+struct Plan {
+    from: Vec<f64>,
+    dir: Vec<f64>,
+    dist: Vec<usize>,
+    /// Longest distance $K$.
+    k_max: usize,
+    /// Interior subdivisions per level step $M$.
+    m: usize,
+}
+
+impl Arm {
+    /// An arm with the given parameters (not validated; see the module docs).
+    pub fn new(params: &ArmParams) -> Self {
+        let n = params.n_links;
+        let mgl = params.link_mass * params.gravity * params.link_length;
+        let weights = (0..n).map(|k| mgl * (n as f64 - k as f64 - 0.5)).collect();
+        Self {
+            params: params.clone(),
+            mgl,
+            weights,
+        }
+    }
+
+    /// The parameters the arm was built from.
+    pub fn params(&self) -> &ArmParams {
+        &self.params
+    }
+
+    /// Number of links $n$.
+    pub fn n_links(&self) -> usize {
+        self.params.n_links
+    }
+
+    /// Levels per joint.
+    pub fn levels(&self) -> usize {
+        self.params.levels
+    }
+
+    /// $m g l$, the torque unit.
+    pub fn mgl(&self) -> f64 {
+        self.mgl
+    }
+
+    /// Angle of `level` in degrees (extrapolated linearly beyond the last level).
+    pub fn angle_deg_of_level(&self, level: u8) -> f64 {
+        self.params.min_deg + f64::from(level) * self.params.step_deg
+    }
+
+    /// Angle of `level` in radians.
+    pub fn angle_of_level(&self, level: u8) -> f64 {
+        self.angle_deg_of_level(level).to_radians()
+    }
+
+    /// The level whose angle is `deg` degrees (within $10^{-9}$ of a step), if any.
+    pub fn level_of_deg(&self, deg: f64) -> Option<u8> {
+        level_of(
+            self.params.min_deg,
+            self.params.step_deg,
+            self.params.levels,
+            deg,
+        )
+    }
+
+    /// The 0° level (used to pad short configurations); level 0 if 0° is not a level.
+    fn zero_level(&self) -> u8 {
+        self.level_of_deg(0.0).unwrap_or(0)
+    }
+
+    /// Level of joint `i` in `config`, padded with the 0° level.
+    fn level_at(&self, config: &[u8], i: usize) -> u8 {
+        config.get(i).copied().unwrap_or_else(|| self.zero_level())
+    }
+
+    /// Joint angles (radians) of a configuration, one per joint of the arm.
+    pub fn angles(&self, config: &[u8]) -> Vec<f64> {
+        (0..self.n_links())
+            .map(|i| self.angle_of_level(self.level_at(config, i)))
+            .collect()
+    }
+
+    /// `true` iff `config` has one level per joint, each below `levels`.
+    pub fn is_valid_config(&self, config: &[u8]) -> bool {
+        config.len() == self.n_links() && config.iter().all(|&l| usize::from(l) < self.levels())
+    }
+
+    fn pose_with_first(&self, first_deg: f64) -> Vec<u8> {
+        let zero = self.zero_level();
+        let mut c = vec![zero; self.n_links()];
+        if let Some(c0) = c.first_mut() {
+            *c0 = self.level_of_deg(first_deg).unwrap_or(zero);
+        }
+        c
+    }
+
+    /// The initial pose (Fig. 5a): $q_1 = -90°$, all others 0.
+    pub fn hanging(&self) -> Vec<u8> {
+        self.pose_with_first(-90.0)
+    }
+
+    /// The goal pose (Fig. 5b): $q_1 = +90°$, all others 0.
+    pub fn handstand(&self) -> Vec<u8> {
+        self.pose_with_first(90.0)
+    }
+
+    /// Angle of joint `i` (padded with 0).
+    fn q_at(q: &[f64], i: usize) -> f64 {
+        q.get(i).copied().unwrap_or(0.0)
+    }
+
+    /// The $n + 1$ joint positions $p_0 = 0, p_1, \dots, p_n$ (the last is the tip).
+    pub fn joint_positions(&self, q: &[f64]) -> Vec<[f64; 2]> {
+        let l = self.params.link_length;
+        let mut pts = Vec::with_capacity(self.n_links() + 1);
+        let (mut x, mut y, mut theta) = (0.0, 0.0, 0.0);
+        pts.push([x, y]);
+        for i in 0..self.n_links() {
+            theta += Self::q_at(q, i);
+            x += l * theta.cos();
+            y += l * theta.sin();
+            pts.push([x, y]);
+        }
+        pts
+    }
+
+    /// The tip position $p_n$.
+    pub fn tip(&self, q: &[f64]) -> [f64; 2] {
+        let l = self.params.link_length;
+        let (mut x, mut y, mut theta) = (0.0, 0.0, 0.0);
+        for i in 0..self.n_links() {
+            theta += Self::q_at(q, i);
+            x += l * theta.cos();
+            y += l * theta.sin();
+        }
+        [x, y]
+    }
+
+    /// Fills `cos` with $\cos\theta_k$ for absolute angles $\theta_k$ given by `angle(k)`.
+    #[inline]
+    fn fill_cos(&self, cos: &mut [f64], mut angle: impl FnMut(usize) -> f64) {
+        let mut theta = 0.0;
+        for (k, c) in cos.iter_mut().enumerate() {
+            theta += angle(k);
+            *c = theta.cos();
+        }
+    }
+
+    /// The suffix-sum kernel: torques from $\cos\theta_k$ (written into `cos` in place).
+    #[inline]
+    fn torques_in_place(&self, cos: &mut [f64]) {
+        let mut s = 0.0;
+        for (c, w) in cos.iter_mut().zip(&self.weights).rev() {
+            s += w * *c;
+            *c = s;
+        }
+    }
+
+    /// Static joint torques $\tau_1..\tau_n$ (module docs: sign convention, units).
+    pub fn static_torques(&self, q: &[f64]) -> Vec<f64> {
+        let mut t = vec![0.0; self.n_links()];
+        self.fill_cos(&mut t, |k| Self::q_at(q, k));
+        self.torques_in_place(&mut t);
+        t
+    }
+
+    /// $\max_i |\tau_i|$; NaN if any torque is NaN; 0 for an arm without links.
+    pub fn max_abs_torque(&self, q: &[f64]) -> f64 {
+        max_abs(&self.static_torques(q))
+    }
+
+    /// `true` iff every $|\tau_i| \le$ `limit` $(1 + $ [`LIMIT_REL_TOL`]$)$ (false on NaN).
+    pub fn holds(&self, q: &[f64], limit: f64) -> bool {
+        let bound = limit * (1.0 + LIMIT_REL_TOL);
+        self.static_torques(q).iter().all(|t| t.abs() <= bound)
+    }
+
+    /// Angles (radians) of the reference pose, or why it does not fit this arm.
+    pub fn reference_angles(&self, reference: &ReferencePose) -> Result<Vec<f64>, RangeError> {
+        reference.angles(self.n_links())
+    }
+
+    /// $|\tau_1|$ needed to hold `reference`, or why the reference does not fit this arm.
+    pub fn try_torque_limit(&self, reference: &ReferencePose) -> Result<f64, RangeError> {
+        let q = self.reference_angles(reference)?;
+        Ok(self.static_torques(&q).first().map_or(0.0, |t| t.abs()))
+    }
+
+    /// $|\tau_1|$ needed to hold `reference` (k = 3 on 10 links: 25.5 $mgl$).
+    ///
+    /// NaN when the reference does not fit the arm (k > n, wrong number of angles, non-finite
+    /// angles); a NaN limit blocks every move. Use [`Arm::try_torque_limit`] for the reason.
+    pub fn torque_limit(&self, reference: &ReferencePose) -> f64 {
+        self.try_torque_limit(reference).unwrap_or(f64::NAN)
+    }
+
+    /// Subdivisions per level step for resolution `max_step_deg` (module docs).
+    pub fn substeps(&self, max_step_deg: f64) -> usize {
+        let h = if max_step_deg.is_nan() || max_step_deg <= 0.0 {
+            DEFAULT_MAX_STEP_DEG
+        } else {
+            max_step_deg
+        };
+        let m = (self.params.step_deg / h).ceil();
+        if m.is_nan() || m < 1.0 {
+            1
+        } else if m >= MAX_SUBSTEPS as f64 {
+            MAX_SUBSTEPS
+        } else {
+            m as usize
+        }
+    }
+
+    fn plan(&self, from: &[u8], to: &[u8], max_step_deg: f64) -> Plan {
+        let n = self.n_links();
+        let mut plan = Plan {
+            from: Vec::with_capacity(n),
+            dir: Vec::with_capacity(n),
+            dist: Vec::with_capacity(n),
+            k_max: 0,
+            m: self.substeps(max_step_deg),
+        };
+        for i in 0..n {
+            let a = self.level_at(from, i);
+            let b = self.level_at(to, i);
+            plan.from.push(f64::from(a));
+            plan.dir.push(match b.cmp(&a) {
+                std::cmp::Ordering::Greater => 1.0,
+                std::cmp::Ordering::Less => -1.0,
+                std::cmp::Ordering::Equal => 0.0,
+            });
+            let d = usize::from(a.abs_diff(b));
+            plan.dist.push(d);
+            plan.k_max = plan.k_max.max(d);
+        }
+        plan
+    }
+
+    /// Number of samples of a move: $K M + 1$.
+    pub fn move_sample_count(&self, from: &[u8], to: &[u8], max_step_deg: f64) -> usize {
+        let p = self.plan(from, to, max_step_deg);
+        p.k_max * p.m + 1
+    }
+
+    /// Angle (degrees) at `level + dir * r / m` levels: the one formula every sample uses,
+    /// so grid samples equal [`Arm::angle_of_level`] bit for bit.
+    #[inline]
+    fn deg_at(&self, level: f64, dir: f64, r: usize, m: usize) -> f64 {
+        self.params.min_deg + self.params.step_deg * (level + dir * (r as f64 / m as f64))
+    }
+
+    /// Angle (degrees) of joint `i` at grid step `k`, sub-step `r` of `plan`.
+    #[inline]
+    fn sample_deg(&self, plan: &Plan, i: usize, k: usize, r: usize) -> f64 {
+        let d = plan.dist[i];
+        if k >= d {
+            self.deg_at(plan.from[i] + plan.dir[i] * d as f64, 0.0, 0, plan.m)
+        } else {
+            self.deg_at(
+                plan.from[i] + plan.dir[i] * k as f64,
+                plan.dir[i],
+                r,
+                plan.m,
+            )
+        }
+    }
+
+    /// Checks the interior samples $r = 1..M-1$ of one level step that starts at the grid
+    /// configuration `grid` and moves joint $i$ by `dir[i]` $\in \{-1, 0, 1\}$ levels
+    /// (missing entries: 0). Returns the first violation `(r, joint, torque)`.
+    ///
+    /// A move is realised iff every grid configuration along it is held
+    /// ([`Arm::holds`]) and every level step passes this check: this is exactly
+    /// [`Arm::check_move`] (bit for bit the same samples), split so that callers that
+    /// enumerate many moves can cache per-step results.
+    pub fn check_step(
+        &self,
+        grid: &[u8],
+        dir: &[i8],
+        limit: f64,
+        max_step_deg: f64,
+    ) -> Option<(usize, usize, f64)> {
+        let n = self.n_links();
+        let m = self.substeps(max_step_deg);
+        let bound = limit * (1.0 + LIMIT_REL_TOL);
+        let mut cos = vec![0.0; n];
+        let dir_at = |i: usize| f64::from(dir.get(i).copied().unwrap_or(0).signum());
+        for r in 1..m {
+            self.fill_cos(&mut cos, |i| {
+                let level = f64::from(self.level_at(grid, i));
+                let d = dir_at(i);
+                if d == 0.0 {
+                    self.deg_at(level, 0.0, 0, m).to_radians()
+                } else {
+                    self.deg_at(level, d, r, m).to_radians()
+                }
+            });
+            self.torques_in_place(&mut cos);
+            if let Some(joint) = cos.iter().position(|&t| !within(t, bound)) {
+                return Some((r, joint, cos[joint]));
+            }
+        }
+        None
+    }
+
+    /// Calls `f(sample_index, angles_rad)` for every sample of the move, in path order,
+    /// stopping early when `f` returns `Some`.
+    fn walk<T>(
+        &self,
+        from: &[u8],
+        to: &[u8],
+        max_step_deg: f64,
+        buf: &mut [f64],
+        mut f: impl FnMut(usize, &mut [f64]) -> Option<T>,
+    ) -> Option<T> {
+        let plan = self.plan(from, to, max_step_deg);
+        let m = plan.m;
+        for k in 0..=plan.k_max {
+            let subs = if k == plan.k_max { 1 } else { m };
+            for r in 0..subs {
+                for (i, q) in buf.iter_mut().enumerate() {
+                    *q = self.sample_deg(&plan, i, k, r).to_radians();
+                }
+                if let Some(t) = f(k * m + r, buf) {
+                    return Some(t);
+                }
+            }
+        }
+        None
+    }
+
+    /// The poses (joint angles, radians) checked along the stepping-motor move `from → to`:
+    /// start, every integer level step of the longest-moving joint (every joint stop among
+    /// them), interior points at most `max_step_deg` apart, and the end (module docs).
+    ///
+    /// `max_step_deg` NaN or ≤ 0 means [`DEFAULT_MAX_STEP_DEG`]; at most [`MAX_SUBSTEPS`]
+    /// subdivisions per level step are used.
+    pub fn move_samples(&self, from: &[u8], to: &[u8], max_step_deg: f64) -> Vec<Vec<f64>> {
+        let mut out = Vec::with_capacity(self.move_sample_count(from, to, max_step_deg));
+        let mut buf = vec![0.0; self.n_links()];
+        self.walk::<()>(from, to, max_step_deg, &mut buf, |_, q| {
+            out.push(q.to_vec());
+            None
+        });
+        out
+    }
+
+    /// Checks the torque of every sample of the move against `limit` (module docs).
+    ///
+    /// One allocation per call, none per sample; $O(n)$ per sample; stops at the first
+    /// sample over the limit. NaN poses or a NaN limit give `Blocked`.
+    pub fn check_move(&self, from: &[u8], to: &[u8], limit: f64, max_step_deg: f64) -> MoveCheck {
+        let n = self.n_links();
+        let bound = limit * (1.0 + LIMIT_REL_TOL);
+        let plan = self.plan(from, to, max_step_deg);
+        let m = plan.m;
+        let mut cos = vec![0.0; n];
+        for k in 0..=plan.k_max {
+            let subs = if k == plan.k_max { 1 } else { m };
+            for r in 0..subs {
+                self.fill_cos(&mut cos, |i| self.sample_deg(&plan, i, k, r).to_radians());
+                self.torques_in_place(&mut cos);
+                if let Some(joint) = cos.iter().position(|&t| !within(t, bound)) {
+                    return MoveCheck::Blocked {
+                        sample: k * m + r,
+                        joint,
+                        torque: cos[joint],
+                    };
+                }
+            }
+        }
+        MoveCheck::Realised
+    }
+}
+
+/// `|t| <= bound`; false when either is NaN.
+#[inline]
+fn within(t: f64, bound: f64) -> bool {
+    t.abs() <= bound
+}
+
+/// $\max_i |x_i|$ with NaN propagated; 0 for an empty slice.
+pub fn max_abs(x: &[f64]) -> f64 {
+    let mut best = 0.0_f64;
+    for v in x {
+        let a = v.abs();
+        if a.is_nan() {
+            return f64::NAN;
+        }
+        if a > best {
+            best = a;
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn arm(n: usize) -> Arm {
+        Arm::new(&ArmParams::with_links(n))
+    }
+
+    // ARM.P2 (hand-derived): straight horizontal 10-link arm,
+    // tau_1 = sum_{k=1}^{10} (k - 1/2) = 55 - 5 = 50 mgl; tau_10 = 1/2.
+    #[test]
+    fn straight_horizontal_arm_needs_fifty() {
+        let t = arm(10).static_torques(&[0.0; 10]);
+        assert_relative_eq!(t[0], 50.0, max_relative = 1e-12);
+        assert_relative_eq!(t[9], 0.5, max_relative = 1e-12);
+        // tau_i = sum_{k>=i} (n-k+1/2) = (n-i+1)^2 / 2 for the horizontal arm.
+        for (i, ti) in t.iter().enumerate() {
+            let rest = (10 - i) as f64;
+            assert_relative_eq!(*ti, rest * rest / 2.0, max_relative = 1e-12);
+        }
+    }
+
+    // ARM.P3 (hand-derived): first 3 links horizontal, 7 hanging:
+    // tau_1 = (0.5 + 1.5 + 2.5) + 7 * 3 = 25.5 mgl.
+    #[test]
+    fn k3_reference_limit_is_25_5() {
+        let a = arm(10);
+        let lim = a.torque_limit(&ReferencePose::FirstKHorizontal { k: 3 });
+        assert_relative_eq!(lim, 25.5, max_relative = 1e-12);
+        assert_relative_eq!(
+            a.torque_limit(&ReferencePose::FirstKHorizontal { k: 10 }),
+            50.0,
+            max_relative = 1e-12
+        );
+        assert!(a
+            .torque_limit(&ReferencePose::FirstKHorizontal { k: 0 })
+            .abs()
+            .lt(&1e-12));
+        assert!(a
+            .torque_limit(&ReferencePose::FirstKHorizontal { k: 11 })
+            .is_nan());
+        assert!(a
+            .try_torque_limit(&ReferencePose::Angles(vec![0.0]))
+            .is_err());
+    }
+
+    // ARM.P12: defaults validate; bad fields are named; levels map to the task's poses.
+    #[test]
+    fn default_params_validate_and_levels_map() {
+        let p = ArmParams::default();
+        assert!(p.validate().is_ok());
+        let a = Arm::new(&p);
+        assert_eq!(a.hanging()[0], 0);
+        assert_eq!(a.handstand()[0], 18);
+        assert!(a.hanging()[1..].iter().all(|&l| l == 9));
+        assert_relative_eq!(a.angle_of_level(18), std::f64::consts::FRAC_PI_2);
+        let bad = ArmParams {
+            step_deg: 7.0,
+            ..ArmParams::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "step_deg");
+        let bad = ArmParams {
+            levels: 300,
+            ..ArmParams::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "levels");
+        let bad = ArmParams {
+            gravity: f64::NAN,
+            ..ArmParams::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "gravity");
+    }
+
+    // ARM.P10: NaN propagates to torques and max |tau|, and blocks (never passes) a check.
+    #[test]
+    fn nan_pose_blocks_and_propagates() {
+        let a = arm(3);
+        assert!(a.max_abs_torque(&[f64::NAN, 0.0, 0.0]).is_nan());
+        assert!(!a.holds(&[f64::NAN, 0.0, 0.0], 100.0));
+        let h = a.hanging();
+        assert!(matches!(
+            a.check_move(&h, &h, f64::NAN, 1.0),
+            MoveCheck::Blocked { .. }
+        ));
+    }
+
+    // ARM.P7: K M + 1 samples; resolution NaN/<=0 -> 1 deg, infinite -> grid only, capped.
+    #[test]
+    fn sampling_counts() {
+        let a = arm(3);
+        // Hanging -> handstand: 18 level steps of 10 deg, 10 substeps each at 1 deg.
+        assert_eq!(a.move_sample_count(&a.hanging(), &a.handstand(), 1.0), 181);
+        assert_eq!(a.move_samples(&a.hanging(), &a.handstand(), 1.0).len(), 181);
+        assert_eq!(a.substeps(f64::NAN), 10);
+        assert_eq!(a.substeps(-1.0), 10);
+        assert_eq!(a.substeps(f64::INFINITY), 1);
+        assert_eq!(a.substeps(1e-12), MAX_SUBSTEPS);
+        assert_eq!(a.substeps(3.0), 4);
+    }
+}
