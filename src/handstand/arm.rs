@@ -503,7 +503,12 @@ impl Arm {
         if k >= d {
             self.deg_at(plan.from[i] + plan.dir[i] * d as f64, 0.0, 0, plan.m)
         } else {
-            self.deg_at(plan.from[i] + plan.dir[i] * k as f64, plan.dir[i], r, plan.m)
+            self.deg_at(
+                plan.from[i] + plan.dir[i] * k as f64,
+                plan.dir[i],
+                r,
+                plan.m,
+            )
         }
     }
 
@@ -538,7 +543,7 @@ impl Arm {
                 }
             });
             self.torques_in_place(&mut cos);
-            if let Some(joint) = cos.iter().position(|t| !(t.abs() <= bound)) {
+            if let Some(joint) = cos.iter().position(|&t| !within(t, bound)) {
                 return Some((r, joint, cos[joint]));
             }
         }
@@ -602,7 +607,7 @@ impl Arm {
             for r in 0..subs {
                 self.fill_cos(&mut cos, |i| self.sample_deg(&plan, i, k, r).to_radians());
                 self.torques_in_place(&mut cos);
-                if let Some(joint) = cos.iter().position(|t| !(t.abs() <= bound)) {
+                if let Some(joint) = cos.iter().position(|&t| !within(t, bound)) {
                     return MoveCheck::Blocked {
                         sample: k * m + r,
                         joint,
@@ -613,6 +618,12 @@ impl Arm {
         }
         MoveCheck::Realised
     }
+}
+
+/// `|t| <= bound`; false when either is NaN.
+#[inline]
+fn within(t: f64, bound: f64) -> bool {
+    t.abs() <= bound
 }
 
 /// $\max_i |x_i|$ with NaN propagated; 0 for an empty slice.
@@ -672,9 +683,12 @@ mod tests {
         assert!(a
             .torque_limit(&ReferencePose::FirstKHorizontal { k: 11 })
             .is_nan());
-        assert!(a.try_torque_limit(&ReferencePose::Angles(vec![0.0])).is_err());
+        assert!(a
+            .try_torque_limit(&ReferencePose::Angles(vec![0.0]))
+            .is_err());
     }
 
+    // ARM.P12: defaults validate; bad fields are named; levels map to the task's poses.
     #[test]
     fn default_params_validate_and_levels_map() {
         let p = ArmParams::default();
@@ -701,6 +715,7 @@ mod tests {
         assert_eq!(bad.validate().unwrap_err().field, "gravity");
     }
 
+    // ARM.P10: NaN propagates to torques and max |tau|, and blocks (never passes) a check.
     #[test]
     fn nan_pose_blocks_and_propagates() {
         let a = arm(3);
@@ -713,6 +728,7 @@ mod tests {
         ));
     }
 
+    // ARM.P7: K M + 1 samples; resolution NaN/<=0 -> 1 deg, infinite -> grid only, capped.
     #[test]
     fn sampling_counts() {
         let a = arm(3);
