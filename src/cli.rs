@@ -61,7 +61,7 @@ pub enum Command {
 pub fn reproduce_one(name: &str, opts: &RunOptions) -> Result<Vec<claims::Claim>, ReproError> {
     match name {
         "handstand" => crate::handstand::repro::reproduce(opts),
-        // TEMP "reachable" => crate::reachable::repro::reproduce(opts),
+        "reachable" => crate::reachable::repro::reproduce(opts),
         "snake" => crate::snake::repro::reproduce(opts),
         other => Err(ReproError::Other(format!(
             "unknown reproduction `{other}`: expected one of {} or all",

@@ -2,4 +2,5 @@
 
 pub mod graph;
 pub mod lp;
+pub mod repro;
 pub mod socp;
