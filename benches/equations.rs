@@ -96,10 +96,7 @@ fn eq6(c: &mut Criterion) {
     let mut g = c.benchmark_group("eq6_fitness");
     let t = table();
     let n = counts();
-    let fq = fit_q(
-        &normalise(&t, 0.5),
-        &weights(WeightScheme::default(), N_STATES),
-    );
+    let fq = fit_q(&normalise(&t, 0.5), &weights(WeightScheme::default(), N_STATES));
     let fu = fit_u(&n);
     g.throughput(Throughput::Elements(N_ACTIONS as u64));
     g.bench_function(BenchmarkId::new("fitness", N_ACTIONS), |b| {

@@ -45,10 +45,9 @@ fn equilibrium_lp(c: &mut Criterion) {
     for n in [3usize, 10] {
         let arm = Arm::new(&ArmParams::with_links(n));
         let q: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.3).collect();
-        g.bench_function(
-            format!("{n}_links/{}_vars_{}_rows", 3 * n + 1, 5 * n),
-            |b| b.iter(|| lp::min_max_torque(&arm, black_box(&q))),
-        );
+        g.bench_function(format!("{n}_links/{}_vars_{}_rows", 3 * n + 1, 5 * n), |b| {
+            b.iter(|| lp::min_max_torque(&arm, black_box(&q)))
+        });
     }
     g.finish();
 }

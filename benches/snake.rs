@@ -41,15 +41,7 @@ fn lower_move(c: &mut Criterion) {
     group.bench_with_input(BenchmarkId::new("n_links", 5), &5, |b, _| {
         b.iter(|| {
             let mut s = SnakeState::at_rest(&from, 0.0, [0.0, 0.0]);
-            execute_move(
-                &model,
-                &lp,
-                &mut s,
-                black_box(&from),
-                black_box(&to),
-                0.0,
-                None,
-            )
+            execute_move(&model, &lp, &mut s, black_box(&from), black_box(&to), 0.0, None)
         })
     });
     group.finish();

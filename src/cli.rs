@@ -22,11 +22,11 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a reproduction (handstand, reachable, snake, or all) and write its results,
-    /// figures and claims under OUT/<name>/.
+    /// figures and claims under OUT/NAME/.
     Reproduce {
         /// handstand | reachable | snake | all
         name: String,
-        /// A RON config replacing the built-in one (reproductions/<name>/config.ron); it may
+        /// A RON config replacing the built-in one (reproductions/NAME/config.ron); it may
         /// give only the fields it changes.
         #[arg(long)]
         config: Option<PathBuf>,
@@ -39,7 +39,7 @@ pub enum Command {
         /// Output root.
         #[arg(long, default_value = "reproductions")]
         out: PathBuf,
-        /// Resume the figure run from OUT/<name>/checkpoint.ron if it is there.
+        /// Resume the figure run from OUT/NAME/checkpoint.ron if it is there.
         #[arg(long)]
         resume: bool,
         /// No progress output.

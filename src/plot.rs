@@ -163,14 +163,8 @@ pub struct Frame {
 // Input checks: every value drawn passes through one of these first, so rendering never
 // sees NaN or infinity.
 
-fn finite_points<'a>(
-    name: &str,
-    points: impl IntoIterator<Item = &'a [f64; 2]>,
-) -> Result<(), PlotError> {
-    if points
-        .into_iter()
-        .all(|p| p[0].is_finite() && p[1].is_finite())
-    {
+fn finite_points<'a>(name: &str, points: impl IntoIterator<Item = &'a [f64; 2]>) -> Result<(), PlotError> {
+    if points.into_iter().all(|p| p[0].is_finite() && p[1].is_finite()) {
         Ok(())
     } else {
         Err(PlotError::NonFinite {
@@ -246,23 +240,13 @@ impl Layer<'_> {
     }
 
     fn xs(&self) -> impl Iterator<Item = f64> + '_ {
-        let s = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|p| p[0]));
+        let s = self.series.iter().flat_map(|s| s.points.iter().map(|p| p[0]));
         s.chain(self.bands.iter().flat_map(|b| b.x.iter().copied()))
     }
 
     fn ys(&self) -> impl Iterator<Item = f64> + '_ {
-        let s = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|p| p[1]));
-        s.chain(
-            self.bands
-                .iter()
-                .flat_map(|b| b.lo.iter().chain(&b.hi).copied()),
-        )
+        let s = self.series.iter().flat_map(|s| s.points.iter().map(|p| p[1]));
+        s.chain(self.bands.iter().flat_map(|b| b.lo.iter().chain(&b.hi).copied()))
     }
 
     fn range(&self) -> Result<Range, PlotError> {
@@ -332,23 +316,9 @@ impl Chart<'_> {
         let mut entries = layout::entries(left.series, left.bands, 0, "");
         if let Some((layer, axis)) = &right_axis {
             let first = left.series.len();
-            let rplot = Plot {
-                y: axis.range,
-                ..plot
-            };
-            drawn.extend(layout::draw_data(
-                svg,
-                &rplot,
-                layer.series,
-                layer.bands,
-                first,
-            ));
-            entries.extend(layout::entries(
-                layer.series,
-                layer.bands,
-                first,
-                " (right axis)",
-            ));
+            let rplot = Plot { y: axis.range, ..plot };
+            drawn.extend(layout::draw_data(svg, &rplot, layer.series, layer.bands, first));
+            entries.extend(layout::entries(layer.series, layer.bands, first, " (right axis)"));
         }
         if let LegendAt::Inside = legend {
             layout::legend_inside(svg, &plot.rect, &entries, &drawn, fonts.legend);
@@ -403,21 +373,11 @@ pub fn two_axis_chart(
 }
 
 /// A single-axis chart of series over optional shaded bands.
-pub fn xy_chart(
-    title: &str,
-    x: &Axis,
-    y: &Axis,
-    series: &[Series],
-    bands: &[Band],
-) -> Result<String, PlotError> {
+pub fn xy_chart(title: &str, x: &Axis, y: &Axis, series: &[Series], bands: &[Band]) -> Result<String, PlotError> {
     let chart = Chart {
         title,
         x,
-        left: Layer {
-            axis: y,
-            series,
-            bands,
-        },
+        left: Layer { axis: y, series, bands },
         right: None,
         legend: LegendAt::Inside,
     };
@@ -500,10 +460,7 @@ pub fn stick_figures(title: &str, frames: &[Frame], columns: usize) -> Result<St
         finite_points(&name, &f.polyline)?;
         if let Some(h) = f.highlight.filter(|&h| h >= f.polyline.len()) {
             return Err(PlotError::Invalid {
-                what: format!(
-                    "frame `{name}` highlights joint {h} of {}",
-                    f.polyline.len()
-                ),
+                what: format!("frame `{name}` highlights joint {h} of {}", f.polyline.len()),
             });
         }
     }
@@ -517,10 +474,7 @@ pub fn stick_figures(title: &str, frames: &[Frame], columns: usize) -> Result<St
             .flat_map(|f| &f.polyline)
             .chain(std::iter::once(&[0.0, 0.0]))
     };
-    let (mut xr, mut yr) = (
-        Range::auto(all().map(|p| p[0])),
-        Range::auto(all().map(|p| p[1])),
-    );
+    let (mut xr, mut yr) = (Range::auto(all().map(|p| p[0])), Range::auto(all().map(|p| p[1])));
     const MARGIN: f64 = 10.0;
     const PAD: f64 = 10.0;
     const CAPTION: f64 = 18.0;
@@ -664,10 +618,7 @@ pub fn plane(
     };
     let cell = whole_figure();
     let rect = layout::plot_rect(&cell, &MAIN_FONTS, true, false);
-    let (mut x, mut y) = (
-        Range::auto(all().map(|p| p[0])),
-        Range::auto(all().map(|p| p[1])),
-    );
+    let (mut x, mut y) = (Range::auto(all().map(|p| p[0])), Range::auto(all().map(|p| p[1])));
     layout::equal_aspect(&mut x, &mut y, &rect);
     let plot = Plot { rect, x, y };
 
@@ -708,19 +659,11 @@ pub fn plane(
             },
         );
         if let Some(&head) = pts.first() {
-            let fill = Fill {
-                colour: LINK,
-                opacity,
-            };
+            let fill = Fill { colour: LINK, opacity };
             svg.circle(head, 2.4, Some(&fill), None);
             if i % stride == 0 || i + 1 == n {
                 let at = (head.0 + 4.0, head.1 - 5.0);
-                svg.text(
-                    at,
-                    &(i + 1).to_string(),
-                    &Font::new(10.0, Anchor::Start),
-                    INK,
-                );
+                svg.text(at, &(i + 1).to_string(), &Font::new(10.0, Anchor::Start), INK);
             }
         }
     }
@@ -732,12 +675,7 @@ pub fn plane(
     };
     for (label, p) in markers {
         let (mx, my) = plot.px(*p);
-        let diamond = [
-            (mx, my - 7.0),
-            (mx + 7.0, my),
-            (mx, my + 7.0),
-            (mx - 7.0, my),
-        ];
+        let diamond = [(mx, my - 7.0), (mx + 7.0, my), (mx, my + 7.0), (mx - 7.0, my)];
         svg.polygon(&diamond, Some(&green), Some(&Stroke::solid("#ffffff", 1.0)));
         // Labels go right of the marker unless that would run off the figure.
         // (Bold text runs about a fifth wider than the estimate.)
@@ -766,14 +704,8 @@ mod tests {
 
     #[test]
     fn empty_chart_gets_default_ranges() {
-        let svg = xy_chart(
-            "t",
-            &Axis::auto("x"),
-            &Axis::auto("y"),
-            &[line("a", vec![])],
-            &[],
-        )
-        .expect("empty series are allowed");
+        let svg = xy_chart("t", &Axis::auto("x"), &Axis::auto("y"), &[line("a", vec![])], &[])
+            .expect("empty series are allowed");
         // The default 0..1 range is ticked 0.0 … 1.0.
         assert!(svg.contains(">0.0</text>") && svg.contains(">1.0</text>"));
     }
@@ -850,14 +782,7 @@ mod tests {
     #[test]
     fn far_out_data_stays_short() {
         let s = line("far", vec![[0.0, 0.0], [1.0, 1.0e200]]);
-        let svg = xy_chart(
-            "t",
-            &Axis::auto("x"),
-            &Axis::fixed("y", 0.0, 1.0),
-            &[s],
-            &[],
-        )
-        .expect("valid chart");
+        let svg = xy_chart("t", &Axis::auto("x"), &Axis::fixed("y", 0.0, 1.0), &[s], &[]).expect("valid chart");
         assert!(svg.len() < 20_000);
     }
 }

@@ -99,11 +99,7 @@ impl QTable {
                 });
             }
             if let Some((action, &value)) = row.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                return Err(QTableError::NotFinite {
-                    state,
-                    action,
-                    value,
-                });
+                return Err(QTableError::NotFinite { state, action, value });
             }
             values.extend_from_slice(row);
         }
@@ -156,20 +152,13 @@ impl QTable {
 
     /// The row $Q(s, \cdot)$, one entry per action.
     pub fn row(&self, s: usize) -> &[f64] {
-        assert!(
-            s < self.n_states,
-            "state {s} out of range for {} states",
-            self.n_states
-        );
+        assert!(s < self.n_states, "state {s} out of range for {} states", self.n_states);
         &self.values[s * self.n_actions..(s + 1) * self.n_actions]
     }
 
     /// $V_{max}(s) = \max_{a'} Q(s, a')$ (§4.9.1; also the $\max_{a'} Q(s', a')$ of eq. (1)).
     pub fn v_max(&self, s: usize) -> f64 {
-        self.row(s)
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max)
+        self.row(s).iter().copied().fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// $V_{min}(s) = \min_{a'} Q(s, a')$ (§4.9.1).
@@ -193,10 +182,7 @@ impl QTable {
 
     /// The table as rows, `rows()[s][a]` = $Q(s, a)$; the inverse of [`QTable::from_rows`].
     pub fn rows(&self) -> Vec<Vec<f64>> {
-        self.values
-            .chunks_exact(self.n_actions)
-            .map(<[f64]>::to_vec)
-            .collect()
+        self.values.chunks_exact(self.n_actions).map(<[f64]>::to_vec).collect()
     }
 }
 
@@ -228,10 +214,7 @@ mod tests {
     fn rejects_empty() {
         assert_eq!(QTable::from_rows(&[]), Err(QTableError::Empty));
         assert_eq!(QTable::from_rows(&[vec![]]), Err(QTableError::Empty));
-        assert_eq!(
-            QTable::from_rows(&[vec![], vec![1.0]]),
-            Err(QTableError::Empty)
-        );
+        assert_eq!(QTable::from_rows(&[vec![], vec![1.0]]), Err(QTableError::Empty));
     }
 
     /// QT.R2: a row of another length than row 0, reported with its index.
@@ -285,8 +268,7 @@ mod tests {
     /// QT.R6: argmax ties go to the lowest action index.
     #[test]
     fn argmax_ties_go_to_lowest_index() {
-        let t = QTable::from_rows(&[vec![1.0, 5.0, 5.0, 2.0], vec![0.0, 0.0, 0.0, 0.0]])
-            .expect("finite");
+        let t = QTable::from_rows(&[vec![1.0, 5.0, 5.0, 2.0], vec![0.0, 0.0, 0.0, 0.0]]).expect("finite");
         assert_eq!(t.argmax(0), 1); // 5 at 1 and 2 → 1
         assert_eq!(t.argmax(1), 0); // all equal → 0
     }

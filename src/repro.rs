@@ -147,19 +147,6 @@ pub fn write_claims(dir: &Path, claims: Vec<Claim>) -> Result<Vec<Claim>, ReproE
     Ok(claims)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn seed_ranges() {
-        assert_eq!(parse_seed_range("1..21"), Ok(1..21));
-        assert_eq!(parse_seed_range("1..=20"), Ok(1..21));
-        assert!(parse_seed_range("5..5").is_err());
-        assert!(parse_seed_range("x..3").unwrap_err().contains("x..3"));
-    }
-}
-
 /// Each claim's rate over seeds: one `<id>-rate` claim per claim of `figure`, passing when
 /// the 95% Wilson interval's lower end is at least `min_rate`. `per_seed[k]` holds seed k's
 /// claims in the same order as `figure`.
@@ -168,7 +155,10 @@ pub fn rate_claims(figure: &[Claim], per_seed: &[&[Claim]], min_rate: f64) -> Ve
         .iter()
         .enumerate()
         .map(|(i, base)| {
-            let passed = per_seed.iter().filter(|c| c.get(i).is_some_and(|c| c.verdict == claims::Verdict::Pass)).count();
+            let passed = per_seed
+                .iter()
+                .filter(|c| c.get(i).is_some_and(|c| c.verdict == claims::Verdict::Pass))
+                .count();
             let rate = crate::stats::Rate::wilson(passed, per_seed.len());
             Claim::new(
                 &format!("{}-rate", base.id),
@@ -201,7 +191,14 @@ pub fn median_band(
         lo: (0..gens).map(|g| q(g, 0.25)).collect(),
         hi: (0..gens).map(|g| q(g, 0.75)).collect(),
     };
-    (crate::plot::Series { name: format!("{name} (median)"), points: med, style: crate::plot::Style::Line }, band)
+    (
+        crate::plot::Series {
+            name: format!("{name} (median)"),
+            points: med,
+            style: crate::plot::Style::Line,
+        },
+        band,
+    )
 }
 
 /// Fig. 7-style chart of one run: gain (left) and Q-table size (right) against generation.
@@ -244,4 +241,17 @@ pub fn gain_size_bands(title: &str, runs: &[&[GenerationRecord]]) -> Result<Stri
         &[gb],
         &[sb],
     )?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seed_ranges() {
+        assert_eq!(parse_seed_range("1..21"), Ok(1..21));
+        assert_eq!(parse_seed_range("1..=20"), Ok(1..21));
+        assert!(parse_seed_range("5..5").is_err());
+        assert!(parse_seed_range("x..3").unwrap_err().contains("x..3"));
+    }
 }

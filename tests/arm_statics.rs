@@ -22,10 +22,7 @@ mod strategies {
 
     /// Continuous joint angles in the joint range, radians.
     pub fn pose(n: usize) -> impl Strategy<Value = Vec<f64>> {
-        prop::collection::vec(
-            -std::f64::consts::FRAC_PI_2..=std::f64::consts::FRAC_PI_2,
-            n,
-        )
+        prop::collection::vec(-std::f64::consts::FRAC_PI_2..=std::f64::consts::FRAC_PI_2, n)
     }
 
     /// An arm size and a pose for it.
@@ -246,11 +243,7 @@ fn hand_derived_torques() {
     // Angles reference, degrees: the k = 3 pose written out.
     let mut deg = vec![0.0; 10];
     deg[3] = -90.0;
-    assert_relative_eq!(
-        a.torque_limit(&ReferencePose::Angles(deg)),
-        25.5,
-        max_relative = 1e-12
-    );
+    assert_relative_eq!(a.torque_limit(&ReferencePose::Angles(deg)), 25.5, max_relative = 1e-12);
 }
 
 // ARM.P9: the straight swing-up (hanging -> handstand in one move) passes the horizontal,

@@ -35,7 +35,11 @@ fn a_partial_file_changes_only_what_it_gives() {
 fn a_malformed_file_names_path_line_and_column() {
     // CFG.R3: a syntax error gives `path:line:column: malformed config: …`.
     let dir = tempfile::tempdir().unwrap();
-    let p = write(dir.path(), "broken.ron", "(\n  seed: 3,\n  qdsega: (learning: (alpha: 0.5,, )),\n)");
+    let p = write(
+        dir.path(),
+        "broken.ron",
+        "(\n  seed: 3,\n  qdsega: (learning: (alpha: 0.5,, )),\n)",
+    );
     let err = config::load::<HandstandConfig>(&p).unwrap_err();
     let msg = err.to_string();
     assert!(matches!(err, ConfigError::Parse { line: 3, .. }), "{msg}");
@@ -57,13 +61,28 @@ fn out_of_range_values_name_file_line_field_and_range() {
     // CFG.R5: each out-of-range value is reported with its dotted field, the line that
     // sets it, and the allowed range.
     let cases = [
-        ("(qdsega: (learning: (\n alpha: 1.5)))", "qdsega.learning.alpha", 2, "(0, 1]"),
-        ("(qdsega: (learning: (gamma: 1.0)))", "qdsega.learning.gamma", 1, "[0, 1)"),
+        (
+            "(qdsega: (learning: (\n alpha: 1.5)))",
+            "qdsega.learning.alpha",
+            2,
+            "(0, 1]",
+        ),
+        (
+            "(qdsega: (learning: (gamma: 1.0)))",
+            "qdsega.learning.gamma",
+            1,
+            "[0, 1)",
+        ),
         ("(qdsega: (learning: (p: 0.0)))", "qdsega.learning.p", 1, "(0, 1)"),
         ("(qdsega: (learning: (k_f: -1.0)))", "qdsega.learning.k_f", 1, ">= 0"),
         ("(qdsega: (ga: (population: 0)))", "qdsega.ga.population", 1, ">= 1"),
         ("(arm: (levels: 1))", "arm.levels", 1, "[2, 256]"),
-        ("(qdsega: (learning: (alpha: NaN)))", "qdsega.learning.alpha", 1, "finite"),
+        (
+            "(qdsega: (learning: (alpha: NaN)))",
+            "qdsega.learning.alpha",
+            1,
+            "finite",
+        ),
     ];
     let dir = tempfile::tempdir().unwrap();
     for (i, (text, field, line, range)) in cases.iter().enumerate() {
@@ -77,13 +96,18 @@ fn out_of_range_values_name_file_line_field_and_range() {
             }
             other => panic!("{text}: expected a range error, got {other}"),
         }
-        assert!(msg.contains(&format!("bad{i}.ron:{line}:")) && msg.contains(range), "{msg}");
+        assert!(
+            msg.contains(&format!("bad{i}.ron:{line}:")) && msg.contains(range),
+            "{msg}"
+        );
     }
 }
 
 #[test]
 fn a_missing_file_names_its_path() {
     // CFG.R6
-    let msg = config::load::<HandstandConfig>(Path::new("does/not/exist.ron")).unwrap_err().to_string();
+    let msg = config::load::<HandstandConfig>(Path::new("does/not/exist.ron"))
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("does/not/exist.ron"), "{msg}");
 }

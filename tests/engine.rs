@@ -19,7 +19,11 @@ impl Body for Grid {
         (vec![0, 0], vec![0, 0])
     }
     fn try_move(&mut self, current: &[u8], _p: &Vec<u8>, desired: &[u8]) -> MoveResult<Vec<u8>> {
-        let d: i32 = current.iter().zip(desired).map(|(a, b)| (i32::from(*a) - i32::from(*b)).abs()).sum();
+        let d: i32 = current
+            .iter()
+            .zip(desired)
+            .map(|(a, b)| (i32::from(*a) - i32::from(*b)).abs())
+            .sum();
         if d <= 2 {
             MoveResult::Realised(desired.to_vec())
         } else {
@@ -35,7 +39,10 @@ struct Corner {
 impl Task<Grid> for Corner {
     fn reward(&self, from: &Vec<u8>, to: &Vec<u8>, _l: &[u8]) -> Reward {
         let h = |v: &Vec<u8>| f64::from(v[0] + v[1]) / 8.0;
-        Reward { task: if to == &vec![4, 4] { 1.0 } else { 0.0 }, shaping: self.shaping * (h(to) - h(from)) }
+        Reward {
+            task: if to == &vec![4, 4] { 1.0 } else { 0.0 },
+            shaping: self.shaping * (h(to) - h(from)),
+        }
     }
     fn is_goal(&self, levels: &[u8], _p: &Vec<u8>) -> bool {
         levels == [4, 4]
@@ -44,8 +51,17 @@ impl Task<Grid> for Corner {
 
 fn params(generations: usize) -> QdsegaParams {
     QdsegaParams {
-        learning: LearningParams { episodes: 50, max_steps: 10, ..Default::default() },
-        ga: GaParams { population: 30, generations, mutation_rate: 0.3, ..Default::default() },
+        learning: LearningParams {
+            episodes: 50,
+            max_steps: 10,
+            ..Default::default()
+        },
+        ga: GaParams {
+            population: 30,
+            generations,
+            mutation_rate: 0.3,
+            ..Default::default()
+        },
     }
 }
 
@@ -103,7 +119,11 @@ fn penalties_end_trials_and_are_learned() {
         let d: u32 = levels.iter().map(|&l| u32::from(l)).sum();
         if d > 2 && out.usage[a] > 0 {
             // Used from somewhere; from the initial state it can only have been penalised.
-            assert!(out.q.get(0, a) <= 0.0, "action {levels:?} from the start: {}", out.q.get(0, a));
+            assert!(
+                out.q.get(0, a) <= 0.0,
+                "action {levels:?} from the start: {}",
+                out.q.get(0, a)
+            );
         }
     }
 }

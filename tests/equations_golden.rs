@@ -127,10 +127,7 @@ fn eq1_golden() {
     }
     let after: Vec<f64> = steps.iter().map(|s| s.q_after).collect();
     assert_close(&after, &[0.0, 0.0, 5.0, 0.0, 2.25, -0.5]);
-    assert_eq!(
-        t.rows(),
-        vec![vec![0.0, 0.0], vec![2.25, 0.0], vec![-0.5, 5.0]]
-    );
+    assert_eq!(t.rows(), vec![vec![0.0, 0.0], vec![2.25, 0.0], vec![-0.5, 5.0]]);
     golden!(
         "eq1_update",
         "Eq. (1): two trials on a 3x2 zero table, alpha 0.5, gamma 0.9.",
@@ -220,16 +217,8 @@ fn eq4_golden() {
     let q = normalise(&table(), 0.5);
     let uniform = vec![0.2; 5];
     let cases: [(&str, Vec<f64>, [f64; 3]); 5] = [
-        (
-            "Special",
-            weights(WeightScheme::Special, 5),
-            [1.0, 0.5, 2.0 / 3.0],
-        ),
-        (
-            "General",
-            weights(WeightScheme::General, 5),
-            [0.675, 0.2, 1.15 / 3.0],
-        ),
+        ("Special", weights(WeightScheme::Special, 5), [1.0, 0.5, 2.0 / 3.0]),
+        ("General", weights(WeightScheme::General, 5), [0.675, 0.2, 1.15 / 3.0]),
         (
             "Blend(special: 0.5)",
             weights(WeightScheme::Blend { special: 0.5 }, 5),
@@ -330,9 +319,5 @@ fn eq6_golden() {
     }
     let chained = fitness_of_table(&table(), &[6, 1, 3], 0.5, WeightScheme::default(), 1.0);
     assert_close(&chained, &cases[1].1);
-    golden!(
-        "eq6_fitness",
-        "Eq. (6): fit = fit_Q + k_f fit_u for k_f 0, 1, 2.",
-        out
-    );
+    golden!("eq6_fitness", "Eq. (6): fit = fit_Q + k_f fit_u for k_f 0, 1, 2.", out);
 }

@@ -477,9 +477,7 @@ proptest! {
 #[test]
 fn spec_names_existing_tests() {
     let root = env!("CARGO_MANIFEST_DIR");
-    let read = |rel: &str| {
-        std::fs::read_to_string(format!("{root}/{rel}")).unwrap_or_else(|e| panic!("{rel}: {e}"))
-    };
+    let read = |rel: &str| std::fs::read_to_string(format!("{root}/{rel}")).unwrap_or_else(|e| panic!("{rel}: {e}"));
     let spec = read("spec/equations.md");
     let mut named = 0;
     for line in spec.lines().filter(|l| l.starts_with("| ")) {
@@ -498,9 +496,7 @@ fn spec_names_existing_tests() {
                 [bin, name] => (format!("tests/{bin}.rs"), *name),
                 ["qtable", "tests", name] => ("src/qtable.rs".to_owned(), *name),
                 ["equations", "tests", name] => ("src/equations/mod.rs".to_owned(), *name),
-                ["equations", module, "tests", name] => {
-                    (format!("src/equations/{module}.rs"), *name)
-                }
+                ["equations", module, "tests", name] => (format!("src/equations/{module}.rs"), *name),
                 _ => panic!("{id}: cannot place test path `{path}`"),
             };
             let text = read(&file);

@@ -120,21 +120,13 @@ fn locomotion() -> String {
         })
         .collect();
     let path: Vec<[f64; 2]> = (0..=70)
-        .map(|i| {
-            [
-                0.03 * f64::from(i) - 0.25,
-                0.01 * (0.3 * f64::from(i)).sin(),
-            ]
-        })
+        .map(|i| [0.03 * f64::from(i) - 0.25, 0.01 * (0.3 * f64::from(i)).sin()])
         .collect();
     plot::plane(
         "Realised locomotion",
         &outlines,
         &path,
-        &[
-            ("goal".to_owned(), [2.6, 0.0]),
-            ("start".to_owned(), [-0.25, 0.0]),
-        ],
+        &[("goal".to_owned(), [2.6, 0.0]), ("start".to_owned(), [-0.25, 0.0])],
         None,
         &[],
     )
@@ -157,15 +149,7 @@ fn reachable() -> String {
     let tip: Vec<[f64; 2]> = (0..30)
         .map(|i| [-0.8 + 0.05 * f64::from(i), 0.1 + 0.01 * f64::from(i)])
         .collect();
-    plot::plane(
-        "Reachable tip positions",
-        &[],
-        &tip,
-        &[],
-        Some(&bound),
-        &samples,
-    )
-    .expect("valid plane")
+    plot::plane("Reachable tip positions", &[], &tip, &[], Some(&bound), &samples).expect("valid plane")
 }
 
 /// A figure kind's name and a function drawing an example of it.
@@ -220,21 +204,14 @@ fn every_kind_is_well_formed_svg_with_its_title_and_legend() {
         "Q-table size (median) (right axis)",
         "size IQR (right axis)",
     ] {
-        assert!(
-            gains().contains(&format!(">{name}</text>")),
-            "legend {name}"
-        );
+        assert!(gains().contains(&format!(">{name}</text>")), "legend {name}");
     }
     assert!(success().contains(">median</text>") && success().contains(">IQR</text>"));
     let j = joints();
     assert!(j.contains(">Transient responses</text>") && j.contains(">joint 4</text>"));
     for name in ["desired state", "reference", "response"] {
         // One shared legend entry per name, not one per panel.
-        assert_eq!(
-            j.matches(&format!(">{name}</text>")).count(),
-            1,
-            "legend {name}"
-        );
+        assert_eq!(j.matches(&format!(">{name}</text>")).count(), 1, "legend {name}");
     }
     assert!(poses().contains(">Acquired handstand</text>") && poses().contains(">step 21</text>"));
     assert!(locomotion().contains(">goal</text>"));
@@ -270,29 +247,11 @@ fn non_finite_data_is_rejected_with_its_name() {
         hi: vec![1.0, 1.0],
     };
     assert_eq!(
-        plot::two_axis_chart(
-            "t",
-            &ax(),
-            &ax(),
-            &ax(),
-            std::slice::from_ref(&good),
-            &[],
-            &[],
-            &[band]
-        ),
+        plot::two_axis_chart("t", &ax(), &ax(), &ax(), std::slice::from_ref(&good), &[], &[], &[band]),
         nonfinite("spread")
     );
     assert_eq!(
-        plot::two_axis_chart(
-            "t",
-            &ax(),
-            &ax(),
-            &ax(),
-            &[],
-            std::slice::from_ref(&s),
-            &[],
-            &[]
-        ),
+        plot::two_axis_chart("t", &ax(), &ax(), &ax(), &[], std::slice::from_ref(&s), &[], &[]),
         nonfinite("broken")
     );
     let panel = Panel {
@@ -308,27 +267,15 @@ fn non_finite_data_is_rejected_with_its_name() {
         highlight: None,
     };
     assert_eq!(plot::stick_figures("t", &[frame], 1), nonfinite("pose 3"));
-    assert_eq!(
-        plot::plane("t", &[], &bad(), &[], None, &[]),
-        nonfinite("path")
-    );
+    assert_eq!(plot::plane("t", &[], &bad(), &[], None, &[]), nonfinite("path"));
     assert_eq!(
         plot::plane("t", &[vec![], bad()], &[], &[], None, &[]),
         nonfinite("outline #1")
     );
     let goal = [("goal".to_owned(), [f64::NAN, 0.0])];
-    assert_eq!(
-        plot::plane("t", &[], &[], &goal, None, &[]),
-        nonfinite("goal")
-    );
-    assert_eq!(
-        plot::plane("t", &[], &[], &[], Some(&bad()), &[]),
-        nonfinite("polygon")
-    );
-    assert_eq!(
-        plot::plane("t", &[], &[], &[], None, &bad()),
-        nonfinite("points")
-    );
+    assert_eq!(plot::plane("t", &[], &[], &goal, None, &[]), nonfinite("goal"));
+    assert_eq!(plot::plane("t", &[], &[], &[], Some(&bad()), &[]), nonfinite("polygon"));
+    assert_eq!(plot::plane("t", &[], &[], &[], None, &bad()), nonfinite("points"));
 }
 
 #[test]

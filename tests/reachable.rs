@@ -16,13 +16,12 @@ use std::time::Instant;
 use proptest::prelude::*;
 use qdsega::handstand::arm::{Arm, ArmParams, MoveCheck, LIMIT_REL_TOL};
 use qdsega::reachable::graph::{
-    config_count, config_of, cross_check_configs, explore, explore_with, first_k_limit, index_of,
-    reduced_k, reduced_limit, smallest_solvable_k, solvable_threshold, ExploreOptions, MoveTable,
-    ReachableSet,
+    config_count, config_of, cross_check_configs, explore, explore_with, first_k_limit, index_of, reduced_k,
+    reduced_limit, smallest_solvable_k, solvable_threshold, ExploreOptions, MoveTable, ReachableSet,
 };
 use qdsega::reachable::lp::{
-    cross_check_move, cross_check_pose, holdable, min_max_torque, verdict_band, CrossCheck,
-    LpOutcome, Verdict, T_REL_TOL,
+    cross_check_move, cross_check_pose, holdable, min_max_torque, verdict_band, CrossCheck, LpOutcome, Verdict,
+    T_REL_TOL,
 };
 use qdsega::reachable::socp::{inside, tip_bound, BoundPoint};
 
@@ -37,10 +36,7 @@ mod strategies {
 
     /// Continuous joint angles in the joint range, radians.
     pub fn pose(n: usize) -> impl Strategy<Value = Vec<f64>> {
-        prop::collection::vec(
-            -std::f64::consts::FRAC_PI_2..=std::f64::consts::FRAC_PI_2,
-            n,
-        )
+        prop::collection::vec(-std::f64::consts::FRAC_PI_2..=std::f64::consts::FRAC_PI_2, n)
     }
 
     /// An arm size and a pose.
@@ -230,9 +226,7 @@ fn naive_distances(a: &Arm, limit: f64) -> Vec<Option<u32>> {
         let mut next = Vec::new();
         for &f in &frontier {
             for t in 0..c {
-                if dist[t].is_none()
-                    && a.check_move(&configs[f], &configs[t], limit, 1.0) == MoveCheck::Realised
-                {
+                if dist[t].is_none() && a.check_move(&configs[f], &configs[t], limit, 1.0) == MoveCheck::Realised {
                     dist[t] = Some(d);
                     next.push(t);
                 }
@@ -258,11 +252,7 @@ fn fast_move_test_equals_check_move() {
         let from: Vec<u8> = (0..3).map(|_| rng.random_range(0..19)).collect();
         let to: Vec<u8> = (0..3).map(|_| rng.random_range(0..19)).collect();
         let want = a3.check_move(&from, &to, limit, 1.0).is_realised();
-        assert_eq!(
-            table.map(|t| t.realised(&from, &to)),
-            Some(want),
-            "{from:?} -> {to:?}"
-        );
+        assert_eq!(table.map(|t| t.realised(&from, &to)), Some(want), "{from:?} -> {to:?}");
     }
     let a2 = arm(2);
     for limit in [1.5, 1.6, 2.0] {
@@ -291,10 +281,7 @@ fn bfs_is_exact_and_its_path_is_realised() {
     for limit in [1.5, 1.6, 2.0] {
         let set = explore(&a, limit, 1.0).ok();
         let set = set.as_ref();
-        assert_eq!(
-            set.map(|s| s.distance.clone()),
-            Some(naive_distances(&a, limit))
-        );
+        assert_eq!(set.map(|s| s.distance.clone()), Some(naive_distances(&a, limit)));
         check_path(&a, set, limit);
     }
     // 3 links under the reduced limit, path only (the naive BFS is slow in debug).
@@ -305,9 +292,7 @@ fn bfs_is_exact_and_its_path_is_realised() {
 }
 
 fn check_path(a: &Arm, set: Option<&ReachableSet>, limit: f64) {
-    let Some(set) = set else {
-        panic!("explore failed")
-    };
+    let Some(set) = set else { panic!("explore failed") };
     match set.optimum {
         Some(opt) => {
             let p = &set.optimal_path;
@@ -326,10 +311,7 @@ fn check_path(a: &Arm, set: Option<&ReachableSet>, limit: f64) {
 #[test]
 fn results_independent_of_thread_count() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .ok();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().ok();
         pool.map(|p| {
             p.install(|| {
                 let a2 = arm(2);
@@ -353,11 +335,7 @@ fn results_independent_of_thread_count() {
 // optimum is 2 moves; k = 0 leaves only the hanging pose reachable.
 #[test]
 fn reduced_arm_torque_rule() {
-    assert_eq!(
-        [2, 3, 4, 5, 10].map(reduced_k),
-        [1, 1, 1, 2, 3],
-        "round(3n/10)"
-    );
+    assert_eq!([2, 3, 4, 5, 10].map(reduced_k), [1, 1, 1, 2, 3], "round(3n/10)");
     let a2 = arm(2);
     assert_eq!(smallest_solvable_k(&a2, 1.0).ok(), Some(None));
     let trivial = explore(&a2, first_k_limit(&a2, 2), 1.0).ok();
@@ -365,9 +343,7 @@ fn reduced_arm_torque_rule() {
     let a3 = arm(3);
     let limit = reduced_limit(&a3);
     assert!((limit - 2.5).abs() < 1e-12);
-    assert!(!a3
-        .check_move(&a3.hanging(), &a3.handstand(), limit, 1.0)
-        .is_realised());
+    assert!(!a3.check_move(&a3.hanging(), &a3.handstand(), limit, 1.0).is_realised());
     let found = smallest_solvable_k(&a3, 1.0).ok().flatten();
     assert_eq!(found.map(|(k, _, opt)| (k, opt)), Some((1, 2)));
     let none = explore(&a3, first_k_limit(&a3, 0), 1.0).ok();
@@ -382,10 +358,7 @@ fn exhaustive_two_link_cross_check() {
     let tally = cross_check_configs(&a, 1.5).unwrap_or_default();
     assert_eq!(tally.poses, 361);
     assert!(tally.is_clean(), "{:?}", tally.disagreements);
-    assert!(
-        !tally.marginal.is_empty(),
-        "the reference pose (0, -90) ties the limit"
-    );
+    assert!(!tally.marginal.is_empty(), "the reference pose (0, -90) ties the limit");
     for m in &tally.marginal {
         assert!(m.closed_form_holds && (m.closed_form - 1.5).abs() < 1e-9);
     }
@@ -425,9 +398,7 @@ fn exhaustive_three_link_graph() {
     for (k, holdable, reachable, optimum, edges) in want {
         let t = Instant::now();
         let s = explore(&a, first_k_limit(&a, k), 1.0).ok();
-        let got = s
-            .as_ref()
-            .map(|s| (s.holdable_count, s.reachable, s.optimum, s.edges));
+        let got = s.as_ref().map(|s| (s.holdable_count, s.reachable, s.optimum, s.edges));
         println!("3 links, k = {k}: {got:?} in {:?}", t.elapsed());
         assert_eq!(got, Some((holdable, reachable, optimum, Some(edges))));
         check_path(&a, s.as_ref(), first_k_limit(&a, k));
@@ -450,8 +421,7 @@ fn four_link_bfs() {
         t.elapsed()
     );
     assert_eq!(
-        s.as_ref()
-            .map(|s| (s.holdable_count, s.reachable, s.optimum)),
+        s.as_ref().map(|s| (s.holdable_count, s.reachable, s.optimum)),
         Some((50_330, 50_330, Some(2)))
     );
     check_path(&a, s.as_ref(), limit);
@@ -464,13 +434,7 @@ fn four_link_bfs() {
 #[ignore = "release only: cargo test --release --test reachable -- --ignored"]
 fn solvable_thresholds() {
     let (lo2, hi2) = solvable_threshold(&arm(2), 1.0, 1e-7).unwrap_or((0.0, 0.0));
-    assert!(
-        lo2 < 2.5f64.sqrt() && (hi2 - 2.5f64.sqrt()).abs() < 1e-4,
-        "{lo2} {hi2}"
-    );
+    assert!(lo2 < 2.5f64.sqrt() && (hi2 - 2.5f64.sqrt()).abs() < 1e-4, "{lo2} {hi2}");
     let (lo3, hi3) = solvable_threshold(&arm(3), 1.0, 1e-7).unwrap_or((0.0, 0.0));
-    assert!(
-        hi3 <= 2.5 * (1.0 + LIMIT_REL_TOL) && 2.5 - lo3 < 1e-5,
-        "{lo3} {hi3}"
-    );
+    assert!(hi3 <= 2.5 * (1.0 + LIMIT_REL_TOL) && 2.5 - lo3 < 1e-5, "{lo3} {hi3}");
 }

@@ -3,9 +3,7 @@
 use proptest::prelude::*;
 use qdsega::snake::dynamics::{SnakeModel, SnakeParams, SnakeState};
 use qdsega::snake::gait::{grid_search, simulate_gait, GaitGrid, GaitParams, GridAxis, Undulation};
-use qdsega::snake::lower::{
-    execute_move, LowerAgentParams, LowerError, MoveOutcome, MoveTrace, PenaltyReason,
-};
+use qdsega::snake::lower::{execute_move, LowerAgentParams, LowerError, MoveOutcome, MoveTrace, PenaltyReason};
 
 fn model() -> SnakeModel {
     SnakeModel::new(&SnakeParams::default()).expect("valid defaults")
@@ -74,12 +72,7 @@ fn modest_moves_are_realised() {
 #[test]
 fn large_moves_are_penalised() {
     let lp = LowerAgentParams::default();
-    for (name, deg) in [
-        ("curl", 30.0),
-        ("curl", 60.0),
-        ("curl", 120.0),
-        ("mid", 90.0),
-    ] {
+    for (name, deg) in [("curl", 30.0), ("curl", 60.0), ("curl", 120.0), ("mid", 90.0)] {
         let (from, to) = pattern(name, f64::to_radians(deg));
         let (out, _) = run(&lp, &from, &to);
         assert!(
@@ -192,20 +185,8 @@ fn bad_input_is_an_error_and_leaves_the_state() {
     let cases: Vec<Case> = vec![
         (start.clone(), &lp, vec![0.0; 3], ok.to_vec(), 0.0),
         (start.clone(), &lp, ok.to_vec(), vec![0.0; 5], 0.0),
-        (
-            start.clone(),
-            &lp,
-            ok.to_vec(),
-            vec![0.0, f64::NAN, 0.0, 0.0],
-            0.0,
-        ),
-        (
-            start.clone(),
-            &lp,
-            vec![f64::INFINITY, 0.0, 0.0, 0.0],
-            ok.to_vec(),
-            0.0,
-        ),
+        (start.clone(), &lp, ok.to_vec(), vec![0.0, f64::NAN, 0.0, 0.0], 0.0),
+        (start.clone(), &lp, vec![f64::INFINITY, 0.0, 0.0, 0.0], ok.to_vec(), 0.0),
         (start.clone(), &lp, ok.to_vec(), ok.to_vec(), f64::NAN),
         (nan_state, &lp, ok.to_vec(), ok.to_vec(), 0.0),
         (start.clone(), &bad_lp, ok.to_vec(), ok.to_vec(), 0.0),
@@ -283,24 +264,11 @@ fn trace_follows_the_ramp_and_the_torque_limit() {
 fn consecutive_moves_make_one_trace() {
     let m = model();
     let lp = LowerAgentParams::default();
-    let poses = [
-        vec![0.0; 4],
-        vec![0.3, -0.3, 0.3, -0.3],
-        vec![-0.3, 0.3, -0.3, 0.3],
-    ];
+    let poses = [vec![0.0; 4], vec![0.3, -0.3, 0.3, -0.3], vec![-0.3, 0.3, -0.3, 0.3]];
     let mut s = SnakeState::at_rest(&poses[0], 0.0, [0.0, 0.0]);
     let mut tr = MoveTrace::new(250);
     for (k, w) in poses.windows(2).enumerate() {
-        let out = execute_move(
-            &m,
-            &lp,
-            &mut s,
-            &w[0],
-            &w[1],
-            k as f64 * lp.step_time,
-            Some(&mut tr),
-        )
-        .expect("valid");
+        let out = execute_move(&m, &lp, &mut s, &w[0], &w[1], k as f64 * lp.step_time, Some(&mut tr)).expect("valid");
         assert!(out.is_realised(), "{out:?}");
     }
     let n = lp.n_steps();
@@ -354,14 +322,8 @@ fn undulation_sanity_figure() {
     let m = model();
     let lp = LowerAgentParams::default();
     let steady = simulate_gait(&m, &lp, &GaitParams::default()).expect("valid");
-    assert!(
-        steady.max_tracking_error <= f64::to_radians(1.2),
-        "{steady:?}"
-    );
-    assert!(
-        steady.rms_tracking_error <= f64::to_radians(0.8),
-        "{steady:?}"
-    );
+    assert!(steady.max_tracking_error <= f64::to_radians(1.2), "{steady:?}");
+    assert!(steady.rms_tracking_error <= f64::to_radians(0.8), "{steady:?}");
     assert!(steady.max_torque < lp.torque_limit && steady.saturated_fraction == 0.0);
     assert!((steady.speed - 0.1311).abs() <= 0.005, "{steady:?}");
     let from_rest = simulate_gait(
@@ -398,10 +360,7 @@ fn high_derivative_gain_needs_a_smaller_step() {
     };
     let r = simulate_gait(&m, &coarse, &gait).expect("valid");
     assert!(r.max_tracking_error > f64::to_radians(20.0), "{r:?}");
-    let fine = LowerAgentParams {
-        dt: 2.5e-4,
-        ..coarse
-    };
+    let fine = LowerAgentParams { dt: 2.5e-4, ..coarse };
     let r = simulate_gait(&m, &fine, &gait).expect("valid");
     assert!(r.max_tracking_error < f64::to_radians(5.0), "{r:?}");
     assert!(r.speed > 0.12, "{r:?}");
@@ -543,9 +502,6 @@ fn torque_limit_sweep() {
                 )
             })
             .collect();
-        println!(
-            "  random level moves realised, by largest jump: {}",
-            cells.join(", ")
-        );
+        println!("  random level moves realised, by largest jump: {}", cells.join(", "));
     }
 }

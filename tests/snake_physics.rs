@@ -129,10 +129,7 @@ fn newton_euler(model: &SnakeModel, s: &SnakeState, u: &[f64]) -> (Vec<f64>, [f6
         b[row + 1] = -l * (sn[i] * w2[i] + sn[i + 1] * w2[i + 1]);
         row += 2;
     }
-    let x = a
-        .lu()
-        .solve(&b)
-        .expect("the constrained system is nonsingular");
+    let x = a.lu().solve(&b).expect("the constrained system is nonsingular");
     let th: Vec<f64> = (0..n).map(|i| x[it(i)]).collect();
     let px = (0..n).map(|i| x[ix(i)]).sum::<f64>() / n as f64;
     let py = (0..n).map(|i| x[iy(i)]).sum::<f64>() / n as f64;
@@ -377,24 +374,14 @@ fn rk4_converges_at_fourth_order() {
     let total = 0.4;
     let run = |steps: usize| {
         let mut s = s0.clone();
-        simulate(
-            &model,
-            &mut s,
-            total / steps as f64,
-            steps,
-            |_| u.to_vec(),
-            |_| {},
-        );
+        simulate(&model, &mut s, total / steps as f64, steps, |_| u.to_vec(), |_| {});
         s
     };
     let sols: Vec<SnakeState> = [40, 80, 160, 320].iter().map(|&n| run(n)).collect();
     let errs: Vec<f64> = sols.windows(2).map(|w| distance(&w[0], &w[1])).collect();
     for w in errs.windows(2) {
         let order = (w[0] / w[1]).log2();
-        assert!(
-            (3.5..=4.5).contains(&order),
-            "measured order {order} (errors {errs:?})"
-        );
+        assert!((3.5..=4.5).contains(&order), "measured order {order} (errors {errs:?})");
     }
     // The errors are far above round-off, so the ratio measures truncation error.
     assert!(errs[2] > 1e-11, "{errs:?}");

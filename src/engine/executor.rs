@@ -75,7 +75,11 @@ impl Space {
             };
             state_of_action.push(s);
         }
-        Self { states, actions, state_of_action }
+        Self {
+            states,
+            actions,
+            state_of_action,
+        }
     }
 
     /// Index of the action whose phenotype is `levels`.
@@ -197,12 +201,22 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             rng_learning: rng::stream(seed, STREAM_LEARNING),
             records: Vec::new(),
         };
-        Self { body, task, params, state }
+        Self {
+            body,
+            task,
+            params,
+            state,
+        }
     }
 
     /// Resumes a run from a saved state.
     pub fn resume(body: B, task: T, params: QdsegaParams, state: RunState) -> Self {
-        Self { body, task, params, state }
+        Self {
+            body,
+            task,
+            params,
+            state,
+        }
     }
 
     /// The resumable state.
@@ -319,13 +333,25 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         self.state.population = next;
         self.state.generation += 1;
         self.state.records.push(record.clone());
-        GenerationOutcome { record, space, q, fitness, usage, behaviour }
+        GenerationOutcome {
+            record,
+            space,
+            q,
+            fitness,
+            usage,
+            behaviour,
+        }
     }
 
     /// The greedy rollout on `q` (ties: lowest action index, [`QTable::argmax`]).
     pub fn greedy(&mut self, space: &Space, q: &QTable) -> Behaviour {
         let (initial, mut physical) = self.body.initial();
-        let mut b = Behaviour { states: vec![initial], rewards: Vec::new(), reached_goal: false, penalised: None };
+        let mut b = Behaviour {
+            states: vec![initial],
+            rewards: Vec::new(),
+            reached_goal: false,
+            penalised: None,
+        };
         let mut s = 0usize;
         for _ in 0..self.params.learning.max_steps {
             let a = q.argmax(s);
@@ -335,7 +361,8 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
                     break;
                 }
                 MoveResult::Realised(next) => {
-                    b.rewards.push(self.task.reward(&physical, &next, &space.actions[a]).task);
+                    b.rewards
+                        .push(self.task.reward(&physical, &next, &space.actions[a]).task);
                     s = space.state_of_action[a];
                     b.states.push(space.actions[a].clone());
                     let goal = self.task.is_goal(&space.actions[a], &next);
@@ -363,7 +390,11 @@ pub fn choose(row: &[f64], exploration: Exploration, rng: &mut Rng) -> usize {
                 let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 let ties = row.iter().filter(|&&v| v == best).count();
                 let k = if ties > 1 { rng.random_range(0..ties) } else { 0 };
-                row.iter().enumerate().filter(|(_, &v)| v == best).nth(k).map_or(0, |(i, _)| i)
+                row.iter()
+                    .enumerate()
+                    .filter(|(_, &v)| v == best)
+                    .nth(k)
+                    .map_or(0, |(i, _)| i)
             }
         }
         Exploration::Boltzmann { temperature } => {
@@ -443,7 +474,10 @@ mod tests {
     struct ToTwo;
     impl Task<Line> for ToTwo {
         fn reward(&self, _f: &(), _t: &(), to: &[u8]) -> Reward {
-            Reward { task: if to == [2] { 1.0 } else { 0.0 }, shaping: 0.0 }
+            Reward {
+                task: if to == [2] { 1.0 } else { 0.0 },
+                shaping: 0.0,
+            }
         }
         fn is_goal(&self, levels: &[u8], _p: &()) -> bool {
             levels == [2]
@@ -456,8 +490,16 @@ mod tests {
         // reward (no bootstrap), and the goal state's row stays at its initial zero because
         // no trial goes on from the goal.
         let params = QdsegaParams {
-            learning: LearningParams { alpha: 1.0, episodes: 50, ..Default::default() },
-            ga: GaParams { population: 3, initial: crate::engine::InitialPopulation::Uniform, ..Default::default() },
+            learning: LearningParams {
+                alpha: 1.0,
+                episodes: 50,
+                ..Default::default()
+            },
+            ga: GaParams {
+                population: 3,
+                initial: crate::engine::InitialPopulation::Uniform,
+                ..Default::default()
+            },
         };
         let mut q = Qdsega::new(Line, ToTwo, params, 1);
         // Force the population to hold every level.
@@ -466,6 +508,10 @@ mod tests {
         let goal_action = out.space.action_index(&[2]).unwrap();
         let goal_state = out.space.state_of_action[goal_action];
         assert_eq!(out.q.get(0, goal_action), 1.0);
-        assert!(out.q.row(goal_state).iter().all(|&v| v == 0.0), "goal row updated: {:?}", out.q.row(goal_state));
+        assert!(
+            out.q.row(goal_state).iter().all(|&v| v == 0.0),
+            "goal row updated: {:?}",
+            out.q.row(goal_state)
+        );
     }
 }

@@ -62,7 +62,13 @@ pub fn mutate_gene(level: u8, levels: usize, mutation: Mutation, rng: &mut Rng) 
 /// Elitism keeps the `params.elite` fittest *distinct* phenotypes (ties: the first in
 /// population order); the rest are children of selected parents, crossed over with
 /// probability `params.crossover` and mutated per gene.
-pub fn next_population(params: &GaParams, population: &[Levels], fitness: &[f64], levels: usize, rng: &mut Rng) -> Vec<Levels> {
+pub fn next_population(
+    params: &GaParams,
+    population: &[Levels],
+    fitness: &[f64],
+    levels: usize,
+    rng: &mut Rng,
+) -> Vec<Levels> {
     debug_assert_eq!(population.len(), fitness.len());
     let mut next: Vec<Levels> = Vec::with_capacity(params.population);
     let mut order: Vec<usize> = (0..population.len()).collect();
@@ -149,7 +155,11 @@ mod tests {
     #[test]
     fn elites_are_the_fittest_distinct_phenotypes() {
         // GA.R2: with elite 2, the two fittest distinct phenotypes survive unchanged.
-        let params = GaParams { population: 4, elite: 2, ..Default::default() };
+        let params = GaParams {
+            population: 4,
+            elite: 2,
+            ..Default::default()
+        };
         let pop = vec![vec![0u8, 0], vec![1, 1], vec![1, 1], vec![2, 2]];
         let fit = [0.1, 0.9, 0.9, 0.5];
         let next = next_population(&params, &pop, &fit, 3, &mut stream(3, 0));
@@ -164,14 +174,20 @@ mod tests {
         // 1 − (1/2)^4 = 15/16.
         let mut rng = stream(5, 0);
         let n = 16_000;
-        let wins = (0..n).filter(|_| select(Selection::Tournament { size: 4 }, &[0.0, 1.0], &mut rng) == 1).count();
+        let wins = (0..n)
+            .filter(|_| select(Selection::Tournament { size: 4 }, &[0.0, 1.0], &mut rng) == 1)
+            .count();
         let rate = wins as f64 / n as f64;
         assert!((rate - 15.0 / 16.0).abs() < 0.01, "rate {rate}");
     }
 
     #[test]
     fn around_initial_with_rate_zero_is_all_initial() {
-        let params = GaParams { initial: InitialPopulation::AroundInitial { gene_rate: 0.0 }, population: 5, ..Default::default() };
+        let params = GaParams {
+            initial: InitialPopulation::AroundInitial { gene_rate: 0.0 },
+            population: 5,
+            ..Default::default()
+        };
         let pop = initial_population(&params, &[3, 4], 19, &mut stream(0, 0));
         assert!(pop.iter().all(|g| g == &vec![3u8, 4]));
     }

@@ -13,5 +13,7 @@ pub mod observers;
 pub mod params;
 
 pub use body::{Body, Levels, MoveResult, Reward, Task};
-pub use executor::{Behaviour, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Space};
+pub use executor::{
+    Behaviour, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Space,
+};
 pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, Selection};

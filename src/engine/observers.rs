@@ -25,14 +25,21 @@ impl Progress {
             b.set_prefix(label.to_owned());
             b
         });
-        Self { label: label.to_owned(), bar, quiet }
+        Self {
+            label: label.to_owned(),
+            bar,
+            quiet,
+        }
     }
 }
 
 impl Observer for Progress {
     fn observe(&mut self, outcome: &GenerationOutcome, _state: &RunState) -> Result<(), ObserverError> {
         let r = &outcome.record;
-        let msg = format!("gain {:.4}  Q-table {}×{} = {}  penalties {}  goal episodes {}", r.gain, r.q_states, r.q_actions, r.q_size, r.penalties, r.goal_episodes);
+        let msg = format!(
+            "gain {:.4}  Q-table {}×{} = {}  penalties {}  goal episodes {}",
+            r.gain, r.q_states, r.q_actions, r.q_size, r.penalties, r.goal_episodes
+        );
         match &self.bar {
             Some(b) => {
                 b.set_message(msg);
@@ -62,7 +69,8 @@ pub struct Checkpoint {
 
 impl Observer for Checkpoint {
     fn observe(&mut self, _outcome: &GenerationOutcome, state: &RunState) -> Result<(), ObserverError> {
-        let text = ron::ser::to_string_pretty(state, ron::ser::PrettyConfig::default()).map_err(|e| ObserverError(Box::new(e)))?;
+        let text = ron::ser::to_string_pretty(state, ron::ser::PrettyConfig::default())
+            .map_err(|e| ObserverError(Box::new(e)))?;
         write_atomic(&self.path, text.as_bytes()).map_err(|e| ObserverError(Box::new(e)))
     }
 }

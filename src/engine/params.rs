@@ -6,7 +6,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{at_least, in_closed, in_closed_open, in_open, in_open_closed, non_negative, require, RangeError, Validate};
+use crate::config::{
+    at_least, in_closed, in_closed_open, in_open, in_open_closed, non_negative, require, RangeError, Validate,
+};
 use crate::equations::eq4_fit_q::WeightScheme;
 
 /// How the learner explores during the generation's episodes.
@@ -72,13 +74,21 @@ impl Validate for LearningParams {
         in_closed_open("gamma", self.gamma, 0.0, 1.0)?;
         match self.exploration {
             Exploration::EpsilonGreedy { epsilon } => in_closed("exploration.epsilon", epsilon, 0.0, 1.0)?,
-            Exploration::Boltzmann { temperature } => {
-                require(temperature.is_finite() && temperature > 0.0, "exploration.temperature", temperature, "finite and > 0")?
-            }
+            Exploration::Boltzmann { temperature } => require(
+                temperature.is_finite() && temperature > 0.0,
+                "exploration.temperature",
+                temperature,
+                "finite and > 0",
+            )?,
         }
         at_least("episodes", self.episodes, 1)?;
         at_least("max_steps", self.max_steps, 1)?;
-        require(self.penalty.is_finite() && self.penalty < 0.0, "penalty", self.penalty, "finite and < 0")?;
+        require(
+            self.penalty.is_finite() && self.penalty < 0.0,
+            "penalty",
+            self.penalty,
+            "finite and < 0",
+        )?;
         in_open("p", self.p, 0.0, 1.0)?;
         if let WeightScheme::Blend { special } = self.weights {
             in_closed("weights.special", special, 0.0, 1.0)?;
@@ -197,9 +207,15 @@ mod tests {
 
     #[test]
     fn out_of_range_names_the_field() {
-        let bad = LearningParams { gamma: 1.0, ..Default::default() };
+        let bad = LearningParams {
+            gamma: 1.0,
+            ..Default::default()
+        };
         assert_eq!(bad.validate().unwrap_err().field, "gamma");
-        let bad = GaParams { elite: 101, ..Default::default() };
+        let bad = GaParams {
+            elite: 101,
+            ..Default::default()
+        };
         assert_eq!(bad.validate().unwrap_err().field, "elite");
     }
 }

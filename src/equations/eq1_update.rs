@@ -67,15 +67,7 @@ pub fn q_update(q: f64, target: f64, alpha: f64) -> f64 {
 /// # Panics
 ///
 /// If `s`, `a` or `next_state` is out of range for `table`.
-pub fn update(
-    table: &mut QTable,
-    s: usize,
-    a: usize,
-    reward: f64,
-    next_state: Option<usize>,
-    alpha: f64,
-    gamma: f64,
-) {
+pub fn update(table: &mut QTable, s: usize, a: usize, reward: f64, next_state: Option<usize>, alpha: f64, gamma: f64) {
     let max_next = next_state.map(|s_next| table.v_max(s_next));
     let target = q_target(reward, max_next, gamma);
     let q = q_update(table.get(s, a), target, alpha);

@@ -119,8 +119,7 @@ mod tests {
     /// A row of equal penalties [-3, -3] is all V_min → [0, 0].
     #[test]
     fn all_negative_row() {
-        let t =
-            QTable::from_rows(&[vec![-1.0, -4.0, -2.0], vec![-3.0, -3.0, -3.0]]).expect("finite");
+        let t = QTable::from_rows(&[vec![-1.0, -4.0, -2.0], vec![-3.0, -3.0, -3.0]]).expect("finite");
         let n = normalise(&t, 0.5);
         assert_eq!(n.row(0), &[0.375, 0.0, 0.25]);
         assert_eq!(n.row(1), &[0.0, 0.0, 0.0]);
@@ -153,10 +152,7 @@ mod tests {
     #[test]
     fn single_action_rows() {
         let t = QTable::from_rows(&[vec![5.0], vec![0.0], vec![-5.0]]).expect("finite");
-        assert_eq!(
-            normalise(&t, 0.3).rows(),
-            vec![vec![1.0], vec![0.3], vec![0.0]]
-        );
+        assert_eq!(normalise(&t, 0.3).rows(), vec![vec![1.0], vec![0.3], vec![0.0]]);
     }
 
     /// EQ2.R6: p outside (0, 1) is outside the domain (checked in debug builds).

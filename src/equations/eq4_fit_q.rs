@@ -142,10 +142,7 @@ mod tests {
     #[test]
     fn hand_example() {
         let q = q_norm();
-        assert_eq!(
-            fit_q(&q, &weights(WeightScheme::Special, 3)),
-            vec![1.0, 1.0]
-        );
+        assert_eq!(fit_q(&q, &weights(WeightScheme::Special, 3)), vec![1.0, 1.0]);
         let general = fit_q(&q, &weights(WeightScheme::General, 3));
         assert_relative_eq!(general[0], 0.75, max_relative = 1e-15);
         assert_relative_eq!(general[1], 1.25 / 3.0, max_relative = 1e-15);
@@ -159,8 +156,7 @@ mod tests {
     /// [0.5, 0.5, 0.2]: 0.2·0.5 + 0.3·0.5 + 0.5·0.4 = 0.45, bit for bit the same.
     #[test]
     fn ties_do_not_matter() {
-        let t =
-            QTable::from_rows(&[vec![0.5, 0.2], vec![0.5, 0.5], vec![0.2, 0.5]]).expect("finite");
+        let t = QTable::from_rows(&[vec![0.5, 0.2], vec![0.5, 0.5], vec![0.2, 0.5]]).expect("finite");
         let fit = fit_q(&t, &[0.2, 0.3, 0.5]);
         assert_eq!(fit[0], fit[1]);
         assert_relative_eq!(fit[0], 0.45, max_relative = 1e-15);
@@ -220,10 +216,7 @@ mod tests {
     /// EQ4.R5: the default is the even blend, and it reads from RON.
     #[test]
     fn default_is_even_blend() {
-        assert_eq!(
-            WeightScheme::default(),
-            WeightScheme::Blend { special: 0.5 }
-        );
+        assert_eq!(WeightScheme::default(), WeightScheme::Blend { special: 0.5 });
         let parsed: WeightScheme = ron::from_str("Blend(special: 0.5)").expect("valid RON");
         assert_eq!(parsed, WeightScheme::default());
     }

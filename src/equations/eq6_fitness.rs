@@ -28,15 +28,8 @@ pub fn fitness(fit_q: &[f64], fit_u: &[f64], k_f: f64) -> Vec<f64> {
         fit_u.len(),
         "eq. (6) needs fit_Q and fit_u for the same actions"
     );
-    debug_assert!(
-        k_f.is_finite() && k_f >= 0.0,
-        "k_f = {k_f} is not finite and >= 0"
-    );
-    fit_q
-        .iter()
-        .zip(fit_u)
-        .map(|(&q, &u)| q + k_f * u)
-        .collect()
+    debug_assert!(k_f.is_finite() && k_f >= 0.0, "k_f = {k_f} is not finite and >= 0");
+    fit_q.iter().zip(fit_u).map(|(&q, &u)| q + k_f * u).collect()
 }
 
 #[cfg(test)]

@@ -31,13 +31,7 @@ use crate::qtable::QTable;
 /// # Panics
 ///
 /// If `counts.len()` differs from `table.n_actions()`.
-pub fn fitness_of_table(
-    table: &QTable,
-    counts: &[u64],
-    p: f64,
-    scheme: eq4_fit_q::WeightScheme,
-    k_f: f64,
-) -> Vec<f64> {
+pub fn fitness_of_table(table: &QTable, counts: &[u64], p: f64, scheme: eq4_fit_q::WeightScheme, k_f: f64) -> Vec<f64> {
     assert_eq!(
         counts.len(),
         table.n_actions(),
@@ -89,13 +83,7 @@ mod tests {
         let naive = |a: f64, b: f64, t: f64| (1.0 - t) * a + t * b;
         assert_ne!(naive(0.1, 0.1, 0.3), 0.1, "the case this helper exists for");
         assert_eq!(lerp(0.1, 0.1, 0.3), 0.1);
-        for (a, b) in [
-            (0.1, 0.7),
-            (0.7, 0.1),
-            (-3.0, 2.5),
-            (2.5, -3.0),
-            (-1.0, -0.2),
-        ] {
+        for (a, b) in [(0.1, 0.7), (0.7, 0.1), (-3.0, 2.5), (2.5, -3.0), (-1.0, -0.2)] {
             assert_eq!(lerp(a, b, 0.0), a);
             assert_eq!(lerp(a, b, 1.0), b);
             for k in 0..=100 {
@@ -118,13 +106,7 @@ mod tests {
         //   fit_Q(a0) = 0.5·1 + 0.5·(1.5/2) = 0.875; fit_Q(a1) = 0.5·1 + 0.5·(1/2) = 0.75.
         // counts [3, 1] → fit_u = [0.75, 0.25]; k_f = 2 → fit = [2.375, 1.25].
         let q = QTable::from_rows(&[vec![2.0, -1.0], vec![0.0, 4.0]]).expect("finite");
-        let fit = fitness_of_table(
-            &q,
-            &[3, 1],
-            0.5,
-            eq4_fit_q::WeightScheme::Blend { special: 0.5 },
-            2.0,
-        );
+        let fit = fitness_of_table(&q, &[3, 1], 0.5, eq4_fit_q::WeightScheme::Blend { special: 0.5 }, 2.0);
         assert_eq!(fit, vec![2.375, 1.25]);
     }
 }

@@ -138,12 +138,7 @@ impl Validate for ArmParams {
         positive("link_length", self.link_length)?;
         positive("link_mass", self.link_mass)?;
         positive("gravity", self.gravity)?;
-        require(
-            (2..=256).contains(&self.levels),
-            "levels",
-            self.levels,
-            "in [2, 256]",
-        )?;
+        require((2..=256).contains(&self.levels), "levels", self.levels, "in [2, 256]")?;
         require(self.min_deg.is_finite(), "min_deg", self.min_deg, "finite")?;
         positive("step_deg", self.step_deg)?;
         for (deg, what) in [(-90.0, "-90"), (0.0, "0"), (90.0, "+90")] {
@@ -199,12 +194,7 @@ impl ReferencePose {
                     deg.len(),
                     &format!("{n_links} angles (one per joint)"),
                 )?;
-                require(
-                    deg.iter().all(|d| d.is_finite()),
-                    "Angles",
-                    deg,
-                    "finite angles",
-                )?;
+                require(deg.iter().all(|d| d.is_finite()), "Angles", deg, "finite angles")?;
                 Ok(deg.iter().map(|d| d.to_radians()).collect())
             }
         }
@@ -302,12 +292,7 @@ impl Arm {
 
     /// The level whose angle is `deg` degrees (within $10^{-9}$ of a step), if any.
     pub fn level_of_deg(&self, deg: f64) -> Option<u8> {
-        level_of(
-            self.params.min_deg,
-            self.params.step_deg,
-            self.params.levels,
-            deg,
-        )
+        level_of(self.params.min_deg, self.params.step_deg, self.params.levels, deg)
     }
 
     /// The 0° level (used to pad short configurations); level 0 if 0° is not a level.
@@ -503,12 +488,7 @@ impl Arm {
         if k >= d {
             self.deg_at(plan.from[i] + plan.dir[i] * d as f64, 0.0, 0, plan.m)
         } else {
-            self.deg_at(
-                plan.from[i] + plan.dir[i] * k as f64,
-                plan.dir[i],
-                r,
-                plan.m,
-            )
+            self.deg_at(plan.from[i] + plan.dir[i] * k as f64, plan.dir[i], r, plan.m)
         }
     }
 
@@ -520,13 +500,7 @@ impl Arm {
     /// ([`Arm::holds`]) and every level step passes this check: this is exactly
     /// [`Arm::check_move`] (bit for bit the same samples), split so that callers that
     /// enumerate many moves can cache per-step results.
-    pub fn check_step(
-        &self,
-        grid: &[u8],
-        dir: &[i8],
-        limit: f64,
-        max_step_deg: f64,
-    ) -> Option<(usize, usize, f64)> {
+    pub fn check_step(&self, grid: &[u8], dir: &[i8], limit: f64, max_step_deg: f64) -> Option<(usize, usize, f64)> {
         let n = self.n_links();
         let m = self.substeps(max_step_deg);
         let bound = limit * (1.0 + LIMIT_REL_TOL);
@@ -680,12 +654,8 @@ mod tests {
             .torque_limit(&ReferencePose::FirstKHorizontal { k: 0 })
             .abs()
             .lt(&1e-12));
-        assert!(a
-            .torque_limit(&ReferencePose::FirstKHorizontal { k: 11 })
-            .is_nan());
-        assert!(a
-            .try_torque_limit(&ReferencePose::Angles(vec![0.0]))
-            .is_err());
+        assert!(a.torque_limit(&ReferencePose::FirstKHorizontal { k: 11 }).is_nan());
+        assert!(a.try_torque_limit(&ReferencePose::Angles(vec![0.0])).is_err());
     }
 
     // ARM.P12: defaults validate; bad fields are named; levels map to the task's poses.
@@ -722,10 +692,7 @@ mod tests {
         assert!(a.max_abs_torque(&[f64::NAN, 0.0, 0.0]).is_nan());
         assert!(!a.holds(&[f64::NAN, 0.0, 0.0], 100.0));
         let h = a.hanging();
-        assert!(matches!(
-            a.check_move(&h, &h, f64::NAN, 1.0),
-            MoveCheck::Blocked { .. }
-        ));
+        assert!(matches!(a.check_move(&h, &h, f64::NAN, 1.0), MoveCheck::Blocked { .. }));
     }
 
     // ARM.P7: K M + 1 samples; resolution NaN/<=0 -> 1 deg, infinite -> grid only, capped.

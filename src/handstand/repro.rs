@@ -21,8 +21,8 @@ use crate::engine::observers::{Checkpoint, Progress};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
 use crate::plot::{self, Axis, Band, Frame, Series, Style};
 use crate::repro::{
-    gain_size_bands, gain_size_chart, load_config, rate_claims, write_claims, write_csv, write_records, write_ron, write_text,
-    ReproError, RunOptions,
+    gain_size_bands, gain_size_chart, load_config, rate_claims, write_claims, write_csv, write_records, write_ron,
+    write_text, ReproError, RunOptions,
 };
 use crate::stats::Rate;
 
@@ -59,7 +59,10 @@ pub struct Sweep {
 impl Default for Sweep {
     fn default() -> Self {
         Self {
-            references: [1, 2, 3, 4, 5, 6, 8, 10].into_iter().map(|k| ReferencePose::FirstKHorizontal { k }).collect(),
+            references: [1, 2, 3, 4, 5, 6, 8, 10]
+                .into_iter()
+                .map(|k| ReferencePose::FirstKHorizontal { k })
+                .collect(),
             seeds: 10,
         }
     }
@@ -224,7 +227,11 @@ pub fn run_seed(
     let records = q.state().records.clone();
     let behaviour = match last {
         Some(o) => o.behaviour,
-        None => return Err(ReproError::Other("the run had no generation left to run (already finished?)".into())),
+        None => {
+            return Err(ReproError::Other(
+                "the run had no generation left to run (already finished?)".into(),
+            ))
+        }
     };
     let claims = judge(cfg, &records, &behaviour, &mut q.body);
     let distinct_moves = q.body.visited().len();
@@ -386,7 +393,13 @@ pub fn figure(cfg: &HandstandConfig, opts: &RunOptions) -> Result<(SeedResult, A
     };
     let mut progress = Progress::new("handstand", cfg.qdsega.ga.generations, opts.quiet);
     let mut checkpoint = Checkpoint { path: checkpoint_path };
-    let (single, body) = run_seed(cfg, &cfg.reference, cfg.seed, &mut [&mut progress, &mut checkpoint], resume)?;
+    let (single, body) = run_seed(
+        cfg,
+        &cfg.reference,
+        cfg.seed,
+        &mut [&mut progress, &mut checkpoint],
+        resume,
+    )?;
     drop(progress);
     write_records(&dir.join("generations.csv"), &single.records)?;
     write_behaviour(&dir.join("behaviour.ron"), &body.arm, &single.behaviour)?;
@@ -402,7 +415,10 @@ pub fn config(opts: &RunOptions) -> Result<HandstandConfig, ReproError> {
         cfg.seed = s;
     }
     if let Some(r) = &opts.seeds {
-        cfg.seeds = SeedRange { first: r.start, count: (r.end - r.start) as usize };
+        cfg.seeds = SeedRange {
+            first: r.start,
+            count: (r.end - r.start) as usize,
+        };
     }
     Ok(cfg)
 }

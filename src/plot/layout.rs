@@ -65,18 +65,12 @@ impl Range {
     }
 
     /// The axis's fixed range, or the padded extent of `values` (default `0..1` if none).
-    pub fn for_axis(
-        axis: &Axis,
-        values: impl IntoIterator<Item = f64>,
-    ) -> Result<Range, PlotError> {
+    pub fn for_axis(axis: &Axis, values: impl IntoIterator<Item = f64>) -> Result<Range, PlotError> {
         let range = match axis.range {
             Some((lo, hi)) => {
                 if !(lo.is_finite() && hi.is_finite() && lo < hi) {
                     return Err(PlotError::Invalid {
-                        what: format!(
-                            "axis `{}` has range ({lo}, {hi}); need finite lo < hi",
-                            axis.label
-                        ),
+                        what: format!("axis `{}` has range ({lo}, {hi}); need finite lo < hi", axis.label),
                     });
                 }
                 Range { lo, hi }
@@ -284,12 +278,7 @@ pub(super) fn title(svg: &mut Svg, cell: &Rect, text: &str, size: f64) {
         bold: true,
         ..Font::new(size, Anchor::Middle)
     };
-    svg.text(
-        (0.5 * (cell.x0 + cell.x1), cell.y0 + 1.4 * size),
-        text,
-        &font,
-        INK,
-    );
+    svg.text((0.5 * (cell.x0 + cell.x1), cell.y0 + 1.4 * size), text, &font, INK);
 }
 
 /// A vertical axis drawn by [`axes`].
@@ -300,14 +289,7 @@ pub(super) struct VAxis<'a> {
 
 /// The shared axes frame: grid, frame, ticks, tick labels and axis labels for the bottom and
 /// left axes of `plot`, and optionally a right axis with its own range (on the same pixels).
-pub(super) fn axes(
-    svg: &mut Svg,
-    plot: &Plot,
-    x_label: &str,
-    y_label: &str,
-    right: Option<&VAxis>,
-    fonts: &Fonts,
-) {
+pub(super) fn axes(svg: &mut Svg, plot: &Plot, x_label: &str, y_label: &str, right: Option<&VAxis>, fonts: &Fonts) {
     let r = plot.rect;
     let grid = Stroke::solid(GRID, 1.0);
     let tick_stroke = Stroke::solid(FRAME, 1.0);
@@ -326,12 +308,7 @@ pub(super) fn axes(
     for (v, label) in &xt {
         let x = plot.px_x(*v);
         svg.line((x, r.y1), (x, r.y1 + 4.0), &tick_stroke);
-        svg.text(
-            (x, r.y1 + 6.0 + fonts.tick),
-            label,
-            &tick_font(Anchor::Middle),
-            INK,
-        );
+        svg.text((x, r.y1 + 6.0 + fonts.tick), label, &tick_font(Anchor::Middle), INK);
     }
     let x_mid = 0.5 * (r.x0 + r.x1);
     let label_font = |anchor, vertical| Font {
@@ -345,32 +322,23 @@ pub(super) fn axes(
         INK,
     );
     // Vertical axes: ticks on their side, and the axis label just beyond the widest tick label.
-    let mut vertical =
-        |ticks: &[(f64, String)], map: &dyn Fn(f64) -> f64, label: &str, left: bool| {
-            let (edge, dir) = if left { (r.x0, -1.0) } else { (r.x1, 1.0) };
-            let anchor = if left { Anchor::End } else { Anchor::Start };
-            let mut widest: f64 = 0.0;
-            for (v, text) in ticks {
-                let y = map(*v);
-                svg.line((edge, y), (edge + 4.0 * dir, y), &tick_stroke);
-                svg.text(
-                    (edge + 6.0 * dir, y + 0.35 * fonts.tick),
-                    text,
-                    &tick_font(anchor),
-                    INK,
-                );
-                widest = widest.max(svg::text_width(text, fonts.tick));
-            }
-            let x = edge + dir * (6.0 + widest + 6.0) + if left { 0.0 } else { fonts.label };
-            let y_mid = 0.5 * (r.y0 + r.y1);
-            svg.text((x, y_mid), label, &label_font(Anchor::Middle, true), INK);
-        };
+    let mut vertical = |ticks: &[(f64, String)], map: &dyn Fn(f64) -> f64, label: &str, left: bool| {
+        let (edge, dir) = if left { (r.x0, -1.0) } else { (r.x1, 1.0) };
+        let anchor = if left { Anchor::End } else { Anchor::Start };
+        let mut widest: f64 = 0.0;
+        for (v, text) in ticks {
+            let y = map(*v);
+            svg.line((edge, y), (edge + 4.0 * dir, y), &tick_stroke);
+            svg.text((edge + 6.0 * dir, y + 0.35 * fonts.tick), text, &tick_font(anchor), INK);
+            widest = widest.max(svg::text_width(text, fonts.tick));
+        }
+        let x = edge + dir * (6.0 + widest + 6.0) + if left { 0.0 } else { fonts.label };
+        let y_mid = 0.5 * (r.y0 + r.y1);
+        svg.text((x, y_mid), label, &label_font(Anchor::Middle, true), INK);
+    };
     vertical(&yt, &|v| plot.px_y(v), y_label, true);
     if let Some(axis) = right {
-        let rp = Plot {
-            y: axis.range,
-            ..*plot
-        };
+        let rp = Plot { y: axis.range, ..*plot };
         let rt = ticks(&axis.range, r.height() / 55.0);
         vertical(&rt, &|v| rp.px_y(v), axis.label, false);
     }
@@ -392,12 +360,7 @@ pub(super) fn draw_data(
     svg.begin_clip(&plot.rect.inset(-CLIP_MARGIN));
     for (i, band) in bands.iter().enumerate() {
         let upper = band.x.iter().zip(&band.hi).map(|(&x, &y)| plot.px([x, y]));
-        let lower = band
-            .x
-            .iter()
-            .zip(&band.lo)
-            .rev()
-            .map(|(&x, &y)| plot.px([x, y]));
+        let lower = band.x.iter().zip(&band.lo).rev().map(|(&x, &y)| plot.px([x, y]));
         let pts: Vec<_> = upper.chain(lower).collect();
         let fill = Fill {
             colour: colour(first_colour + i),
@@ -437,10 +400,7 @@ fn draw_styled(svg: &mut Svg, pts: &[(f64, f64)], style: Style, colour: &str) {
         }
         Style::LineWithCircles => {
             svg.polyline(pts, &line(None));
-            let fill = Fill {
-                colour,
-                opacity: 1.0,
-            };
+            let fill = Fill { colour, opacity: 1.0 };
             for &p in pts {
                 svg.circle(p, 2.6, Some(&fill), None);
             }
@@ -464,20 +424,12 @@ pub(super) struct Entry {
 }
 
 /// Legend entries for the named series and bands of one vertical axis, `suffix` appended.
-pub(super) fn entries(
-    series: &[Series],
-    bands: &[Band],
-    first_colour: usize,
-    suffix: &str,
-) -> Vec<Entry> {
+pub(super) fn entries(series: &[Series], bands: &[Band], first_colour: usize, suffix: &str) -> Vec<Entry> {
     let s = series
         .iter()
         .enumerate()
         .map(|(i, s)| (&s.name, Glyph::Series(s.style), i));
-    let b = bands
-        .iter()
-        .enumerate()
-        .map(|(i, b)| (&b.name, Glyph::Band, i));
+    let b = bands.iter().enumerate().map(|(i, b)| (&b.name, Glyph::Band, i));
     s.chain(b)
         .filter(|(name, _, _)| !name.is_empty())
         .map(|(name, glyph, i)| Entry {
@@ -537,29 +489,14 @@ fn draw_entry(svg: &mut Svg, e: &Entry, (x, y): (f64, f64), font: f64) {
 
 /// Draws a boxed legend inside `plot`, in whichever corner covers the fewest of the `drawn`
 /// pixel positions (ties go top-right, top-left, bottom-right, bottom-left).
-pub(super) fn legend_inside(
-    svg: &mut Svg,
-    plot: &Rect,
-    entries: &[Entry],
-    drawn: &[(f64, f64)],
-    font: f64,
-) {
+pub(super) fn legend_inside(svg: &mut Svg, plot: &Rect, entries: &[Entry], drawn: &[(f64, f64)], font: f64) {
     if entries.is_empty() {
         return;
     }
-    let w = entries
-        .iter()
-        .map(|e| entry_width(e, font))
-        .fold(0.0, f64::max)
-        + 16.0;
+    let w = entries.iter().map(|e| entry_width(e, font)).fold(0.0, f64::max) + 16.0;
     let h = entries.len() as f64 * row_height(font) + 8.0;
     let r = plot.inset(8.0);
-    let corners = [
-        (r.x1 - w, r.y0),
-        (r.x0, r.y0),
-        (r.x1 - w, r.y1 - h),
-        (r.x0, r.y1 - h),
-    ];
+    let corners = [(r.x1 - w, r.y0), (r.x0, r.y0), (r.x1 - w, r.y1 - h), (r.x0, r.y1 - h)];
     let boxes = corners.map(|(x0, y0)| Rect {
         x0,
         y0,
@@ -642,13 +579,7 @@ mod tests {
 
     #[test]
     fn tick_labels_have_the_steps_decimals() {
-        let t = ticks(
-            &Range {
-                lo: -0.01,
-                hi: 1.01,
-            },
-            6.0,
-        );
+        let t = ticks(&Range { lo: -0.01, hi: 1.01 }, 6.0);
         let labels: Vec<_> = t.iter().map(|(_, l)| l.as_str()).collect();
         assert_eq!(labels, ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
         let t = ticks(&Range { lo: 0.0, hi: 3.0e6 }, 3.0);

@@ -84,10 +84,7 @@ pub(super) fn push_num(buf: &mut String, v: f64) {
     let start = buf.len();
     let _ = write!(buf, "{v:.2}");
     if buf[start..].contains('.') {
-        let trimmed = buf[start..]
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .len();
+        let trimmed = buf[start..].trim_end_matches('0').trim_end_matches('.').len();
         buf.truncate(start + trimmed);
     }
     if &buf[start..] == "-0" {
@@ -240,13 +237,7 @@ impl Svg {
         self.buf.push_str("/>\n");
     }
 
-    pub fn circle(
-        &mut self,
-        (cx, cy): (f64, f64),
-        r: f64,
-        fill: Option<&Fill>,
-        stroke: Option<&Stroke>,
-    ) {
+    pub fn circle(&mut self, (cx, cy): (f64, f64), r: f64, fill: Option<&Fill>, stroke: Option<&Stroke>) {
         self.buf.push_str("<circle");
         self.attr_num("cx", cx);
         self.attr_num("cy", cy);
@@ -330,12 +321,7 @@ mod tests {
     #[test]
     fn text_is_escaped() {
         let mut s = Svg::new(10.0, 10.0);
-        s.text(
-            (0.0, 0.0),
-            "a<b & \"c\"",
-            &Font::new(10.0, Anchor::Start),
-            "#000",
-        );
+        s.text((0.0, 0.0), "a<b & \"c\"", &Font::new(10.0, Anchor::Start), "#000");
         assert!(s.finish().contains("a&lt;b &amp; &quot;c&quot;"));
     }
 

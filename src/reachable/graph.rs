@@ -238,17 +238,13 @@ impl<'a> MoveTable<'a> {
     }
 
     fn step_ok(&self, grid_index: usize, grid: &[u8], dir: &[i8]) -> bool {
-        let compute = || {
-            self.arm
-                .check_step(grid, dir, self.limit, self.max_step_deg)
-                .is_none()
-        };
+        let compute = || self.arm.check_step(grid, dir, self.limit, self.max_step_deg).is_none();
         let Some(cache) = &self.steps else {
             return compute();
         };
-        let code = dir.iter().fold(0usize, |acc, &d| {
-            acc * 3 + usize::from((d + 1).unsigned_abs())
-        });
+        let code = dir
+            .iter()
+            .fold(0usize, |acc, &d| acc * 3 + usize::from((d + 1).unsigned_abs()));
         let slot = &cache[grid_index * self.dirs + code];
         match slot.load(Ordering::Relaxed) {
             1 => true,
@@ -353,17 +349,14 @@ pub fn explore_with(
         distance[start] = Some(0);
         layers.push(1);
         let mut frontier = vec![start];
-        let mut unvisited: Vec<usize> = (0..configs)
-            .filter(|&i| i != start && oracle.holdable[i])
-            .collect();
+        let mut unvisited: Vec<usize> = (0..configs).filter(|&i| i != start && oracle.holdable[i]).collect();
         let mut depth = 0u32;
         while !frontier.is_empty() && !unvisited.is_empty() {
             if options.stop_at_goal && distance[goal].is_some() {
                 break;
             }
             depth += 1;
-            let frontier_configs: Vec<Vec<u8>> =
-                frontier.iter().map(|&f| config_of(arm, f)).collect();
+            let frontier_configs: Vec<Vec<u8>> = frontier.iter().map(|&f| config_of(arm, f)).collect();
             let found: Vec<(Option<usize>, u64)> = unvisited
                 .par_chunks(CHUNK)
                 .flat_map_iter(|chunk| {
@@ -481,10 +474,7 @@ pub fn first_k_limit(arm: &Arm, k: usize) -> f64 {
 }
 
 /// For each $k = 0..n$: the limit of the first-$k$ reference and the BFS optimum under it.
-pub fn sweep_k(
-    arm: &Arm,
-    max_step_deg: f64,
-) -> Result<Vec<(usize, f64, Option<usize>)>, GraphError> {
+pub fn sweep_k(arm: &Arm, max_step_deg: f64) -> Result<Vec<(usize, f64, Option<usize>)>, GraphError> {
     (0..=arm.n_links())
         .map(|k| {
             let limit = first_k_limit(arm, k);
@@ -506,10 +496,7 @@ pub fn sweep_k(
 /// the handstand reachable (the straight swing-up is then impossible, since its peak
 /// $\tfrac12 n^2\,mgl$ exceeds $\tau(k)$ for $k < n$), with that limit and the BFS optimum;
 /// `None` if no $k < n$ does (2 links).
-pub fn smallest_solvable_k(
-    arm: &Arm,
-    max_step_deg: f64,
-) -> Result<Option<(usize, f64, usize)>, GraphError> {
+pub fn smallest_solvable_k(arm: &Arm, max_step_deg: f64) -> Result<Option<(usize, f64, usize)>, GraphError> {
     for k in 0..arm.n_links() {
         let limit = first_k_limit(arm, k);
         let set = explore_with(
@@ -544,11 +531,7 @@ pub fn reduced_limit(arm: &Arm) -> f64 {
 /// Bisects for the smallest limit under which the handstand is reachable, to relative width
 /// `rel_tol` of `hi`: returns `(lo, hi)` with the task unsolvable at `lo`, solvable at `hi`.
 /// Starts from `(0, n^2/2 mgl)` (the straight swing-up's peak, always solvable in one move).
-pub fn solvable_threshold(
-    arm: &Arm,
-    max_step_deg: f64,
-    rel_tol: f64,
-) -> Result<(f64, f64), GraphError> {
+pub fn solvable_threshold(arm: &Arm, max_step_deg: f64, rel_tol: f64) -> Result<(f64, f64), GraphError> {
     let n = arm.n_links() as f64;
     let mut lo = 0.0;
     let mut hi = first_k_limit(arm, arm.n_links()).max(0.5 * n * n * arm.mgl());

@@ -228,8 +228,7 @@ pub fn holdable(arm: &Arm, q: &[f64], limit: f64) -> Verdict {
     match min_max_torque(arm, q) {
         LpOutcome::Solved { t, .. } => verdict_of(arm, t, limit),
         LpOutcome::Infeasible => Verdict::Unresolved(
-            "PrimalInfeasible (the equilibrium equations always have a solution: solver failure)"
-                .to_owned(),
+            "PrimalInfeasible (the equilibrium equations always have a solution: solver failure)".to_owned(),
         ),
         LpOutcome::Unresolved(s) => Verdict::Unresolved(s),
     }
@@ -352,9 +351,7 @@ pub fn cross_check_pose(arm: &Arm, q: &[f64], limit: f64, tally: &mut CrossCheck
         LpOutcome::Infeasible => {
             tally.unresolved += 1;
             if tally.unresolved_examples.len() < MAX_UNRESOLVED_EXAMPLES {
-                tally
-                    .unresolved_examples
-                    .push((pose(), "PrimalInfeasible".to_owned()));
+                tally.unresolved_examples.push((pose(), "PrimalInfeasible".to_owned()));
             }
             return;
         }
@@ -408,14 +405,7 @@ pub fn cross_check_pose(arm: &Arm, q: &[f64], limit: f64, tally: &mut CrossCheck
 
 /// Cross-checks every sample of the stepping-motor move `from → to`
 /// ([`Arm::move_samples`]) and adds the results to `tally`.
-pub fn cross_check_move(
-    arm: &Arm,
-    from: &[u8],
-    to: &[u8],
-    limit: f64,
-    max_step_deg: f64,
-    tally: &mut CrossCheck,
-) {
+pub fn cross_check_move(arm: &Arm, from: &[u8], to: &[u8], limit: f64, max_step_deg: f64, tally: &mut CrossCheck) {
     for q in arm.move_samples(from, to, max_step_deg) {
         cross_check_pose(arm, &q, limit, tally);
     }
@@ -450,17 +440,11 @@ mod tests {
         let q = arm.reference_angles(&r).unwrap_or_default();
         assert!(matches!(holdable(&arm, &q, lim), Verdict::Marginal { .. }));
         assert_eq!(holdable(&arm, &[0.0; 10], lim), Verdict::NotHoldable);
-        assert_eq!(
-            holdable(&arm, &arm.angles(&arm.hanging()), lim),
-            Verdict::Holdable
-        );
+        assert_eq!(holdable(&arm, &arm.angles(&arm.hanging()), lim), Verdict::Holdable);
         assert!(matches!(
             min_max_torque(&arm, &[f64::NAN; 10]),
             LpOutcome::Unresolved(_)
         ));
-        assert!(matches!(
-            holdable(&arm, &[0.0; 10], f64::NAN),
-            Verdict::Unresolved(_)
-        ));
+        assert!(matches!(holdable(&arm, &[0.0; 10], f64::NAN), Verdict::Unresolved(_)));
     }
 }

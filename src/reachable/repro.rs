@@ -81,7 +81,16 @@ impl Default for ReachableConfig {
     fn default() -> Self {
         Self {
             max_step_deg: 1.0,
-            reduced: vec![Reduced { n_links: 2, limit: Some(1.6) }, Reduced { n_links: 3, limit: None }],
+            reduced: vec![
+                Reduced {
+                    n_links: 2,
+                    limit: Some(1.6),
+                },
+                Reduced {
+                    n_links: 3,
+                    limit: None,
+                },
+            ],
             qdsega: QdsegaParams::default(),
             seeds: (1, 10),
             move_sample: Some(300),
@@ -98,7 +107,12 @@ impl Validate for ReachableConfig {
     fn validate(&self) -> Result<(), RangeError> {
         in_closed("max_step_deg", self.max_step_deg, f64::MIN_POSITIVE, 1.0)?;
         for (i, r) in self.reduced.iter().enumerate() {
-            crate::config::require((1..=4).contains(&r.n_links), &format!("reduced[{i}].n_links"), r.n_links, "in 1..=4")?;
+            crate::config::require(
+                (1..=4).contains(&r.n_links),
+                &format!("reduced[{i}].n_links"),
+                r.n_links,
+                "in 1..=4",
+            )?;
             if let Some(l) = r.limit {
                 crate::config::positive(&format!("reduced[{i}].limit"), l)?;
             }
@@ -107,7 +121,12 @@ impl Validate for ReachableConfig {
         at_least("seeds.1", self.seeds.1, 1)?;
         at_least("directions", self.directions, 3)?;
         in_closed("min_success_rate", self.min_success_rate, 0.0, 1.0)?;
-        crate::config::require(self.max_median_ratio >= 1.0, "max_median_ratio", self.max_median_ratio, ">= 1")
+        crate::config::require(
+            self.max_median_ratio >= 1.0,
+            "max_median_ratio",
+            self.max_median_ratio,
+            ">= 1",
+        )
     }
 }
 
@@ -175,7 +194,14 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
             .map(|&seed| {
                 let body = ArmBody::new(arm.clone(), limit, cfg.max_step_deg);
                 // The BFS goal is the handstand configuration itself: tip at full height.
-                let task = Handstand::new(arm.clone(), TaskParams { goal_height: 1.0, ..TaskParams::default() }, cfg.qdsega.learning.gamma);
+                let task = Handstand::new(
+                    arm.clone(),
+                    TaskParams {
+                        goal_height: 1.0,
+                        ..TaskParams::default()
+                    },
+                    cfg.qdsega.learning.gamma,
+                );
                 let mut q = Qdsega::new(body, task, cfg.qdsega.clone(), seed);
                 let last = q.run(&mut []).ok().flatten()?;
                 let b = last.behaviour;
@@ -204,7 +230,10 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     write_csv(&dir.join("reduced.csv"), &rows)?;
 
     // 3. The 10-link handstand figure run, cross-checked.
-    let hcfg: HandstandConfig = hs::config(&RunOptions { config: None, ..opts.clone() })?;
+    let hcfg: HandstandConfig = hs::config(&RunOptions {
+        config: None,
+        ..opts.clone()
+    })?;
     let (run, body) = hs::run_seed(&hcfg, &hcfg.reference, hcfg.seed, &mut [], None)?;
     let arm = body.arm.clone();
     let limit = body.limit;
@@ -214,7 +243,12 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     for c in &configs {
         cross_check_pose(&arm, &arm.angles(c), limit, &mut tally);
     }
-    let mut moves: Vec<(Vec<u8>, Vec<u8>)> = run.behaviour.states.windows(2).map(|w| (w[0].clone(), w[1].clone())).collect();
+    let mut moves: Vec<(Vec<u8>, Vec<u8>)> = run
+        .behaviour
+        .states
+        .windows(2)
+        .map(|w| (w[0].clone(), w[1].clone()))
+        .collect();
     let others = visited.keys().filter(|k| !moves.contains(k));
     let mut sample_rng = rng::stream(cfg.sample_seed, 0);
     let chosen: Vec<&(Vec<u8>, Vec<u8>)> = match cfg.move_sample {
@@ -240,7 +274,9 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let mut tries = 0usize;
     while samples.len() < cfg.tip_samples && tries < cfg.tip_samples * 1000 {
         tries += 1;
-        let c: Vec<u8> = (0..arm.n_links()).map(|_| sample_rng.random_range(0..arm.levels() as u8)).collect();
+        let c: Vec<u8> = (0..arm.n_links())
+            .map(|_| sample_rng.random_range(0..arm.levels() as u8))
+            .collect();
         let q = arm.angles(&c);
         if arm.holds(&q, limit) {
             samples.push(arm.tip(&q));
@@ -301,7 +337,12 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
             &format!("R3-{}", r.n_links),
             "§6.1",
             "actuators too weak to swing the straight arm up, yet the handstand is possible",
-            format!("{}-link arm, limit {:.4}: fewest moves {}", r.n_links, r.limit, r.optimum.map_or("none (unreachable)".into(), |o| o.to_string())),
+            format!(
+                "{}-link arm, limit {:.4}: fewest moves {}",
+                r.n_links,
+                r.limit,
+                r.optimum.map_or("none (unreachable)".into(), |o| o.to_string())
+            ),
             "fewest moves exists and is ≥ 2".into(),
             r.optimum.is_some_and(|o| o >= 2),
         ));
@@ -316,7 +357,10 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
                 r.qdsega_runs,
                 r.median_ratio.map_or("-".into(), |m| format!("{m:.2}"))
             ),
-            format!("success rate ≥ {}, median ratio ≤ {}", cfg.min_success_rate, cfg.max_median_ratio),
+            format!(
+                "success rate ≥ {}, median ratio ≤ {}",
+                cfg.min_success_rate, cfg.max_median_ratio
+            ),
             rate >= cfg.min_success_rate && r.median_ratio.is_some_and(|m| m <= cfg.max_median_ratio),
         ));
     }
@@ -357,7 +401,9 @@ fn figure(bound: &[BoundPoint], samples: &[[f64; 2]], path: &[[f64; 2]], limit: 
         })
         .collect();
     Ok(plot::plane(
-        &format!("Holdable tips of the 10-link arm under |τ| ≤ {limit} m g l: SOCP outer bound, samples, acquired path"),
+        &format!(
+            "Holdable tips of the 10-link arm under |τ| ≤ {limit} m g l: SOCP outer bound, samples, acquired path"
+        ),
         &[],
         path,
         &[("base".into(), [0.0, 0.0])],

@@ -121,11 +121,9 @@ pub fn support(arm: &Arm, limit: f64, d: [f64; 2]) -> Result<BoundPoint, SocpErr
         verbose: false,
         ..DefaultSettings::default()
     };
-    let mut solver = DefaultSolver::new(&p, &c, &a, &b, &cones, settings).map_err(|e| {
-        SocpError::Unresolved {
-            d,
-            status: format!("setup error: {e}"),
-        }
+    let mut solver = DefaultSolver::new(&p, &c, &a, &b, &cones, settings).map_err(|e| SocpError::Unresolved {
+        d,
+        status: format!("setup error: {e}"),
     })?;
     solver.solve();
     if solver.solution.status != SolverStatus::Solved {
@@ -162,9 +160,7 @@ pub fn tip_bound(arm: &Arm, limit: f64, directions: usize) -> Result<Vec<BoundPo
 
 /// `true` iff $d\cdot p \le h(d) + $ `tol` for every point of `bound` (false on NaN).
 pub fn inside(bound: &[BoundPoint], p: [f64; 2], tol: f64) -> bool {
-    bound
-        .iter()
-        .all(|b| b.d[0] * p[0] + b.d[1] * p[1] <= b.h + tol)
+    bound.iter().all(|b| b.d[0] * p[0] + b.d[1] * p[1] <= b.h + tol)
 }
 
 #[cfg(test)]
@@ -181,13 +177,9 @@ mod tests {
     fn hand_derived_support_values() {
         let arm = Arm::new(&ArmParams::default());
         let lim = arm.torque_limit(&ReferencePose::FirstKHorizontal { k: 3 });
-        let right = support(&arm, lim, [1.0, 0.0])
-            .map(|b| b.h)
-            .unwrap_or(f64::NAN);
+        let right = support(&arm, lim, [1.0, 0.0]).map(|b| b.h).unwrap_or(f64::NAN);
         assert_relative_eq!(right, 7.0 + 1.0 / 7.5, max_relative = 1e-6);
-        let up = support(&arm, lim, [0.0, 2.0])
-            .map(|b| b.h)
-            .unwrap_or(f64::NAN);
+        let up = support(&arm, lim, [0.0, 2.0]).map(|b| b.h).unwrap_or(f64::NAN);
         assert_relative_eq!(up, 10.0, max_relative = 1e-6);
         assert!(matches!(
             support(&arm, f64::NAN, [1.0, 0.0]),

@@ -40,7 +40,11 @@ pub struct JointLevels {
 
 impl Default for JointLevels {
     fn default() -> Self {
-        Self { levels: 7, min_deg: -60.0, step_deg: 20.0 }
+        Self {
+            levels: 7,
+            min_deg: -60.0,
+            step_deg: 20.0,
+        }
     }
 }
 
@@ -50,7 +54,12 @@ impl Validate for JointLevels {
         require(self.min_deg.is_finite(), "min_deg", self.min_deg, "finite")?;
         positive("step_deg", self.step_deg)?;
         let max = self.min_deg + self.step_deg * (self.levels - 1) as f64;
-        require(self.min_deg >= -180.0 && max <= 180.0, "step_deg", self.step_deg, "levels within [-180°, 180°]")
+        require(
+            self.min_deg >= -180.0 && max <= 180.0,
+            "step_deg",
+            self.step_deg,
+            "levels within [-180°, 180°]",
+        )
     }
 }
 
@@ -87,7 +96,12 @@ pub struct SnakeBody {
 impl SnakeBody {
     /// A body of `model` with lower agents `lower` and levels `levels`.
     pub fn new(model: SnakeModel, lower: LowerAgentParams, levels: JointLevels) -> Self {
-        Self { model, lower, levels, memo: BTreeMap::new() }
+        Self {
+            model,
+            lower,
+            levels,
+            memo: BTreeMap::new(),
+        }
     }
 
     /// The state after the move `from` → `to` started at rest in the canonical pose, or
@@ -168,14 +182,22 @@ pub struct GoalParams {
 
 impl Default for GoalParams {
     fn default() -> Self {
-        Self { distance: 100.0, direction_deg: 0.0 }
+        Self {
+            distance: 100.0,
+            direction_deg: 0.0,
+        }
     }
 }
 
 impl Validate for GoalParams {
     fn validate(&self) -> Result<(), RangeError> {
         positive("distance", self.distance)?;
-        require(self.direction_deg.is_finite(), "direction_deg", self.direction_deg, "finite")
+        require(
+            self.direction_deg.is_finite(),
+            "direction_deg",
+            self.direction_deg,
+            "finite",
+        )
     }
 }
 
@@ -196,7 +218,9 @@ pub struct Locomotion {
 impl Locomotion {
     /// The task for `params`.
     pub fn new(params: &GoalParams) -> Self {
-        Self { goal: params.position() }
+        Self {
+            goal: params.position(),
+        }
     }
 
     /// Distance of the centre of mass from the goal, m.
@@ -207,7 +231,10 @@ impl Locomotion {
 
 impl Task<SnakeBody> for Locomotion {
     fn reward(&self, from: &SnakeState, to: &SnakeState, _l: &[u8]) -> Reward {
-        Reward { task: self.distance(from) - self.distance(to), shaping: 0.0 }
+        Reward {
+            task: self.distance(from) - self.distance(to),
+            shaping: 0.0,
+        }
     }
 
     fn is_goal(&self, _levels: &[u8], _s: &SnakeState) -> bool {
@@ -231,9 +258,20 @@ mod tests {
         let a = body.levels.angles(&from);
         let (psi, p) = (0.7, [1.5, -2.0]);
         let start = SnakeState::at_rest(&a, psi, p);
-        let MoveResult::Realised(via_memo) = body.try_move(&from, &start, &to) else { panic!("penalised") };
+        let MoveResult::Realised(via_memo) = body.try_move(&from, &start, &to) else {
+            panic!("penalised")
+        };
         let mut direct = start.clone();
-        let out = execute_move(&model, &body.lower, &mut direct, &a, &body.levels.angles(&to), 0.0, None).unwrap();
+        let out = execute_move(
+            &model,
+            &body.lower,
+            &mut direct,
+            &a,
+            &body.levels.angles(&to),
+            0.0,
+            None,
+        )
+        .unwrap();
         assert!(out.is_realised());
         for (x, y) in via_memo.theta.iter().zip(&direct.theta) {
             assert!((x - y).abs() < 1e-9);

@@ -146,11 +146,7 @@ impl SnakeState {
     /// $\theta_N = \bar\theta - \frac1N \sum_k k\,\phi_k$.
     pub fn at_rest(phi: &[f64], heading: f64, position: [f64; 2]) -> Self {
         let n = phi.len() + 1;
-        let weighted: f64 = phi
-            .iter()
-            .enumerate()
-            .map(|(k, f)| (k + 1) as f64 * f)
-            .sum();
+        let weighted: f64 = phi.iter().enumerate().map(|(k, f)| (k + 1) as f64 * f).sum();
         let mut theta = vec![0.0; n];
         theta[n - 1] = heading - weighted / n as f64;
         for i in (0..n - 1).rev() {
@@ -366,11 +362,7 @@ impl SnakeModel {
             let kt_row = &self.kt[i * n..(i + 1) * n];
             let mut xd = 0.0;
             let mut yd = 0.0;
-            for ((kt, w), (sj, cj)) in kt_row
-                .iter()
-                .zip(&s.theta_dot)
-                .zip(ws.sin.iter().zip(&ws.cos))
-            {
+            for ((kt, w), (sj, cj)) in kt_row.iter().zip(&s.theta_dot).zip(ws.sin.iter().zip(&ws.cos)) {
                 let a = kt * w;
                 xd += a * sj;
                 yd -= a * cj;
@@ -472,8 +464,7 @@ impl SnakeModel {
         let w = dt / 6.0;
         for i in 0..n {
             s.theta[i] += w * (k_vel[0][i] + 2.0 * k_vel[1][i] + 2.0 * k_vel[2][i] + k_vel[3][i]);
-            s.theta_dot[i] +=
-                w * (k_acc[0][i] + 2.0 * k_acc[1][i] + 2.0 * k_acc[2][i] + k_acc[3][i]);
+            s.theta_dot[i] += w * (k_acc[0][i] + 2.0 * k_acc[1][i] + 2.0 * k_acc[2][i] + k_acc[3][i]);
         }
         for c in 0..2 {
             let kv = &ws.k_pvel;
@@ -549,11 +540,7 @@ impl SnakeModel {
 
     /// Kinetic energy $\tfrac12\sum_i \big(m(\dot X_i^2 + \dot Y_i^2) + J\dot\theta_i^2\big)$ \[J\].
     pub fn kinetic_energy(&self, s: &SnakeState) -> f64 {
-        let trans: f64 = self
-            .link_velocities(s)
-            .iter()
-            .map(|v| v[0] * v[0] + v[1] * v[1])
-            .sum();
+        let trans: f64 = self.link_velocities(s).iter().map(|v| v[0] * v[0] + v[1] * v[1]).sum();
         let rot: f64 = s.theta_dot.iter().map(|w| w * w).sum();
         0.5 * (self.m * trans + self.j * rot)
     }
@@ -644,12 +631,7 @@ mod tests {
             ..SnakeParams::default()
         })
         .expect("valid");
-        for (i, j, v, k) in [
-            (0, 0, 0.5, 0.5),
-            (0, 1, 0.5, -0.5),
-            (1, 0, 0.5, 0.5),
-            (1, 1, 0.5, -0.5),
-        ] {
+        for (i, j, v, k) in [(0, 0, 0.5, 0.5), (0, 1, 0.5, -0.5), (1, 0, 0.5, 0.5), (1, 1, 0.5, -0.5)] {
             assert!((model.v(i, j) - v).abs() < 1e-15);
             assert!((model.k(i, j) - k).abs() < 1e-15);
         }

@@ -110,9 +110,7 @@ pub const MAX_GAIT_STEPS: f64 = 1e9;
 
 impl Validate for GaitParams {
     fn validate(&self) -> Result<(), RangeError> {
-        self.undulation
-            .validate()
-            .map_err(|e| e.within("undulation"))?;
+        self.undulation.validate().map_err(|e| e.within("undulation"))?;
         positive("duration", self.duration)?;
         require(
             self.transient.is_finite() && 0.0 <= self.transient && self.transient < self.duration,
@@ -172,11 +170,7 @@ pub struct GaitResult {
 ///
 /// # Errors
 /// [`GaitError::Params`] when `lp` or `gait` is out of range.
-pub fn simulate_gait(
-    model: &SnakeModel,
-    lp: &LowerAgentParams,
-    gait: &GaitParams,
-) -> Result<GaitResult, GaitError> {
+pub fn simulate_gait(model: &SnakeModel, lp: &LowerAgentParams, gait: &GaitParams) -> Result<GaitResult, GaitError> {
     lp.validate()?;
     gait.validate()?;
     require(
@@ -480,14 +474,8 @@ mod tests {
         };
         let g = grid.gaits();
         assert_eq!(g.len(), 8);
-        assert_eq!(
-            (g[1].amplitude, g[1].phase_offset, g[1].frequency),
-            (0.1, 1.0, 4.0)
-        );
-        assert_eq!(
-            (g[2].amplitude, g[2].phase_offset, g[2].frequency),
-            (0.1, 2.0, 3.0)
-        );
+        assert_eq!((g[1].amplitude, g[1].phase_offset, g[1].frequency), (0.1, 1.0, 4.0));
+        assert_eq!((g[2].amplitude, g[2].phase_offset, g[2].frequency), (0.1, 2.0, 3.0));
         assert_eq!(g[4].amplitude, 0.2);
     }
 

@@ -107,12 +107,7 @@ impl Validate for LowerAgentParams {
         positive("angle_tolerance", self.angle_tolerance)?;
         positive("rest_tolerance", self.rest_tolerance)?;
         positive("dt", self.dt)?;
-        in_closed(
-            "dt",
-            self.dt,
-            self.step_time / MAX_STEPS_PER_MOVE,
-            self.step_time,
-        )?;
+        in_closed("dt", self.dt, self.step_time / MAX_STEPS_PER_MOVE, self.step_time)?;
         Ok(())
     }
 }
@@ -282,11 +277,7 @@ fn check_input(
         ("state.theta_dot", state.theta_dot.len(), nj + 1),
     ] {
         if got != expected {
-            return Err(LowerError::WrongLength {
-                what,
-                expected,
-                got,
-            });
+            return Err(LowerError::WrongLength { what, expected, got });
         }
     }
     for (what, ok) in [
@@ -304,9 +295,7 @@ fn check_input(
 
 /// Whether every joint is within tolerance of `to` and at rest.
 fn settled(lp: &LowerAgentParams, phi: &[f64], phi_dot: &[f64], to: &[f64]) -> bool {
-    phi.iter()
-        .zip(to)
-        .all(|(p, t)| (p - t).abs() <= lp.angle_tolerance)
+    phi.iter().zip(to).all(|(p, t)| (p - t).abs() <= lp.angle_tolerance)
         && phi_dot.iter().all(|w| w.abs() <= lp.rest_tolerance)
 }
 
@@ -389,16 +378,14 @@ pub fn execute_move(
         return Ok(MoveOutcome::Realised { duration });
     }
     let worst = |v: &[f64]| {
-        v.iter()
-            .enumerate()
-            .fold((0, 0.0_f64), |(bi, bv), (i, &x)| {
-                // First index wins ties: a documented, order-independent rule.
-                if x.abs() > bv.abs() {
-                    (i, x)
-                } else {
-                    (bi, bv)
-                }
-            })
+        v.iter().enumerate().fold((0, 0.0_f64), |(bi, bv), (i, &x)| {
+            // First index wins ties: a documented, order-independent rule.
+            if x.abs() > bv.abs() {
+                (i, x)
+            } else {
+                (bi, bv)
+            }
+        })
     };
     let errors: Vec<f64> = phi.iter().zip(to).map(|(p, t)| p - t).collect();
     let (joint, error_rad) = worst(&errors);

@@ -47,7 +47,12 @@ pub struct SnakeClaims {
 
 impl Default for SnakeClaims {
     fn default() -> Self {
-        Self { s1_max_error_deg: 1.0, s2_min_progress: 0.1, s2_min_sign_changes: 2, min_rate: 0.5 }
+        Self {
+            s1_max_error_deg: 1.0,
+            s2_min_progress: 0.1,
+            s2_min_sign_changes: 2,
+            min_rate: 0.5,
+        }
     }
 }
 
@@ -107,7 +112,12 @@ impl Validate for SnakeConfig {
         at_least("seeds.1", self.seeds.1, 1)?;
         self.baseline.validate().map_err(|e| e.within("baseline"))?;
         crate::config::positive("baseline_duration", self.baseline_duration)?;
-        crate::config::in_closed_open("baseline_transient", self.baseline_transient, 0.0, self.baseline_duration)?;
+        crate::config::in_closed_open(
+            "baseline_transient",
+            self.baseline_transient,
+            0.0,
+            self.baseline_duration,
+        )?;
         non_negative("claims.s1_max_error_deg", self.claims.s1_max_error_deg)?;
         non_negative("claims.s2_min_progress", self.claims.s2_min_progress)?;
         in_closed("claims.min_rate", self.claims.min_rate, 0.0, 1.0)
@@ -161,7 +171,12 @@ pub fn replay(cfg: &SnakeConfig, body: &SnakeBody, levels: &[Vec<u8>]) -> Result
             .map_err(|e| ReproError::Other(format!("replay: {e}")))?;
         t += cfg.lower.step_time;
         let phi = model.joint_angles(&s);
-        r.end_error_deg.push(phi.iter().zip(&to).map(|(a, b)| (a - b).abs().to_degrees()).fold(0.0, f64::max));
+        r.end_error_deg.push(
+            phi.iter()
+                .zip(&to)
+                .map(|(a, b)| (a - b).abs().to_degrees())
+                .fold(0.0, f64::max),
+        );
         r.realised.push(matches!(out, MoveOutcome::Realised { .. }));
         r.desired_deg.push(to.iter().map(|x| x.to_degrees()).collect());
         r.com.push(s.p);
@@ -171,7 +186,13 @@ pub fn replay(cfg: &SnakeConfig, body: &SnakeBody, levels: &[Vec<u8>]) -> Result
     let nj = model.n_joints();
     r.sign_changes = (0..nj)
         .map(|j| {
-            let signs: Vec<f64> = r.desired_deg.iter().map(|d| d[j]).filter(|v| *v != 0.0).map(f64::signum).collect();
+            let signs: Vec<f64> = r
+                .desired_deg
+                .iter()
+                .map(|d| d[j])
+                .filter(|v| *v != 0.0)
+                .map(f64::signum)
+                .collect();
             signs.windows(2).filter(|w| w[0] != w[1]).count()
         })
         .collect();
@@ -210,20 +231,37 @@ fn make_body(cfg: &SnakeConfig) -> Result<SnakeBody, ReproError> {
 }
 
 /// Runs one seed.
-pub fn run_seed(cfg: &SnakeConfig, seed: u64, observers: &mut [&mut dyn Observer], resume: Option<RunState>) -> Result<(SeedResult, SnakeBody), ReproError> {
+pub fn run_seed(
+    cfg: &SnakeConfig,
+    seed: u64,
+    observers: &mut [&mut dyn Observer],
+    resume: Option<RunState>,
+) -> Result<(SeedResult, SnakeBody), ReproError> {
     let body = make_body(cfg)?;
     let task = Locomotion::new(&cfg.goal);
     let mut q = match resume {
         Some(st) => Qdsega::resume(body, task, cfg.qdsega.clone(), st),
         None => Qdsega::new(body, task, cfg.qdsega.clone(), seed),
     };
-    let last = q.run(observers)?.ok_or_else(|| ReproError::Other("the run had no generation left to run".into()))?;
+    let last = q
+        .run(observers)?
+        .ok_or_else(|| ReproError::Other("the run had no generation left to run".into()))?;
     let records = q.state().records.clone();
     let behaviour = last.behaviour;
     let replay = replay(cfg, &q.body, &behaviour.states)?;
     let claims = judge(cfg, &behaviour, &replay);
     let distinct_moves = q.body.distinct_moves();
-    Ok((SeedResult { seed, records, behaviour, replay, claims, distinct_moves }, q.body))
+    Ok((
+        SeedResult {
+            seed,
+            records,
+            behaviour,
+            replay,
+            claims,
+            distinct_moves,
+        },
+        q.body,
+    ))
 }
 
 /// Judges S1–S3.
@@ -245,8 +283,14 @@ pub fn judge(cfg: &SnakeConfig, b: &Behaviour, r: &Replay) -> Vec<Claim> {
             "S2",
             "Fig. 10",
             "a winding motion is realised and the robot gets closer to the goal",
-            format!("progress {:.3} m in {:.0} s; fewest sign changes of a joint {min_changes}", r.progress, r.duration),
-            format!("progress ≥ {} m and every joint changes sign ≥ {} times", c.s2_min_progress, c.s2_min_sign_changes),
+            format!(
+                "progress {:.3} m in {:.0} s; fewest sign changes of a joint {min_changes}",
+                r.progress, r.duration
+            ),
+            format!(
+                "progress ≥ {} m and every joint changes sign ≥ {} times",
+                c.s2_min_progress, c.s2_min_sign_changes
+            ),
             r.progress >= c.s2_min_progress && min_changes >= c.s2_min_sign_changes,
         ),
         Claim::new(
@@ -256,7 +300,11 @@ pub fn judge(cfg: &SnakeConfig, b: &Behaviour, r: &Replay) -> Vec<Claim> {
             format!(
                 "{} of {moves} moves realised in the continuous re-simulation{}",
                 r.realised.iter().filter(|x| **x).count(),
-                if b.penalised.is_some() { "; the greedy rollout ended in a penalty" } else { "" }
+                if b.penalised.is_some() {
+                    "; the greedy rollout ended in a penalty"
+                } else {
+                    ""
+                }
             ),
             "every move realised, no penalty".into(),
             moves > 0 && r.realised.iter().all(|x| *x) && b.penalised.is_none(),
@@ -302,7 +350,10 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let checkpoint_path = dir.join("checkpoint.ron");
     let resume = if opts.resume && checkpoint_path.exists() {
         let text = crate::io::read_text(&checkpoint_path)?;
-        Some(ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", checkpoint_path.display())))?)
+        Some(
+            ron::from_str(&text)
+                .map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", checkpoint_path.display())))?,
+        )
     } else {
         None
     };
@@ -316,11 +367,17 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     write_ron(&dir.join("behaviour.ron"), &(&single.behaviour, &single.replay))?;
     write_text(&dir.join("fig9.svg"), &fig9(&cfg, &single.replay)?)?;
     write_text(&dir.join("fig10.svg"), &fig10(&cfg, &single.replay)?)?;
-    write_text(&dir.join("fig_generations.svg"), &gain_size_chart("Snake — gain (m per step) and Q-table size", &single.records)?)?;
+    write_text(
+        &dir.join("fig_generations.svg"),
+        &gain_size_chart("Snake — gain (m per step) and Q-table size", &single.records)?,
+    )?;
 
     let t1 = Instant::now();
     let seeds: Vec<u64> = (cfg.seeds.0..cfg.seeds.0 + cfg.seeds.1 as u64).collect();
-    let results: Vec<SeedResult> = seeds.par_iter().map(|&s| run_seed(&cfg, s, &mut [], None).map(|r| r.0)).collect::<Result<_, _>>()?;
+    let results: Vec<SeedResult> = seeds
+        .par_iter()
+        .map(|&s| run_seed(&cfg, s, &mut [], None).map(|r| r.0))
+        .collect::<Result<_, _>>()?;
     let seeds_time = t1.elapsed();
     let rows: Vec<SeedRow> = results
         .iter()
@@ -340,7 +397,10 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
         .collect();
     write_csv(&dir.join("seeds.csv"), &rows)?;
     let runs: Vec<&[GenerationRecord]> = results.iter().map(|r| r.records.as_slice()).collect();
-    write_text(&dir.join("fig_generations_seeds.svg"), &gain_size_bands(&format!("Snake across {} seeds", results.len()), &runs)?)?;
+    write_text(
+        &dir.join("fig_generations_seeds.svg"),
+        &gain_size_bands(&format!("Snake across {} seeds", results.len()), &runs)?,
+    )?;
 
     // Baseline: the best lateral undulation under the same lower agents and joint range.
     let t2 = Instant::now();
@@ -353,7 +413,8 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
         goal_direction: cfg.goal.direction_deg.to_radians(),
         ..Default::default()
     };
-    let grid = grid_search(&body.model, &cfg.lower, &base, &cfg.baseline).map_err(|e| ReproError::Other(format!("baseline: {e}")))?;
+    let grid = grid_search(&body.model, &cfg.lower, &base, &cfg.baseline)
+        .map_err(|e| ReproError::Other(format!("baseline: {e}")))?;
     let baseline_time = t2.elapsed();
     let qdsega_speed = single.replay.progress / single.replay.duration.max(f64::MIN_POSITIVE);
     if let Some(best) = grid.best.map(|i| &grid.points[i]) {
@@ -397,7 +458,12 @@ pub fn fig9(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
     let tr = &r.trace;
     let panels: Vec<Panel> = (0..tr.actual.len())
         .map(|j| {
-            let pts = |v: &Vec<f64>| tr.t.iter().zip(v).map(|(t, x)| [*t, x.to_degrees()]).collect::<Vec<_>>();
+            let pts = |v: &Vec<f64>| {
+                tr.t.iter()
+                    .zip(v)
+                    .map(|(t, x)| [*t, x.to_degrees()])
+                    .collect::<Vec<_>>()
+            };
             let desired: Vec<[f64; 2]> = r
                 .desired_deg
                 .iter()
@@ -409,9 +475,21 @@ pub fn fig9(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
                 x: Axis::auto("time (s)"),
                 y: Axis::auto("angle (deg)"),
                 series: vec![
-                    Series { name: "desired state (upper agent)".into(), points: desired, style: Style::Circles },
-                    Series { name: "reference (lower agent)".into(), points: pts(&tr.reference[j]), style: Style::Dotted },
-                    Series { name: "response".into(), points: pts(&tr.actual[j]), style: Style::Line },
+                    Series {
+                        name: "desired state (upper agent)".into(),
+                        points: desired,
+                        style: Style::Circles,
+                    },
+                    Series {
+                        name: "reference (lower agent)".into(),
+                        points: pts(&tr.reference[j]),
+                        style: Style::Dotted,
+                    },
+                    Series {
+                        name: "response".into(),
+                        points: pts(&tr.actual[j]),
+                        style: Style::Line,
+                    },
                 ],
             }
         })
@@ -429,7 +507,10 @@ pub fn fig10(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
         .iter()
         .map(|c| {
             let n = c.len() as f64;
-            [c.iter().map(|p| p[0]).sum::<f64>() / n, c.iter().map(|p| p[1]).sum::<f64>() / n]
+            [
+                c.iter().map(|p| p[0]).sum::<f64>() / n,
+                c.iter().map(|p| p[1]).sum::<f64>() / n,
+            ]
         })
         .collect();
     let g = cfg.goal.position();
@@ -437,10 +518,16 @@ pub fn fig10(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
     let end = path.last().copied().unwrap_or([0.0, 0.0]);
     let arrow = [end[0] + 0.2 * g[0] / d, end[1] + 0.2 * g[1] / d];
     Ok(plot::plane(
-        &format!("Fig. 10 — realised locomotion ({:.2} m toward the goal in {:.0} s)", r.progress, r.duration),
+        &format!(
+            "Fig. 10 — realised locomotion ({:.2} m toward the goal in {:.0} s)",
+            r.progress, r.duration
+        ),
         &outlines,
         &path,
-        &[(format!("toward the goal ({:.0} m)", cfg.goal.distance), arrow), ("start".into(), path.first().copied().unwrap_or([0.0, 0.0]))],
+        &[
+            (format!("toward the goal ({:.0} m)", cfg.goal.distance), arrow),
+            ("start".into(), path.first().copied().unwrap_or([0.0, 0.0])),
+        ],
         None,
         &[],
     )?)
