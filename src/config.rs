@@ -191,6 +191,7 @@ mod tests {
 
     #[test]
     fn finds_the_line_of_a_nested_field() {
+        // CFG.R7
         let text = "(\n  learning: (\n    alpha: 2.0, // too big\n  ),\n)";
         assert_eq!(line_of_field(text, "learning.alpha"), 3);
         assert_eq!(line_of_field(text, "learning.gamma"), 0);

@@ -52,7 +52,8 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn handstand_outputs_are_byte_identical() {
-    // DET.R2: two runs with the same seed and config write the same bytes, SVGs included.
+    // DET.R2, HS.R7: two runs with the same seed and config write the same bytes, SVGs
+    // included.
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     run("handstand", SMALL_HANDSTAND, a.path());
     run("handstand", SMALL_HANDSTAND, b.path());
@@ -74,7 +75,7 @@ fn handstand_outputs_are_byte_identical() {
 
 #[test]
 fn snake_outputs_are_byte_identical() {
-    // DET.R2 for the snake.
+    // DET.R2, SNT.R5: the same for the snake.
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     run("snake", SMALL_SNAKE, a.path());
     run("snake", SMALL_SNAKE, b.path());
@@ -88,7 +89,7 @@ fn snake_outputs_are_byte_identical() {
 
 #[test]
 fn handstand_parallel_equals_serial() {
-    // DET.R1: seeds run in parallel give, in seed order, exactly the serial results.
+    // DET.R1, HS.R6: seeds run in parallel give, in seed order, exactly the serial results.
     let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
     let seeds = [1u64, 2, 3];
     let parallel = hs::run_seeds(&cfg, &cfg.reference, &seeds).unwrap();
@@ -101,7 +102,7 @@ fn handstand_parallel_equals_serial() {
 
 #[test]
 fn committed_handstand_figure_run_regenerates_identically() {
-    // DET.R3: the committed figure-seed results (generations.csv, behaviour.ron, fig6.svg,
+    // DET.R3, HS.R8: the committed figure-seed results (generations.csv, behaviour.ron, fig6.svg,
     // fig7.svg) are what the built-in config produces now. If this fails after a deliberate
     // change, rerun `cargo run --release -- reproduce all`, commit the results and say why
     // in REPORT.md.

@@ -183,6 +183,7 @@ mod tests {
 
     #[test]
     fn around_initial_with_rate_zero_is_all_initial() {
+        // GA.R4: no mutation → every individual is the initial state.
         let params = GaParams {
             initial: InitialPopulation::AroundInitial { gene_rate: 0.0 },
             population: 5,

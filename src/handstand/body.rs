@@ -176,3 +176,53 @@ impl Task<ArmBody> for Handstand {
         self.tip_height(levels) >= self.params.goal_height * self.length - 1e-9
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::handstand::arm::{ArmParams, ReferencePose};
+
+    fn task() -> (ArmBody, Handstand) {
+        let arm = Arm::new(&ArmParams::default());
+        let limit = arm.torque_limit(&ReferencePose::FirstKHorizontal { k: 3 });
+        (
+            ArmBody::new(arm.clone(), limit, 1.0),
+            Handstand::new(arm, TaskParams::default(), 0.9),
+        )
+    }
+
+    #[test]
+    fn goal_region_and_potential() {
+        // HS.R1: hanging has Φ = 0 and the handstand Φ = 1; q1 = 80° with the rest straight
+        // (tip 9.85 ≥ 9.5) is a goal, q1 = 70° (tip 9.40) is not.
+        let (body, t) = task();
+        let hang = body.arm.hanging();
+        let up = body.arm.handstand();
+        assert!(t.potential(&hang).abs() < 1e-12 && (t.potential(&up) - 1.0).abs() < 1e-12);
+        let mut c = up.clone();
+        c[0] -= 1;
+        assert!(t.is_goal(&c, &c));
+        c[0] -= 1;
+        assert!(!t.is_goal(&c, &c));
+    }
+
+    #[test]
+    fn reward_splits_task_and_shaping() {
+        // HS.R2: hanging → handstand earns task reward 1 and shaping 20·(0.9·1 − 0) = 18.
+        let (body, t) = task();
+        let r = t.reward(&body.arm.hanging(), &body.arm.handstand(), &[]);
+        assert_eq!(r.task, 1.0);
+        assert!((r.shaping - 18.0).abs() < 1e-9, "{r:?}");
+    }
+
+    #[test]
+    fn the_straight_swing_up_is_penalised_and_memoised() {
+        // HS.R3: under the default limit (25.5 m g l) the straight arm cannot swing up; the
+        // outcome is memoised (one distinct move however often it is asked).
+        let (mut body, _) = task();
+        let (h, u) = (body.arm.hanging(), body.arm.handstand());
+        assert_eq!(body.try_move(&h, &h, &u), MoveResult::Penalty);
+        assert_eq!(body.try_move(&h, &h, &u), MoveResult::Penalty);
+        assert_eq!((body.visited().len(), body.asked), (1, 2));
+    }
+}

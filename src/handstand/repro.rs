@@ -633,3 +633,73 @@ fn sweep_figure(rows: &[SweepRow]) -> Result<String, ReproError> {
         &[band],
     )?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(generation: usize, gain: f64, q_size: usize) -> GenerationRecord {
+        GenerationRecord {
+            generation,
+            gain,
+            greedy_gain: 0.0,
+            greedy_goal: false,
+            greedy_steps: 0,
+            q_states: 0,
+            q_actions: 0,
+            q_size,
+            steps: 100,
+            penalties: 0,
+            goal_episodes: u64::from(gain > 0.0),
+            best_fitness: 0.0,
+            mean_fitness: 0.0,
+        }
+    }
+
+    #[test]
+    fn claims_follow_the_paper_shaped_run() {
+        // HS.R4: a run shaped like the paper's Fig. 7 — gain 0 and size 4 000 in generation 1,
+        // 9 000 and success in generation 2, then the size falls to 5 000 with the gain kept —
+        // passes H1–H5; the behaviour decides H6.
+        let cfg = HandstandConfig::default();
+        let records = vec![
+            record(1, 0.0, 4000),
+            record(2, 0.2, 9000),
+            record(3, 0.25, 7000),
+            record(4, 0.25, 5000),
+        ];
+        let (mut body, _, _) = setup(&cfg, &cfg.reference);
+        let b = Behaviour {
+            states: vec![body.arm.hanging()],
+            rewards: vec![],
+            reached_goal: false,
+            penalised: None,
+        };
+        let claims = judge(&cfg, &records, &b, &mut body);
+        let verdicts: Vec<bool> = claims
+            .iter()
+            .map(|c| c.verdict == crate::claims::Verdict::Pass)
+            .collect();
+        assert_eq!(verdicts, [true, true, true, true, true, false], "{claims:#?}");
+    }
+
+    #[test]
+    fn claims_fail_when_never_solved() {
+        // HS.R5: a run that never reaches the goal fails H3, H4 and H6 and keeps H1.
+        let cfg = HandstandConfig::default();
+        let records = vec![record(1, 0.0, 4000), record(2, 0.0, 9000), record(3, 0.0, 9000)];
+        let (mut body, _, _) = setup(&cfg, &cfg.reference);
+        let b = Behaviour {
+            states: vec![body.arm.hanging()],
+            rewards: vec![],
+            reached_goal: false,
+            penalised: None,
+        };
+        let claims = judge(&cfg, &records, &b, &mut body);
+        let verdicts: Vec<bool> = claims
+            .iter()
+            .map(|c| c.verdict == crate::claims::Verdict::Pass)
+            .collect();
+        assert_eq!(verdicts, [true, true, false, false, true, false], "{claims:#?}");
+    }
+}

@@ -291,6 +291,7 @@ mod tests {
 
     #[test]
     fn straight_level_is_zero_degrees() {
+        // SNT.R4
         assert_eq!(JointLevels::default().straight(), 3);
         assert_eq!(JointLevels::default().angle(3), 0.0);
     }

@@ -92,13 +92,35 @@ impl Default for SnakeConfig {
             lower: LowerAgentParams::default(),
             levels: JointLevels::default(),
             goal: GoalParams::default(),
-            qdsega: QdsegaParams::default(),
+            qdsega: snake_qdsega(),
             seeds: (1, 8),
             baseline: GaitGrid::default(),
             baseline_duration: 20.0,
             baseline_transient: 5.0,
             claims: SnakeClaims::default(),
         }
+    }
+}
+
+/// The snake's upper agent: a small subset (population 20 of 2 401 actions), fewer and
+/// shorter-lived episodes than the handstand's (every new move is a 1-s simulation), and
+/// step mutations, since neighbouring joint levels are similar shapes.
+pub fn snake_qdsega() -> QdsegaParams {
+    use crate::engine::{GaParams, InitialPopulation, LearningParams, Mutation};
+    QdsegaParams {
+        learning: LearningParams {
+            episodes: 100,
+            max_steps: 20,
+            ..LearningParams::default()
+        },
+        ga: GaParams {
+            population: 20,
+            generations: 20,
+            initial: InitialPopulation::AroundInitial { gene_rate: 0.3 },
+            mutation_rate: 0.1,
+            mutation: Mutation::Step { max: 2 },
+            ..GaParams::default()
+        },
     }
 }
 
@@ -458,9 +480,11 @@ pub fn fig9(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
     let tr = &r.trace;
     let panels: Vec<Panel> = (0..tr.actual.len())
         .map(|j| {
+            // Every 10th sample (10 ms apart) is plenty for the eye and keeps the SVG small.
             let pts = |v: &Vec<f64>| {
                 tr.t.iter()
                     .zip(v)
+                    .step_by(10)
                     .map(|(t, x)| [*t, x.to_degrees()])
                     .collect::<Vec<_>>()
             };
