@@ -124,3 +124,32 @@ fn committed_handstand_figure_run_regenerates_identically() {
         );
     }
 }
+
+#[test]
+fn short_handstand_run_records_snapshot() {
+    // HS.R9: a golden snapshot of a short fixed-seed run's per-generation records, rounded
+    // to 1e-9 so the snapshot is about the algorithm, not the last bit of a sum. A change
+    // here means the learning or the GA draws changed: re-mint only for a deliberate
+    // change (`INSTA_UPDATE=always cargo test --test reproduce`) and say why in REPORT.md.
+    let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
+    let (result, _) = hs::run_seed(&cfg, &cfg.reference, 7, &mut [], None).unwrap();
+    let round = |x: f64| (x * 1e9).round() / 1e9;
+    let rows: Vec<_> = result
+        .records
+        .iter()
+        .map(|r| {
+            (
+                r.generation,
+                round(r.gain),
+                r.q_states,
+                r.q_actions,
+                r.q_size,
+                r.steps,
+                r.penalties,
+                r.goal_episodes,
+                round(r.best_fitness),
+            )
+        })
+        .collect();
+    insta::assert_ron_snapshot!("short_handstand_run", rows);
+}

@@ -401,9 +401,7 @@ fn figure(bound: &[BoundPoint], samples: &[[f64; 2]], path: &[[f64; 2]], limit: 
         })
         .collect();
     Ok(plot::plane(
-        &format!(
-            "Holdable tips of the 10-link arm under |τ| ≤ {limit} m g l: SOCP outer bound, samples, acquired path"
-        ),
+        &format!("10-link tips, |τ| ≤ {limit} m g l: SOCP bound, holdable samples, acquired path"),
         &[],
         path,
         &[("base".into(), [0.0, 0.0])],
