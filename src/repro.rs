@@ -111,6 +111,48 @@ pub fn parse_seed_range(text: &str) -> Result<Range<u64>, String> {
     Ok(a..b)
 }
 
+/// The saved run state at `path` when `resume` is asked and the file is there.
+pub fn load_checkpoint(path: &Path, resume: bool) -> Result<Option<crate::engine::RunState>, ReproError> {
+    if !(resume && path.exists()) {
+        return Ok(None);
+    }
+    let text = crate::io::read_text(path)?;
+    ron::from_str(&text)
+        .map(Some)
+        .map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", path.display())))
+}
+
+/// Seeds run in parallel for the rates.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SeedRange {
+    /// First seed.
+    pub first: u64,
+    /// Number of seeds, ≥ 1.
+    pub count: usize,
+}
+
+impl Default for SeedRange {
+    fn default() -> Self {
+        Self { first: 1, count: 20 }
+    }
+}
+
+impl SeedRange {
+    /// The seeds, in order.
+    pub fn seeds(&self) -> Vec<u64> {
+        (self.first..self.first + self.count as u64).collect()
+    }
+
+    /// The range given on the command line.
+    pub fn from_range(r: &Range<u64>) -> Self {
+        Self {
+            first: r.start,
+            count: (r.end - r.start) as usize,
+        }
+    }
+}
+
 /// Writes a text file atomically.
 pub fn write_text(path: &Path, text: &str) -> Result<(), ReproError> {
     Ok(write_atomic(path, text.as_bytes())?)

@@ -111,3 +111,11 @@ fn a_missing_file_names_its_path() {
         .to_string();
     assert!(msg.contains("does/not/exist.ron"), "{msg}");
 }
+
+#[test]
+fn the_embedded_reachable_config_is_valid_and_equals_default() {
+    // CFG.R8: the same for the reachable reproduction.
+    use qdsega::reachable::repro::{ReachableConfig, DEFAULT_CONFIG as REACHABLE};
+    let cfg: ReachableConfig = config::parse("config.ron", REACHABLE).unwrap();
+    assert_eq!(cfg, ReachableConfig::default());
+}

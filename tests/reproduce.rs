@@ -14,7 +14,7 @@ const SMALL_HANDSTAND: &str = "(
 
 const SMALL_SNAKE: &str = "(
     qdsega: (learning: (episodes: 4, max_steps: 4), ga: (population: 5, generations: 2)),
-    seeds: (1, 1),
+    seeds: (first: 1, count: 1),
     baseline: (amplitude: (min: 0.5, max: 0.5, points: 1), phase_offset: (min: 1.0, max: 1.0, points: 1),
                frequency: (min: 3.0, max: 3.0, points: 1)),
     baseline_duration: 2.0,

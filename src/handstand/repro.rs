@@ -21,30 +21,14 @@ use crate::engine::observers::{Checkpoint, Progress};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
 use crate::plot::{self, Axis, Band, Frame, Series, Style};
 use crate::repro::{
-    gain_size_bands, gain_size_chart, load_config, rate_claims, write_claims, write_csv, write_records, write_ron,
-    write_text, ReproError, RunOptions,
+    gain_size_bands, gain_size_chart, load_checkpoint, load_config, rate_claims, write_claims, write_csv,
+    write_records, write_ron, write_text, ReproError, RunOptions, SeedRange,
 };
 use crate::stats::Rate;
 
 /// The embedded default configuration.
 pub const DEFAULT_CONFIG: &str = include_str!("../../reproductions/handstand/config.ron");
 const NAME: &str = "handstand";
-
-/// Seeds run in parallel for the rates.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SeedRange {
-    /// First seed.
-    pub first: u64,
-    /// Number of seeds, ≥ 1.
-    pub count: usize,
-}
-
-impl Default for SeedRange {
-    fn default() -> Self {
-        Self { first: 1, count: 20 }
-    }
-}
 
 /// The torque-limit sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -383,14 +367,7 @@ struct SweepRow {
 pub fn figure(cfg: &HandstandConfig, opts: &RunOptions) -> Result<(SeedResult, ArmBody), ReproError> {
     let dir = opts.dir(NAME);
     let checkpoint_path = dir.join("checkpoint.ron");
-    let resume = if opts.resume && checkpoint_path.exists() {
-        let text = crate::io::read_text(&checkpoint_path)?;
-        let state: RunState = ron::from_str(&text)
-            .map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", checkpoint_path.display())))?;
-        Some(state)
-    } else {
-        None
-    };
+    let resume = load_checkpoint(&checkpoint_path, opts.resume)?;
     let mut progress = Progress::new("handstand", cfg.qdsega.ga.generations, opts.quiet);
     let mut checkpoint = Checkpoint { path: checkpoint_path };
     let (single, body) = run_seed(
@@ -437,7 +414,7 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
 
     // 2. Many seeds, in parallel; each seed's result depends only on its seed.
     let t1 = Instant::now();
-    let seeds: Vec<u64> = (cfg.seeds.first..cfg.seeds.first + cfg.seeds.count as u64).collect();
+    let seeds = cfg.seeds.seeds();
     let results = run_seeds(&cfg, &reference, &seeds)?;
     let seeds_time = t1.elapsed();
     let rows: Vec<SeedRow> = results.iter().map(seed_row).collect();
@@ -656,6 +633,21 @@ mod tests {
         }
     }
 
+    /// The verdicts of H1–H6 for `records` and a behaviour that stays hanging.
+    fn verdicts(cfg: &HandstandConfig, records: &[GenerationRecord]) -> Vec<bool> {
+        let (mut body, _, _) = setup(cfg, &cfg.reference);
+        let b = Behaviour {
+            states: vec![body.arm.hanging()],
+            rewards: vec![],
+            reached_goal: false,
+            penalised: None,
+        };
+        judge(cfg, records, &b, &mut body)
+            .iter()
+            .map(|c| c.verdict == crate::claims::Verdict::Pass)
+            .collect()
+    }
+
     #[test]
     fn claims_follow_the_paper_shaped_run() {
         // HS.R4: a run shaped like the paper's Fig. 7 — gain 0 and size 4 000 in generation 1,
@@ -668,19 +660,8 @@ mod tests {
             record(3, 0.25, 7000),
             record(4, 0.25, 5000),
         ];
-        let (mut body, _, _) = setup(&cfg, &cfg.reference);
-        let b = Behaviour {
-            states: vec![body.arm.hanging()],
-            rewards: vec![],
-            reached_goal: false,
-            penalised: None,
-        };
-        let claims = judge(&cfg, &records, &b, &mut body);
-        let verdicts: Vec<bool> = claims
-            .iter()
-            .map(|c| c.verdict == crate::claims::Verdict::Pass)
-            .collect();
-        assert_eq!(verdicts, [true, true, true, true, true, false], "{claims:#?}");
+        let verdicts = verdicts(&cfg, &records);
+        assert_eq!(verdicts, [true, true, true, true, true, false], "{verdicts:?}");
     }
 
     #[test]
@@ -688,18 +669,7 @@ mod tests {
         // HS.R5: a run that never reaches the goal fails H3, H4 and H6 and keeps H1.
         let cfg = HandstandConfig::default();
         let records = vec![record(1, 0.0, 4000), record(2, 0.0, 9000), record(3, 0.0, 9000)];
-        let (mut body, _, _) = setup(&cfg, &cfg.reference);
-        let b = Behaviour {
-            states: vec![body.arm.hanging()],
-            rewards: vec![],
-            reached_goal: false,
-            penalised: None,
-        };
-        let claims = judge(&cfg, &records, &b, &mut body);
-        let verdicts: Vec<bool> = claims
-            .iter()
-            .map(|c| c.verdict == crate::claims::Verdict::Pass)
-            .collect();
-        assert_eq!(verdicts, [true, true, false, false, true, false], "{claims:#?}");
+        let verdicts = verdicts(&cfg, &records);
+        assert_eq!(verdicts, [true, true, false, false, true, false], "{verdicts:?}");
     }
 }

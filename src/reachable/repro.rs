@@ -32,7 +32,7 @@ use crate::handstand::arm::{Arm, ArmParams};
 use crate::handstand::body::{ArmBody, Handstand, TaskParams};
 use crate::handstand::repro::{self as hs, HandstandConfig};
 use crate::plot;
-use crate::repro::{load_config, write_claims, write_csv, write_ron, write_text, ReproError, RunOptions};
+use crate::repro::{load_config, write_claims, write_csv, write_ron, write_text, ReproError, RunOptions, SeedRange};
 use crate::rng;
 
 /// The embedded default configuration.
@@ -60,8 +60,8 @@ pub struct ReachableConfig {
     pub reduced: Vec<Reduced>,
     /// QDSEGA on the reduced arms.
     pub qdsega: QdsegaParams,
-    /// Seeds for QDSEGA on each reduced arm: first and count.
-    pub seeds: (u64, usize),
+    /// Seeds for QDSEGA on each reduced arm.
+    pub seeds: SeedRange,
     /// Visited 10-link moves cross-checked besides those of the acquired behaviour
     /// (seeded sample; `None` = every visited move, several minutes).
     pub move_sample: Option<usize>,
@@ -92,7 +92,7 @@ impl Default for ReachableConfig {
                 },
             ],
             qdsega: QdsegaParams::default(),
-            seeds: (1, 10),
+            seeds: SeedRange { first: 1, count: 10 },
             move_sample: Some(300),
             directions: 180,
             tip_samples: 2000,
@@ -118,7 +118,7 @@ impl Validate for ReachableConfig {
             }
         }
         self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
-        at_least("seeds.1", self.seeds.1, 1)?;
+        at_least("seeds.count", self.seeds.count, 1)?;
         at_least("directions", self.directions, 3)?;
         in_closed("min_success_rate", self.min_success_rate, 0.0, 1.0)?;
         crate::config::require(
@@ -177,7 +177,10 @@ pub struct Summary {
 /// Runs the reproduction.
 pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let started = Instant::now();
-    let cfg: ReachableConfig = load_config(opts, "reproductions/reachable/config.ron (built in)", DEFAULT_CONFIG)?;
+    let mut cfg: ReachableConfig = load_config(opts, "reproductions/reachable/config.ron (built in)", DEFAULT_CONFIG)?;
+    if let Some(r) = &opts.seeds {
+        cfg.seeds = SeedRange::from_range(r);
+    }
     let dir = opts.dir(NAME);
     let bad = |e: &dyn std::fmt::Display| ReproError::Other(e.to_string());
 
@@ -188,7 +191,7 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
         let limit = r.limit.unwrap_or_else(|| reduced_limit(&arm));
         let set = explore(&arm, limit, cfg.max_step_deg).map_err(|e| bad(&e))?;
         let tally = cross_check_configs(&arm, limit).map_err(|e| bad(&e))?;
-        let seeds: Vec<u64> = (cfg.seeds.0..cfg.seeds.0 + cfg.seeds.1 as u64).collect();
+        let seeds = cfg.seeds.seeds();
         let moves: Vec<Option<usize>> = seeds
             .par_iter()
             .map(|&seed| {

@@ -22,8 +22,8 @@ use crate::engine::observers::{Checkpoint, Progress};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
 use crate::plot::{self, Axis, Panel, Series, Style};
 use crate::repro::{
-    gain_size_bands, gain_size_chart, load_config, rate_claims, write_claims, write_csv, write_records, write_ron,
-    write_text, ReproError, RunOptions,
+    gain_size_bands, gain_size_chart, load_checkpoint, load_config, rate_claims, write_claims, write_csv,
+    write_records, write_ron, write_text, ReproError, RunOptions, SeedRange,
 };
 
 /// The embedded default configuration.
@@ -72,8 +72,8 @@ pub struct SnakeConfig {
     pub goal: GoalParams,
     /// The upper agent.
     pub qdsega: QdsegaParams,
-    /// Seeds for the rates: first and count.
-    pub seeds: (u64, usize),
+    /// Seeds for the rates.
+    pub seeds: SeedRange,
     /// Baseline gait search (lateral undulation under the same lower agents).
     pub baseline: GaitGrid,
     /// Simulated time of each baseline gait, s.
@@ -93,7 +93,7 @@ impl Default for SnakeConfig {
             levels: JointLevels::default(),
             goal: GoalParams::default(),
             qdsega: snake_qdsega(),
-            seeds: (1, 8),
+            seeds: SeedRange { first: 1, count: 8 },
             baseline: GaitGrid::default(),
             baseline_duration: 20.0,
             baseline_transient: 5.0,
@@ -131,7 +131,7 @@ impl Validate for SnakeConfig {
         self.levels.validate().map_err(|e| e.within("levels"))?;
         self.goal.validate().map_err(|e| e.within("goal"))?;
         self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
-        at_least("seeds.1", self.seeds.1, 1)?;
+        at_least("seeds.count", self.seeds.count, 1)?;
         self.baseline.validate().map_err(|e| e.within("baseline"))?;
         crate::config::positive("baseline_duration", self.baseline_duration)?;
         crate::config::in_closed_open(
@@ -365,20 +365,12 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
         cfg.seed = s;
     }
     if let Some(r) = &opts.seeds {
-        cfg.seeds = (r.start, (r.end - r.start) as usize);
+        cfg.seeds = SeedRange::from_range(r);
     }
     let dir = opts.dir(NAME);
 
     let checkpoint_path = dir.join("checkpoint.ron");
-    let resume = if opts.resume && checkpoint_path.exists() {
-        let text = crate::io::read_text(&checkpoint_path)?;
-        Some(
-            ron::from_str(&text)
-                .map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", checkpoint_path.display())))?,
-        )
-    } else {
-        None
-    };
+    let resume = load_checkpoint(&checkpoint_path, opts.resume)?;
     let mut progress = Progress::new("snake", cfg.qdsega.ga.generations, opts.quiet);
     let mut checkpoint = Checkpoint { path: checkpoint_path };
     let t0 = Instant::now();
@@ -395,7 +387,7 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     )?;
 
     let t1 = Instant::now();
-    let seeds: Vec<u64> = (cfg.seeds.0..cfg.seeds.0 + cfg.seeds.1 as u64).collect();
+    let seeds = cfg.seeds.seeds();
     let results: Vec<SeedResult> = seeds
         .par_iter()
         .map(|&s| run_seed(&cfg, s, &mut [], None).map(|r| r.0))
