@@ -26,34 +26,8 @@ use qdsega::reachable::lp::{
 use qdsega::reachable::socp::{inside, tip_bound, BoundPoint};
 
 /// Strategies and domain ranges for every property in this file.
-mod strategies {
-    use proptest::prelude::*;
-
-    /// Link counts 1..=10.
-    pub fn n_links() -> impl Strategy<Value = usize> {
-        1usize..=10
-    }
-
-    /// Continuous joint angles in the joint range, radians.
-    pub fn pose(n: usize) -> impl Strategy<Value = Vec<f64>> {
-        prop::collection::vec(-std::f64::consts::FRAC_PI_2..=std::f64::consts::FRAC_PI_2, n)
-    }
-
-    /// An arm size and a pose.
-    pub fn arm_and_pose() -> impl Strategy<Value = (usize, Vec<f64>)> {
-        n_links().prop_flat_map(|n| (Just(n), pose(n)))
-    }
-
-    /// A 19-level configuration.
-    pub fn config(n: usize) -> impl Strategy<Value = Vec<u8>> {
-        prop::collection::vec(0u8..19, n)
-    }
-
-    /// Limit as a fraction of the straight-horizontal torque n^2/2 (0..=1.1).
-    pub fn limit_fraction() -> impl Strategy<Value = f64> {
-        0.0f64..=1.1
-    }
-}
+mod arm_strategies;
+use arm_strategies as strategies;
 
 fn arm(n: usize) -> Arm {
     Arm::new(&ArmParams::with_links(n))

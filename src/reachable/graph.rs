@@ -473,20 +473,26 @@ pub fn first_k_limit(arm: &Arm, k: usize) -> f64 {
     arm.torque_limit(&ReferencePose::FirstKHorizontal { k })
 }
 
+/// The BFS from hanging, stopped at the layer that reaches the handstand (no edge count):
+/// enough for the optimum.
+fn optimum_search(arm: &Arm, limit: f64, max_step_deg: f64) -> Result<ReachableSet, GraphError> {
+    explore_with(
+        arm,
+        limit,
+        max_step_deg,
+        ExploreOptions {
+            count_edges: false,
+            stop_at_goal: true,
+        },
+    )
+}
+
 /// For each $k = 0..n$: the limit of the first-$k$ reference and the BFS optimum under it.
 pub fn sweep_k(arm: &Arm, max_step_deg: f64) -> Result<Vec<(usize, f64, Option<usize>)>, GraphError> {
     (0..=arm.n_links())
         .map(|k| {
             let limit = first_k_limit(arm, k);
-            let set = explore_with(
-                arm,
-                limit,
-                max_step_deg,
-                ExploreOptions {
-                    count_edges: false,
-                    stop_at_goal: true,
-                },
-            )?;
+            let set = optimum_search(arm, limit, max_step_deg)?;
             Ok((k, limit, set.optimum))
         })
         .collect()
@@ -499,15 +505,7 @@ pub fn sweep_k(arm: &Arm, max_step_deg: f64) -> Result<Vec<(usize, f64, Option<u
 pub fn smallest_solvable_k(arm: &Arm, max_step_deg: f64) -> Result<Option<(usize, f64, usize)>, GraphError> {
     for k in 0..arm.n_links() {
         let limit = first_k_limit(arm, k);
-        let set = explore_with(
-            arm,
-            limit,
-            max_step_deg,
-            ExploreOptions {
-                count_edges: false,
-                stop_at_goal: true,
-            },
-        )?;
+        let set = optimum_search(arm, limit, max_step_deg)?;
         if let Some(opt) = set.optimum {
             return Ok(Some((k, limit, opt)));
         }
@@ -540,19 +538,8 @@ pub fn solvable_threshold(arm: &Arm, max_step_deg: f64, rel_tol: f64) -> Result<
     } else {
         1e-6
     };
-    let solvable = |limit: f64| -> Result<bool, GraphError> {
-        Ok(explore_with(
-            arm,
-            limit,
-            max_step_deg,
-            ExploreOptions {
-                count_edges: false,
-                stop_at_goal: true,
-            },
-        )?
-        .optimum
-        .is_some())
-    };
+    let solvable =
+        |limit: f64| -> Result<bool, GraphError> { Ok(optimum_search(arm, limit, max_step_deg)?.optimum.is_some()) };
     while hi - lo > tol * hi {
         let mid = 0.5 * (lo + hi);
         if solvable(mid)? {
