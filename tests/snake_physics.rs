@@ -303,7 +303,11 @@ proptest! {
         let mut s = s0.clone();
         let e0 = model.kinetic_energy(&s);
         let phi0 = model.joint_angles(&s);
-        simulate(&model, &mut s, 1e-3, 300, |_| u.clone(), |_| {});
+        // dt = 0.25 ms over the same 0.3 s: RK4's energy error (∝ dt⁴) then stays two orders
+        // below the 1e-8 relative tolerance even for the fastest drawn states (at 1 ms a
+        // drawn state with 9 J missed it by 20%), while a torque entering wrongly changes
+        // ΔE at order 1.
+        simulate(&model, &mut s, 2.5e-4, 1200, |_| u.clone(), |_| {});
         let work: f64 = model.joint_angles(&s).iter().zip(&phi0).zip(&u)
             .map(|((a, b), ui)| ui * (a - b)).sum();
         let gain = model.kinetic_energy(&s) - e0;
