@@ -262,7 +262,10 @@ proptest! {
         let mut s = s0.clone();
         let e0 = model.kinetic_energy(&s);
         let mut worst = 0.0_f64;
-        simulate(&model, &mut s, 1e-3, 500, |_| vec![0.0; 4], |s| {
+        // dt = 0.25 ms over 0.5 s: RK4's energy error (∝ dt⁴) stays well inside 1e-9
+        // relative for the fastest drawn states (at 1 ms some missed it), while a missing
+        // Coriolis term changes the energy at order 1.
+        simulate(&model, &mut s, 2.5e-4, 2000, |_| vec![0.0; 4], |s| {
             worst = worst.max((model.kinetic_energy(s) - e0).abs());
         });
         prop_assert!(worst <= 1e-9 * (1.0 + e0), "energy drift {worst} of {e0}");
