@@ -178,11 +178,6 @@ pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<(), ReproError
     Ok(write_atomic(path, &bytes)?)
 }
 
-/// Writes the per-generation records.
-pub fn write_records(path: &Path, records: &[GenerationRecord]) -> Result<(), ReproError> {
-    write_csv(path, records)
-}
-
 /// Writes `claims.csv` and returns the claims.
 pub fn write_claims(dir: &Path, claims: Vec<Claim>) -> Result<Vec<Claim>, ReproError> {
     claims::write(&dir.join("claims.csv"), &claims)?;

@@ -74,17 +74,3 @@ impl Observer for Checkpoint {
         write_atomic(&self.path, text.as_bytes()).map_err(|e| ObserverError(Box::new(e)))
     }
 }
-
-/// Keeps every generation's outcome (for figures and claims written after the run).
-#[derive(Default)]
-pub struct Collect {
-    /// The outcomes, in order.
-    pub outcomes: Vec<GenerationOutcome>,
-}
-
-impl Observer for Collect {
-    fn observe(&mut self, outcome: &GenerationOutcome, _state: &RunState) -> Result<(), ObserverError> {
-        self.outcomes.push(outcome.clone());
-        Ok(())
-    }
-}

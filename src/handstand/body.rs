@@ -101,7 +101,9 @@ pub struct TaskParams {
     /// Task reward on reaching the goal, > 0. Default 1.
     pub goal_reward: f64,
     /// Weight k_Φ of the potential-based tip-height shaping, ≥ 0 (0 = sparse goal reward
-    /// only). Default 20 (found the goal in more pilot runs than 1, 5 or 10; REPORT.md).
+    /// only). Default 20: in 60-generation pilots weights 1, 5, 10 and 20 reached the goal
+    /// in 0/3, 1/4, 1/6 and 1/6 seeds (20: 2/8 over 100 generations), too few runs to
+    /// rank 5–20 (REPORT.md).
     pub shaping: f64,
 }
 

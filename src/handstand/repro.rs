@@ -21,8 +21,8 @@ use crate::engine::observers::{Checkpoint, Progress};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
 use crate::plot::{self, Axis, Band, Frame, Series, Style};
 use crate::repro::{
-    gain_size_bands, gain_size_chart, load_checkpoint, load_config, rate_claims, write_claims, write_csv,
-    write_records, write_ron, write_text, ReproError, RunOptions, SeedRange,
+    gain_size_bands, gain_size_chart, load_checkpoint, load_config, rate_claims, write_claims, write_csv, write_ron,
+    write_text, ReproError, RunOptions, SeedRange,
 };
 use crate::stats::Rate;
 
@@ -378,7 +378,7 @@ pub fn figure(cfg: &HandstandConfig, opts: &RunOptions) -> Result<(SeedResult, A
         resume,
     )?;
     drop(progress);
-    write_records(&dir.join("generations.csv"), &single.records)?;
+    write_csv(&dir.join("generations.csv"), &single.records)?;
     write_behaviour(&dir.join("behaviour.ron"), &body.arm, &single.behaviour)?;
     write_text(&dir.join("fig6.svg"), &fig6(&body.arm, &single.behaviour)?)?;
     write_text(&dir.join("fig7.svg"), &fig7(&single.records)?)?;

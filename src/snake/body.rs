@@ -123,6 +123,11 @@ impl SnakeBody {
         result
     }
 
+    /// The physical initial state (straight, at rest, at the origin, heading 0).
+    pub fn initial_state(&self) -> SnakeState {
+        self.initial().1
+    }
+
     /// Distinct moves simulated so far.
     pub fn distinct_moves(&self) -> usize {
         self.memo.len()

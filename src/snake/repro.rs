@@ -22,8 +22,8 @@ use crate::engine::observers::{Checkpoint, Progress};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
 use crate::plot::{self, Axis, Panel, Series, Style};
 use crate::repro::{
-    gain_size_bands, gain_size_chart, load_checkpoint, load_config, rate_claims, write_claims, write_csv,
-    write_records, write_ron, write_text, ReproError, RunOptions, SeedRange,
+    gain_size_bands, gain_size_chart, load_checkpoint, load_config, rate_claims, write_claims, write_csv, write_ron,
+    write_text, ReproError, RunOptions, SeedRange,
 };
 
 /// The embedded default configuration.
@@ -222,14 +222,6 @@ pub fn replay(cfg: &SnakeConfig, body: &SnakeBody, levels: &[Vec<u8>]) -> Result
     Ok(r)
 }
 
-impl SnakeBody {
-    /// The physical initial state (straight, at rest, at the origin, heading 0).
-    pub fn initial_state(&self) -> SnakeState {
-        use crate::engine::Body;
-        self.initial().1
-    }
-}
-
 /// One seed's result.
 #[derive(Debug, Clone, Serialize)]
 pub struct SeedResult {
@@ -377,7 +369,7 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let (single, body) = run_seed(&cfg, cfg.seed, &mut [&mut progress, &mut checkpoint], resume)?;
     drop(progress);
     let single_time = t0.elapsed();
-    write_records(&dir.join("generations.csv"), &single.records)?;
+    write_csv(&dir.join("generations.csv"), &single.records)?;
     write_ron(&dir.join("behaviour.ron"), &(&single.behaviour, &single.replay))?;
     write_text(&dir.join("fig9.svg"), &fig9(&cfg, &single.replay)?)?;
     write_text(&dir.join("fig10.svg"), &fig10(&cfg, &single.replay)?)?;
