@@ -93,6 +93,9 @@ pub enum ClaimsError {
         /// What is wrong.
         message: String,
     },
+    /// Results missing, incomplete, corrupt or tampered (from `verify`), in words.
+    #[error("{0}")]
+    Broken(String),
     /// REPORT.md lacks the markers.
     #[error("{path}: the markers `{BEGIN}` and `{END}` are missing or out of order")]
     Markers {

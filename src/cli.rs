@@ -1,12 +1,14 @@
-//! The command line: `qdsega reproduce <name|all>` and `qdsega verify [DIR]`.
+//! The command line: `qdsega reproduce`, `qdsega merge` and `qdsega verify`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::claims;
-use crate::repro::{parse_seed_range, ReproError, RunOptions, NAMES};
+use crate::claims::{self, Claim, Verdict};
+use crate::repro::{parse_seed_range, ReproError, RunOptions};
+use crate::runset::{self, Outcome, Verified};
 
 /// QDSEGA reproduction harness (Ito & Matsuno, "Necessity of Body Image in Applying
 /// Reinforcement Learning to Redundant Robots").
@@ -18,16 +20,44 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// A reproduction, or all of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Name {
+    /// §6, Figs. 6–7: the 10-link handstand.
+    Handstand,
+    /// The Clarabel cross-check, reduced-arm optima and the feasibility witness.
+    Reachable,
+    /// §7, Figs. 9–10: the 5-link snake.
+    Snake,
+    /// Every reproduction above, in order.
+    All,
+}
+
+/// The reproductions `reproduce all` and `verify` cover, in order.
+pub const NAMES: [Name; 3] = [Name::Handstand, Name::Reachable, Name::Snake];
+
+impl Name {
+    /// The directory name under the output root.
+    pub fn dir(self) -> &'static str {
+        match self {
+            Name::Handstand => "handstand",
+            Name::Reachable => "reachable",
+            Name::Snake => "snake",
+            Name::All => "all",
+        }
+    }
+}
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a reproduction (handstand, reachable, snake, or all) and write its results,
-    /// figures and claims under OUT/NAME/.
+    /// Run a reproduction and write its results, figures, claims and manifest under
+    /// OUT/NAME/. Exit codes: 0 done (claims may still fail: see `verify`), 1 error, 2 usage.
     Reproduce {
-        /// handstand | reachable | snake | all
-        name: String,
-        /// A RON config replacing the built-in one (reproductions/NAME/config.ron); it may
-        /// give only the fields it changes.
+        /// Which reproduction.
+        name: Name,
+        /// A RON config: the fields it gives replace those of the built-in one
+        /// (reproductions/NAME/config.ron).
         #[arg(long)]
         config: Option<PathBuf>,
         /// The seed of the figure run (overrides the config).
@@ -39,35 +69,72 @@ pub enum Command {
         /// Output root.
         #[arg(long, default_value = "reproductions")]
         out: PathBuf,
-        /// Resume the figure run from OUT/NAME/checkpoint.ron if it is there.
+        /// Continue an interrupted run from OUT/NAME/work/ (finished runs are skipped; a
+        /// finished reproduction is left as it is). Refused if the work belongs to another
+        /// config or seed.
         #[arg(long)]
         resume: bool,
+        /// Run only the K-th of N disjoint slices of the runs (e.g. 3/8) and keep their
+        /// records for `qdsega merge`.
+        #[arg(long, value_parser = runset::parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Worker threads for independent runs (default: every core).
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
     },
-    /// Print every reproduction's claims; exit non-zero if any fails or is missing.
+    /// Combine the shards of one reproduction (directories written with --shard K/N) into
+    /// exactly the files a single run writes.
+    Merge {
+        /// Output root of the merged results.
+        #[arg(long)]
+        out: PathBuf,
+        /// The shards' output roots, all N of them.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+    },
+    /// Check every reproduction's results: the manifest, every file's SHA-256, and every
+    /// claim re-judged from the records. Exit codes: 0 every claim passes; 1 some claim
+    /// fails; 2 usage; 3 results missing, incomplete, corrupt or tampered.
     Verify {
         /// The output root the reproductions wrote to.
         #[arg(default_value = "reproductions")]
         dir: PathBuf,
-        /// Also regenerate the claims table between the markers of this Markdown file.
+        /// Also regenerate the claims table between the markers of this Markdown file
+        /// (refused when any result is missing or broken).
         #[arg(long)]
         report: Option<PathBuf>,
     },
 }
 
 /// Runs the reproduction `name` (not `all`).
-pub fn reproduce_one(name: &str, opts: &RunOptions) -> Result<Vec<claims::Claim>, ReproError> {
+pub fn reproduce_one(name: Name, opts: &RunOptions) -> Result<Outcome, ReproError> {
     match name {
-        "handstand" => crate::handstand::repro::reproduce(opts),
-        "reachable" => crate::reachable::repro::reproduce(opts),
-        "snake" => crate::snake::repro::reproduce(opts),
-        other => Err(ReproError::Other(format!(
-            "unknown reproduction `{other}`: expected one of {} or all",
-            NAMES.join(", ")
-        ))),
+        Name::Handstand => crate::handstand::repro::reproduce(opts),
+        Name::Reachable => crate::reachable::repro::reproduce(opts).map(Outcome::Finished),
+        Name::Snake => crate::snake::repro::reproduce(opts).map(Outcome::Finished),
+        Name::All => Err(ReproError::Other("`all` is not one reproduction".into())),
     }
+}
+
+/// The claims of `dir/<name>/`, re-judged (see [`runset::verify_dir`]).
+pub fn verify_one(name: Name, root: &Path) -> Verified {
+    let dir = root.join(name.dir());
+    match name {
+        Name::Handstand => runset::verify_dir(&dir, crate::handstand::repro::plan_of),
+        // Not yet run sets: their claims as written.
+        Name::Reachable | Name::Snake | Name::All => match claims::read(&dir.join("claims.csv")) {
+            Ok(c) => Verified::Claims(c),
+            Err(e) => Verified::Broken(e.to_string()),
+        },
+    }
+}
+
+fn tally(claims: &[Claim]) -> (usize, usize) {
+    let fails = claims.iter().filter(|c| c.verdict == Verdict::Fail).count();
+    (claims.len() - fails, fails)
 }
 
 /// Runs the command line; the process exit code.
@@ -80,16 +147,26 @@ pub fn main_with(cli: Cli) -> ExitCode {
             seeds,
             out,
             resume,
+            shard,
+            jobs,
             quiet,
         } => {
-            let names: Vec<&str> = if name == "all" {
-                NAMES.to_vec()
-            } else {
-                vec![name.as_str()]
-            };
-            if name == "all" && config.is_some() {
+            if name == Name::All && config.is_some() {
                 eprintln!("error: --config names one reproduction's file; use it with a single name");
                 return ExitCode::from(2);
+            }
+            if let Some(j) = jobs {
+                if let Err(e) = rayon::ThreadPoolBuilder::new()
+                    .num_threads(usize::from(j))
+                    .build_global()
+                {
+                    eprintln!("error: --jobs {j}: {e}");
+                    return ExitCode::from(2);
+                }
+            }
+            if let Err(e) = crate::repro::check_out_dir(&out) {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
             }
             let opts = RunOptions {
                 out,
@@ -97,25 +174,60 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 seed,
                 seeds,
                 resume,
+                shard,
                 quiet,
             };
+            let names: Vec<Name> = if name == Name::All { NAMES.to_vec() } else { vec![name] };
+            let started = Instant::now();
             let mut failed = false;
+            let mut summary = Vec::new();
             for n in names {
+                let t = Instant::now();
                 match reproduce_one(n, &opts) {
-                    Ok(claims) => {
-                        let fails = claims.iter().filter(|c| c.verdict == claims::Verdict::Fail).count();
+                    Ok(Outcome::Finished(claims)) => {
+                        let (pass, fail) = tally(&claims);
                         println!(
-                            "{n}: {} claims, {} pass, {fails} fail → {}",
+                            "{}: {} claims, {pass} pass, {fail} fail → {} ({:.1} s)",
+                            n.dir(),
                             claims.len(),
-                            claims.len() - fails,
-                            opts.dir(n).join("claims.csv").display()
+                            opts.dir(n.dir()).join("claims.csv").display(),
+                            t.elapsed().as_secs_f64()
+                        );
+                        summary.push((n, pass, fail, t.elapsed().as_secs_f64()));
+                    }
+                    Ok(Outcome::AlreadyFinished(claims)) => {
+                        let (pass, fail) = tally(&claims);
+                        println!(
+                            "{}: already finished, nothing to resume ({pass} claims pass, {fail} fail) → {}",
+                            n.dir(),
+                            opts.dir(n.dir()).display()
+                        );
+                    }
+                    Ok(Outcome::Shard { runs }) => {
+                        let (k, total) = opts.shard.unwrap_or((1, 1));
+                        println!(
+                            "{}: shard {k}/{total}: {runs} runs → {}; combine all {total} shards with `qdsega merge`",
+                            n.dir(),
+                            opts.dir(n.dir()).display()
                         );
                     }
                     Err(e) => {
-                        eprintln!("error: {n}: {e}");
+                        eprintln!("error: {}: {e}", n.dir());
                         failed = true;
                     }
                 }
+            }
+            if summary.len() > 1 {
+                println!("summary:");
+                for (n, pass, fail, secs) in &summary {
+                    println!("  {:<10} {secs:>7.1} s  {pass} pass, {fail} fail", n.dir());
+                }
+                let (p, f): (usize, usize) = summary.iter().fold((0, 0), |a, s| (a.0 + s.1, a.1 + s.2));
+                println!(
+                    "  {:<10} {:>7.1} s  {p} pass, {f} fail",
+                    "total",
+                    started.elapsed().as_secs_f64()
+                );
             }
             if failed {
                 ExitCode::FAILURE
@@ -123,10 +235,46 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 ExitCode::SUCCESS
             }
         }
+        Command::Merge { out, shards } => match merge(&out, &shards) {
+            Ok(lines) => {
+                for l in lines {
+                    println!("{l}");
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Command::Verify { dir, report } => {
-            let sections = claims::collect(&dir, &NAMES);
+            let mut sections = Vec::new();
+            let mut broken = Vec::new();
+            for n in NAMES {
+                match verify_one(n, &dir) {
+                    Verified::Claims(c) => sections.push(claims::Section {
+                        name: n.dir().to_owned(),
+                        claims: Ok(c),
+                    }),
+                    Verified::Broken(why) => {
+                        broken.push(format!("{}: {why}", n.dir()));
+                        sections.push(claims::Section {
+                            name: n.dir().to_owned(),
+                            claims: Err(claims::ClaimsError::Broken(why)),
+                        });
+                    }
+                }
+            }
             print!("{}", claims::text_table(&sections));
             if let Some(report) = report {
+                if !broken.is_empty() {
+                    eprintln!(
+                        "error: {} not updated: results are missing or broken:\n  {}",
+                        report.display(),
+                        broken.join("\n  ")
+                    );
+                    return ExitCode::from(3);
+                }
                 match claims::update_report(&report, &claims::markdown(&sections)) {
                     Ok(changed) => eprintln!(
                         "{}: claims table {}",
@@ -139,10 +287,14 @@ pub fn main_with(cli: Cli) -> ExitCode {
                     }
                 }
             }
+            if !broken.is_empty() {
+                eprintln!("verify: results missing or broken:\n  {}", broken.join("\n  "));
+                return ExitCode::from(3);
+            }
             let fails: usize = sections.iter().filter(|s| !s.passes()).count();
             if fails > 0 {
                 eprintln!(
-                    "verify: {fails} of {} reproductions have failing or missing claims",
+                    "verify: {fails} of {} reproductions have failing claims",
                     sections.len()
                 );
                 ExitCode::FAILURE
@@ -152,4 +304,42 @@ pub fn main_with(cli: Cli) -> ExitCode {
             }
         }
     }
+}
+
+/// `qdsega merge`: every reproduction some shard holds, merged into `out`.
+pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> {
+    let mut lines = Vec::new();
+    for n in NAMES {
+        let found = runset::read_shards(n.dir(), shards)?;
+        if found.is_empty() {
+            continue;
+        }
+        if found.len() != shards.len() {
+            return Err(runset::RunError::Merge(format!(
+                "{} of the {} directories given hold no shard of {}",
+                shards.len() - found.len(),
+                shards.len(),
+                n.dir()
+            ))
+            .into());
+        }
+        let config = found[0].1.config.clone();
+        let claims = match n {
+            Name::Handstand => runset::merge(&crate::handstand::repro::plan_of(&config)?, &found, out)?,
+            _ => {
+                return Err(runset::RunError::Merge(format!("{} cannot be sharded yet", n.dir())).into());
+            }
+        };
+        let (pass, fail) = tally(&claims);
+        lines.push(format!(
+            "{}: merged {} shards → {} ({pass} claims pass, {fail} fail)",
+            n.dir(),
+            found.len(),
+            out.join(n.dir()).display()
+        ));
+    }
+    if lines.is_empty() {
+        return Err(runset::RunError::Merge("no shard manifest (shard.ron) in the directories given".into()).into());
+    }
+    Ok(lines)
 }

@@ -27,5 +27,6 @@ pub mod qtable;
 pub mod reachable;
 pub mod repro;
 pub mod rng;
+pub mod runset;
 pub mod snake;
 pub mod stats;

@@ -12,9 +12,6 @@ use crate::engine::{GenerationRecord, ObserverError};
 use crate::io::{write_atomic, IoError};
 use crate::plot::PlotError;
 
-/// Names of the reproductions, in the order `reproduce all` runs them.
-pub const NAMES: [&str; 3] = ["handstand", "reachable", "snake"];
-
 /// How a reproduction is run (from the command line).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOptions {
@@ -26,8 +23,10 @@ pub struct RunOptions {
     pub seed: Option<u64>,
     /// Overrides the config's multi-seed range.
     pub seeds: Option<Range<u64>>,
-    /// Resume the figure run from its checkpoint, if one is there.
+    /// Continue an interrupted run from its work directory.
     pub resume: bool,
+    /// Run only the K-th of N slices of the run set (1-based K).
+    pub shard: Option<(usize, usize)>,
     /// No progress output.
     pub quiet: bool,
 }
@@ -40,6 +39,7 @@ impl Default for RunOptions {
             seed: None,
             seeds: None,
             resume: false,
+            shard: None,
             quiet: false,
         }
     }
@@ -49,6 +49,15 @@ impl RunOptions {
     /// `<out>/<name>`.
     pub fn dir(&self, name: &str) -> PathBuf {
         self.out.join(name)
+    }
+
+    /// How the run set is executed.
+    pub fn execution(&self) -> crate::runset::Execution {
+        crate::runset::Execution {
+            resume: self.resume,
+            shard: self.shard,
+            quiet: self.quiet,
+        }
     }
 }
 
@@ -73,6 +82,9 @@ pub enum ReproError {
     /// A cross-check found the lower agents and the independent check in disagreement.
     #[error("cross-check failed: {0}")]
     CrossCheck(String),
+    /// Running, resuming, sharding or merging the run set.
+    #[error(transparent)]
+    Run(#[from] crate::runset::RunError),
     /// Anything else the run found wrong, in words.
     #[error("{0}")]
     Other(String),
@@ -88,6 +100,18 @@ pub fn load_config<T: DeserializeOwned + Validate>(
         Some(path) => config::load(path),
         None => config::parse(default_name, default_text),
     }
+}
+
+/// Checks that the output root can be a directory (before any computing): it exists as a
+/// directory or can be created.
+pub fn check_out_dir(out: &Path) -> Result<(), ReproError> {
+    if out.exists() && !out.is_dir() {
+        return Err(ReproError::Other(format!(
+            "--out {}: exists and is not a directory",
+            out.display()
+        )));
+    }
+    std::fs::create_dir_all(out).map_err(|e| ReproError::Io(IoError::new(out, e)))
 }
 
 /// Parses a seed range `A..B` (B exclusive) or `A..=B`.
@@ -111,15 +135,34 @@ pub fn parse_seed_range(text: &str) -> Result<Range<u64>, String> {
     Ok(a..b)
 }
 
+/// The saved run state (a checkpoint) at `path`.
+pub fn read_checkpoint(path: &Path) -> Result<crate::engine::RunState, ReproError> {
+    let text = crate::io::read_text(path)?;
+    ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", path.display())))
+}
+
 /// The saved run state at `path` when `resume` is asked and the file is there.
 pub fn load_checkpoint(path: &Path, resume: bool) -> Result<Option<crate::engine::RunState>, ReproError> {
     if !(resume && path.exists()) {
         return Ok(None);
     }
+    read_checkpoint(path).map(Some)
+}
+
+/// The canonical RON text of an effective config (what the manifest records and hashes).
+pub fn config_text<T: Serialize>(cfg: &T) -> String {
+    ron::ser::to_string_pretty(cfg, ron::ser::PrettyConfig::default())
+        .unwrap_or_else(|e| format!("unserialisable config: {e}"))
+}
+
+/// Reads rows written by [`write_csv`].
+pub fn read_csv<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ReproError> {
     let text = crate::io::read_text(path)?;
-    ron::from_str(&text)
-        .map(Some)
-        .map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", path.display())))
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    r.deserialize()
+        .enumerate()
+        .map(|(i, row)| row.map_err(|e| ReproError::Other(format!("{}: row {}: {e}", path.display(), i + 2))))
+        .collect()
 }
 
 /// Seeds run in parallel for the rates.

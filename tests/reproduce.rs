@@ -1,15 +1,21 @@
 //! Reproductions end to end on small configs: determinism, parallel = serial, regeneration
-//! of the committed handstand results (spec/config.md, DET.R*).
+//! of the committed handstand results, shards and merge, resume (spec/config.md, DET.R*,
+//! RUN.R*).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use qdsega::cli::Name;
 use qdsega::handstand::repro::{self as hs, HandstandConfig};
+use qdsega::handstand::run::run_one;
 use qdsega::repro::RunOptions;
+use qdsega::runset::Outcome;
+use rayon::prelude::*;
 
 const SMALL_HANDSTAND: &str = "(
     qdsega: (learning: (episodes: 20), ga: (population: 20, generations: 4)),
     seeds: (first: 1, count: 3),
     sweep: (references: [FirstKHorizontal(k: 3)], seeds: 1),
+    witness: (planner: (max_expansions: 200), joints: [2], margins: [1.0]),
 )";
 
 const SMALL_SNAKE: &str = "(
@@ -21,31 +27,40 @@ const SMALL_SNAKE: &str = "(
     baseline_transient: 1.0,
 )";
 
-fn run(name: &str, config: &str, out: &Path) {
-    let cfg = out.join(format!("{name}.ron"));
+fn options(config: &str, out: &Path) -> RunOptions {
+    let cfg = out.join("config.ron");
     std::fs::create_dir_all(out).unwrap();
     std::fs::write(&cfg, config).unwrap();
-    let opts = RunOptions {
+    RunOptions {
         out: out.to_path_buf(),
         config: Some(cfg),
         quiet: true,
         ..Default::default()
-    };
-    qdsega::cli::reproduce_one(name, &opts).unwrap();
+    }
 }
 
-/// Every file in `dir` with its bytes, in name order (the checkpoint included).
+fn run(name: Name, config: &str, out: &Path) -> Outcome {
+    qdsega::cli::reproduce_one(name, &options(config, out)).unwrap()
+}
+
+/// Every file under `dir` (recursively) with its bytes, in path order, except the
+/// manifest (it records times) and the input config.
 fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .map(|p| {
-            (
-                p.file_name().unwrap().to_string_lossy().into_owned(),
-                std::fs::read(&p).unwrap(),
-            )
-        })
-        .collect();
+    fn walk(root: &Path, dir: &Path, out: &mut Vec<(String, Vec<u8>)>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(root, &p, out);
+            } else {
+                let name = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
+                if name != "run.ron" && name != "config.ron" {
+                    out.push((name, std::fs::read(&p).unwrap()));
+                }
+            }
+        }
+    }
+    let mut v = Vec::new();
+    walk(dir, dir, &mut v);
     v.sort();
     v
 }
@@ -53,10 +68,10 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 #[test]
 fn handstand_outputs_are_byte_identical() {
     // DET.R2, HS.R7: two runs with the same seed and config write the same bytes, SVGs
-    // included.
+    // included; the manifest comes last and lists every output.
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-    run("handstand", SMALL_HANDSTAND, a.path());
-    run("handstand", SMALL_HANDSTAND, b.path());
+    run(Name::Handstand, SMALL_HANDSTAND, a.path());
+    run(Name::Handstand, SMALL_HANDSTAND, b.path());
     let (fa, fb) = (files(&a.path().join("handstand")), files(&b.path().join("handstand")));
     let names: Vec<&str> = fa.iter().map(|f| f.0.as_str()).collect();
     for expected in [
@@ -65,20 +80,27 @@ fn handstand_outputs_are_byte_identical() {
         "fig7.svg",
         "fig7_seeds.svg",
         "generations.csv",
+        "runs.csv",
         "seeds.csv",
+        "sweep.csv",
         "sweep.svg",
     ] {
         assert!(names.contains(&expected), "{expected} missing: {names:?}");
     }
+    assert!(
+        !names.iter().any(|n| n.starts_with("work")),
+        "work directory left: {names:?}"
+    );
     assert_eq!(fa, fb);
+    assert!(a.path().join("handstand/run.ron").exists());
 }
 
 #[test]
 fn snake_outputs_are_byte_identical() {
     // DET.R2, SNT.R5: the same for the snake.
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-    run("snake", SMALL_SNAKE, a.path());
-    run("snake", SMALL_SNAKE, b.path());
+    run(Name::Snake, SMALL_SNAKE, a.path());
+    run(Name::Snake, SMALL_SNAKE, b.path());
     let (fa, fb) = (files(&a.path().join("snake")), files(&b.path().join("snake")));
     let names: Vec<&str> = fa.iter().map(|f| f.0.as_str()).collect();
     for expected in ["claims.csv", "fig9.svg", "fig10.svg", "generations.csv", "baseline.csv"] {
@@ -92,11 +114,9 @@ fn handstand_parallel_equals_serial() {
     // DET.R1, HS.R6: seeds run in parallel give, in seed order, exactly the serial results.
     let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
     let seeds = [1u64, 2, 3];
-    let parallel = hs::run_seeds(&cfg, &cfg.reference, &seeds).unwrap();
-    let serial: Vec<_> = seeds
-        .iter()
-        .map(|&s| hs::run_seed(&cfg, &cfg.reference, s, &mut [], None).unwrap().0)
-        .collect();
+    let one = |s: u64| run_one(&cfg, &cfg.reference, s, None).unwrap().0;
+    let parallel: Vec<_> = seeds.par_iter().map(|&s| one(s)).collect();
+    let serial: Vec<_> = seeds.iter().map(|&s| one(s)).collect();
     assert_eq!(parallel, serial);
 }
 
@@ -107,16 +127,12 @@ fn committed_handstand_figure_run_regenerates_identically() {
     // change, rerun `cargo run --release -- reproduce all`, commit the results and say why
     // in REPORT.md.
     let out = tempfile::tempdir().unwrap();
-    let opts = RunOptions {
-        out: out.path().to_path_buf(),
-        quiet: true,
-        ..Default::default()
-    };
-    let cfg = hs::config(&opts).unwrap();
-    hs::figure(&cfg, &opts).unwrap();
+    let cfg = hs::config(&RunOptions::default()).unwrap();
+    let (record, body) = run_one(&cfg, &cfg.reference, cfg.seed, None).unwrap();
+    hs::write_figure(&body.arm, &record, out.path()).unwrap();
     let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/handstand");
     for f in ["generations.csv", "behaviour.ron", "fig6.svg", "fig7.svg"] {
-        let now = std::fs::read(out.path().join("handstand").join(f)).unwrap();
+        let now = std::fs::read(out.path().join(f)).unwrap();
         let then = std::fs::read(committed.join(f)).unwrap_or_default();
         assert!(
             now == then,
@@ -132,7 +148,7 @@ fn short_handstand_run_records_snapshot() {
     // here means the learning or the GA draws changed: re-mint only for a deliberate
     // change (`INSTA_UPDATE=always cargo test --test reproduce`) and say why in REPORT.md.
     let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
-    let (result, _) = hs::run_seed(&cfg, &cfg.reference, 7, &mut [], None).unwrap();
+    let (result, _) = run_one(&cfg, &cfg.reference, 7, None).unwrap();
     let round = |x: f64| (x * 1e9).round() / 1e9;
     let rows: Vec<_> = result
         .records
@@ -152,4 +168,126 @@ fn short_handstand_run_records_snapshot() {
         })
         .collect();
     insta::assert_ron_snapshot!("short_handstand_run", rows);
+}
+
+fn shard_dirs(root: &Path, n: usize, config: &str) -> Vec<PathBuf> {
+    (1..=n)
+        .map(|k| {
+            let d = root.join(format!("shard{k}"));
+            let mut opts = options(config, &d);
+            opts.shard = Some((k, n));
+            match qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap() {
+                Outcome::Shard { .. } => {}
+                other => panic!("expected a shard, got {other:?}"),
+            }
+            d
+        })
+        .collect()
+}
+
+#[test]
+fn merged_shards_equal_the_unsharded_run() {
+    // RUN.R1: three shards merged write exactly the files of one unsharded run.
+    let root = tempfile::tempdir().unwrap();
+    run(Name::Handstand, SMALL_HANDSTAND, &root.path().join("whole"));
+    let shards = shard_dirs(root.path(), 3, SMALL_HANDSTAND);
+    let merged = root.path().join("merged");
+    qdsega::cli::merge(&merged, &shards).unwrap();
+    assert_eq!(
+        files(&merged.join("handstand")),
+        files(&root.path().join("whole/handstand"))
+    );
+    assert!(merged.join("handstand/run.ron").exists());
+}
+
+#[test]
+fn merging_incomplete_or_mismatched_shards_is_refused() {
+    // RUN.R2: a missing shard, a shard given twice, a shard of another config and a shard
+    // whose record was changed are each refused with a message saying so.
+    let root = tempfile::tempdir().unwrap();
+    let shards = shard_dirs(root.path(), 2, SMALL_HANDSTAND);
+    let out = root.path().join("m");
+    let err = |dirs: &[PathBuf]| qdsega::cli::merge(&out, dirs).unwrap_err().to_string();
+    assert!(
+        err(&shards[..1]).contains("shard 2/2 is missing"),
+        "{}",
+        err(&shards[..1])
+    );
+    let twice = [shards[0].clone(), shards[0].clone()];
+    assert!(err(&twice).contains("given twice"), "{}", err(&twice));
+    let other = shard_dirs(
+        &root.path().join("o"),
+        2,
+        &SMALL_HANDSTAND.replace("count: 3", "count: 2"),
+    );
+    let mixed = [shards[0].clone(), other[1].clone()];
+    assert!(err(&mixed).contains("another config"), "{}", err(&mixed));
+    let rec = shards[1].join("handstand/work/runs/00001.ron");
+    let text = std::fs::read_to_string(&rec).unwrap();
+    std::fs::write(&rec, text.replacen("generation: 1", "generation: 1 ", 1)).unwrap();
+    assert!(
+        err(&shards).contains("changed after its shard finished"),
+        "{}",
+        err(&shards)
+    );
+    assert!(!out.join("handstand/run.ron").exists());
+}
+
+#[test]
+fn an_interrupted_run_resumes_to_the_uninterrupted_result() {
+    // RUN.R3: half the runs finished (as a killed run leaves them) and the figure run
+    // checkpointed after generation 2: `--resume` finishes the rest and writes exactly what
+    // an uninterrupted run writes; it removes the work directory and the checkpoint.
+    let root = tempfile::tempdir().unwrap();
+    run(Name::Handstand, SMALL_HANDSTAND, &root.path().join("whole"));
+    let part = root.path().join("part");
+    let mut opts = options(SMALL_HANDSTAND, &part);
+    opts.shard = Some((2, 2));
+    qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap();
+    std::fs::remove_file(part.join("handstand/shard.ron")).unwrap();
+    // The figure run (index 0) of shard 1 was "killed" after generation 2.
+    let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
+    let mut two = cfg.clone();
+    two.qdsega.ga.generations = 2;
+    let cp = qdsega::runset::checkpoint_path(&part.join("handstand"), 0);
+    run_one(&two, &cfg.reference, cfg.seed, Some(&cp)).unwrap();
+    assert!(cp.exists());
+    let mut opts = options(SMALL_HANDSTAND, &part);
+    opts.resume = true;
+    assert!(matches!(
+        qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap(),
+        Outcome::Finished(_)
+    ));
+    assert_eq!(
+        files(&part.join("handstand")),
+        files(&root.path().join("whole/handstand"))
+    );
+    // Resuming a finished run is a no-op that says so.
+    assert!(matches!(
+        qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap(),
+        Outcome::AlreadyFinished(_)
+    ));
+}
+
+#[test]
+fn resume_refuses_another_config_or_seed() {
+    // RUN.R4: partial results of one config or seed are never continued with another.
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("r");
+    let mut opts = options(SMALL_HANDSTAND, &dir);
+    opts.shard = Some((1, 2));
+    qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap();
+    let mut opts = options(SMALL_HANDSTAND, &dir);
+    opts.resume = true;
+    opts.seed = Some(3);
+    let e = qdsega::cli::reproduce_one(Name::Handstand, &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("another config"), "{e}");
+    let mut opts = options(&SMALL_HANDSTAND.replace("generations: 4", "generations: 3"), &dir);
+    opts.resume = true;
+    let e = qdsega::cli::reproduce_one(Name::Handstand, &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("another config"), "{e}");
 }

@@ -16,7 +16,8 @@ use serde::{Deserialize, Serialize};
 
 use super::body::{Body, Levels, MoveResult, Task};
 use super::ga;
-use super::params::{Exploration, GaParams, LearningParams};
+use super::lens::{Lens, SubsetDiagnosis};
+use super::params::{Exploration, GaParams, LearningParams, QInit};
 use crate::config::{RangeError, Validate};
 use crate::equations::{eq1_update, eq23_normalise, eq4_fit_q, eq5_fit_u, eq6_fitness};
 use crate::qtable::QTable;
@@ -118,6 +119,10 @@ pub struct GenerationRecord {
     pub best_fitness: f64,
     /// Mean fitness over the population's individuals.
     pub mean_fitness: f64,
+    /// The lens's diagnosis of this generation's closed subset, when a lens watches the run
+    /// ([`super::lens`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub subset: Option<SubsetDiagnosis>,
 }
 
 /// A greedy rollout of the learned policy from the initial state.
@@ -176,6 +181,13 @@ pub struct RunState {
     pub rng_learning: Rng,
     /// Records of the completed generations.
     pub records: Vec<GenerationRecord>,
+    /// The last generation's table, kept only with [`QInit::Inherit`].
+    #[serde(default)]
+    pub carried: Option<(Space, QTable)>,
+    /// The last generation's greedy behaviour (so a run resumed after its last generation
+    /// still has its result).
+    #[serde(default)]
+    pub behaviour: Option<Behaviour>,
 }
 
 /// The upper agent driving `body` on `task`.
@@ -186,6 +198,7 @@ pub struct Qdsega<B: Body, T: Task<B>> {
     pub task: T,
     params: QdsegaParams,
     state: RunState,
+    lens: Option<Box<dyn Lens>>,
 }
 
 impl<B: Body, T: Task<B>> Qdsega<B, T> {
@@ -200,12 +213,15 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             rng_ga,
             rng_learning: rng::stream(seed, STREAM_LEARNING),
             records: Vec::new(),
+            carried: None,
+            behaviour: None,
         };
         Self {
             body,
             task,
             params,
             state,
+            lens: None,
         }
     }
 
@@ -216,7 +232,15 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             task,
             params,
             state,
+            lens: None,
         }
+    }
+
+    /// The same run with `lens` diagnosing every generation's closed subset (it fills
+    /// [`GenerationRecord::subset`] and changes nothing else).
+    pub fn with_lens(mut self, lens: Box<dyn Lens>) -> Self {
+        self.lens = Some(lens);
+        self
     }
 
     /// The resumable state.
@@ -227,6 +251,11 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
     /// The parameters.
     pub fn params(&self) -> &QdsegaParams {
         &self.params
+    }
+
+    /// The greedy behaviour of the last generation run, if any.
+    pub fn final_behaviour(&self) -> Option<Behaviour> {
+        self.state.behaviour.clone()
     }
 
     /// Whether every configured generation has run.
@@ -250,11 +279,14 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
 
     /// Runs one generation and moves to the next population.
     pub fn generation(&mut self) -> GenerationOutcome {
-        let lp = &self.params.learning;
+        let lp = self.params.learning.clone();
         let (initial, initial_physical) = self.body.initial();
         let space = Space::new(&initial, &self.state.population);
         let (n_s, n_a) = (space.states.len(), space.actions.len());
-        let mut q = QTable::zeros(n_s, n_a);
+        let mut q = match (lp.q_init, &self.state.carried) {
+            (QInit::Inherit, Some((prev_space, prev))) => inherit_q(prev_space, prev, &space),
+            _ => QTable::zeros(n_s, n_a),
+        };
         let mut usage = vec![0u64; n_a];
         let (mut steps, mut penalties, mut goals, mut task_reward) = (0u64, 0u64, 0u64, 0.0f64);
 
@@ -302,6 +334,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             .collect();
 
         let behaviour = self.greedy(&space, &q);
+        let subset = self.lens.as_mut().map(|l| l.diagnose(&space, &behaviour));
         let greedy_gain = if behaviour.rewards.is_empty() {
             0.0
         } else {
@@ -321,18 +354,29 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             goal_episodes: goals,
             best_fitness: fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             mean_fitness: individual_fitness.iter().sum::<f64>() / individual_fitness.len().max(1) as f64,
+            subset,
         };
 
+        let protected: &[Levels] = if self.params.ga.keep_greedy {
+            &behaviour.states[1..]
+        } else {
+            &[]
+        };
         let next = ga::next_population(
             &self.params.ga,
             &self.state.population,
             &individual_fitness,
             self.body.levels(),
+            protected,
             &mut self.state.rng_ga,
         );
+        if self.params.learning.q_init == QInit::Inherit {
+            self.state.carried = Some((space.clone(), q.clone()));
+        }
         self.state.population = next;
         self.state.generation += 1;
         self.state.records.push(record.clone());
+        self.state.behaviour = Some(behaviour.clone());
         GenerationOutcome {
             record,
             space,
@@ -376,6 +420,29 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         }
         b
     }
+}
+
+/// A table for `space` holding `prev`'s value wherever both the state and the action (as
+/// level vectors) were in `prev_space`, zero elsewhere.
+pub fn inherit_q(prev_space: &Space, prev: &QTable, space: &Space) -> QTable {
+    let index: BTreeMap<&[u8], usize> = prev_space
+        .states
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.as_slice(), i))
+        .collect();
+    let mut q = QTable::zeros(space.states.len(), space.actions.len());
+    for (s, levels) in space.states.iter().enumerate() {
+        let Some(&ps) = index.get(levels.as_slice()) else {
+            continue;
+        };
+        for (a, action) in space.actions.iter().enumerate() {
+            if let Some(pa) = prev_space.action_index(action) {
+                q.set(s, a, prev.get(ps, pa));
+            }
+        }
+    }
+    q
 }
 
 /// The exploring choice of an action from a state's row of Q.

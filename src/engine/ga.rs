@@ -14,20 +14,32 @@ use crate::rng::Rng;
 /// The first population: `params.population` individuals of `n_joints` genes with levels
 /// `0..levels`, drawn as [`InitialPopulation`] says around `initial`.
 pub fn initial_population(params: &GaParams, initial: &[u8], levels: usize, rng: &mut Rng) -> Vec<Levels> {
-    (0..params.population)
-        .map(|_| match params.initial {
-            InitialPopulation::Uniform => initial.iter().map(|_| rng.random_range(0..levels) as u8).collect(),
-            InitialPopulation::AroundInitial { gene_rate } => {
-                let mut g = initial.to_vec();
-                for gene in &mut g {
-                    if rng.random_bool(gene_rate) {
-                        *gene = mutate_gene(*gene, levels, params.mutation, rng);
-                    }
-                }
-                g
+    let uniform = |rng: &mut Rng| -> Levels { initial.iter().map(|_| rng.random_range(0..levels) as u8).collect() };
+    let around = |gene_rate: f64, rng: &mut Rng| -> Levels {
+        let mut g = initial.to_vec();
+        for gene in &mut g {
+            if rng.random_bool(gene_rate) {
+                *gene = mutate_gene(*gene, levels, params.mutation, rng);
             }
-        })
-        .collect()
+        }
+        g
+    };
+    match params.initial {
+        InitialPopulation::Uniform => (0..params.population).map(|_| uniform(rng)).collect(),
+        InitialPopulation::AroundInitial { gene_rate } => {
+            (0..params.population).map(|_| around(gene_rate, rng)).collect()
+        }
+        InitialPopulation::Mixed {
+            uniform: share,
+            gene_rate,
+        } => {
+            let n_uniform = ((params.population as f64) * share).round() as usize;
+            let n_around = params.population - n_uniform.min(params.population);
+            let mut pop: Vec<Levels> = (0..n_around).map(|_| around(gene_rate, rng)).collect();
+            pop.extend((n_around..params.population).map(|_| uniform(rng)));
+            pop
+        }
+    }
 }
 
 /// One gene's mutation; the result always differs from `level` when `levels ≥ 2`.
@@ -59,22 +71,32 @@ pub fn mutate_gene(level: u8, levels: usize, mutation: Mutation, rng: &mut Rng) 
 /// The next population from `population` and the fitness of each individual (`fitness[i]`
 /// belongs to `population[i]`).
 ///
-/// Elitism keeps the `params.elite` fittest *distinct* phenotypes (ties: the first in
-/// population order); the rest are children of selected parents, crossed over with
-/// probability `params.crossover` and mutated per gene.
+/// The `protected` phenotypes come first, unchanged (distinct, at most the population
+/// size; used for [`GaParams::keep_greedy`], empty otherwise). Elitism then keeps the
+/// `params.elite` fittest further *distinct* phenotypes (ties: the first in population
+/// order); the rest are children of selected parents, crossed over with probability
+/// `params.crossover` and mutated per gene. Protection draws no random number, so an empty
+/// `protected` gives exactly the populations of a GA without it.
 pub fn next_population(
     params: &GaParams,
     population: &[Levels],
     fitness: &[f64],
     levels: usize,
+    protected: &[Levels],
     rng: &mut Rng,
 ) -> Vec<Levels> {
     debug_assert_eq!(population.len(), fitness.len());
     let mut next: Vec<Levels> = Vec::with_capacity(params.population);
+    for p in protected {
+        if next.len() < params.population && !next.contains(p) {
+            next.push(p.clone());
+        }
+    }
+    let kept = next.len();
     let mut order: Vec<usize> = (0..population.len()).collect();
     order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]).then(a.cmp(&b)));
     for &i in &order {
-        if next.len() >= params.elite {
+        if next.len() >= (kept + params.elite).min(params.population) {
             break;
         }
         if !next.contains(&population[i]) {
@@ -162,10 +184,31 @@ mod tests {
         };
         let pop = vec![vec![0u8, 0], vec![1, 1], vec![1, 1], vec![2, 2]];
         let fit = [0.1, 0.9, 0.9, 0.5];
-        let next = next_population(&params, &pop, &fit, 3, &mut stream(3, 0));
+        let next = next_population(&params, &pop, &fit, 3, &[], &mut stream(3, 0));
         assert_eq!(next.len(), 4);
         assert_eq!(next[0], vec![1, 1]);
         assert_eq!(next[1], vec![2, 2]);
+    }
+
+    #[test]
+    fn protected_phenotypes_come_first_and_draw_nothing() {
+        // GA.R5: protected phenotypes lead the next population unchanged, before the elites;
+        // with none protected the population equals the unprotected GA's.
+        let params = GaParams {
+            population: 6,
+            elite: 1,
+            ..Default::default()
+        };
+        let pop = vec![vec![0u8, 0], vec![1, 1], vec![2, 2]];
+        let fit = [0.1, 0.9, 0.5];
+        let protected = vec![vec![2u8, 0], vec![2, 0], vec![0, 2]];
+        let next = next_population(&params, &pop, &fit, 3, &protected, &mut stream(4, 0));
+        assert_eq!(&next[..3], &[vec![2u8, 0], vec![0, 2], vec![1, 1]]);
+        let a = next_population(&params, &pop, &fit, 3, &[], &mut stream(4, 0));
+        let mut r = stream(4, 0);
+        let b = next_population(&params, &pop, &fit, 3, &[], &mut r);
+        assert_eq!(a, b);
+        assert_eq!(a[0], vec![1u8, 1]);
     }
 
     #[test]

@@ -3,12 +3,14 @@
 //! * [`body`] — the roles: [`Body`] (the lower agents) and [`Task`] (reward and goal);
 //! * [`params`] — Q-learning, fitness and GA parameters;
 //! * [`ga`] — selection and reproduction (§4.10);
+//! * [`lens`] — the per-generation diagnosis of the closed subset;
 //! * [`executor`] — the generation loop of Fig. 3, its records, observers and resumable
 //!   state.
 
 pub mod body;
 pub mod executor;
 pub mod ga;
+pub mod lens;
 pub mod observers;
 pub mod params;
 
@@ -16,4 +18,5 @@ pub use body::{Body, Levels, MoveResult, Reward, Task};
 pub use executor::{
     Behaviour, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Space,
 };
-pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, Selection};
+pub use lens::{Lens, MoveOracle, RunDiagnosis, SubsetDiagnosis};
+pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, QInit, Selection};

@@ -50,6 +50,21 @@ pub struct LearningParams {
     pub weights: WeightScheme,
     /// k_f of eq. (6), ≥ 0: weight of the usage fitness. Default 1.
     pub k_f: f64,
+    /// How each generation's Q-table starts. Default [`QInit::Fresh`].
+    pub q_init: QInit,
+}
+
+/// How each generation's Q-table starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum QInit {
+    /// All zeros: knowledge passes between generations only through the population (our
+    /// reading of Fig. 3). Default.
+    #[default]
+    Fresh,
+    /// Every entry (s, a) whose state and action (as level vectors) were both in the previous
+    /// generation's table starts from the value learned there; the others from zero. A
+    /// departure from the fresh table, not from eqs. (1)–(6).
+    Inherit,
 }
 
 impl Default for LearningParams {
@@ -64,6 +79,7 @@ impl Default for LearningParams {
             p: 0.5,
             weights: WeightScheme::default(),
             k_f: 1.0,
+            q_init: QInit::Fresh,
         }
     }
 }
@@ -106,6 +122,15 @@ pub enum InitialPopulation {
     /// configured mutation): random actions the body can take from where it starts.
     AroundInitial {
         /// Per-gene probability of a mutation, in [0, 1].
+        gene_rate: f64,
+    },
+    /// A share `uniform` of the population (rounded to whole individuals) drawn
+    /// [`InitialPopulation::Uniform`], the rest [`InitialPopulation::AroundInitial`] with
+    /// `gene_rate`: random actions from where the body starts beside random actions anywhere.
+    Mixed {
+        /// Share of uniformly drawn individuals, in [0, 1].
+        uniform: f64,
+        /// Per-gene mutation probability of the others, in [0, 1].
         gene_rate: f64,
     },
 }
@@ -158,6 +183,9 @@ pub struct GaParams {
     pub mutation_rate: f64,
     /// Mutation operator. Default uniform (any other level).
     pub mutation: Mutation,
+    /// Copy the actions of the generation's greedy behaviour (the desired states it
+    /// realised) unchanged into the next population, before the elites. Default false.
+    pub keep_greedy: bool,
 }
 
 impl Default for GaParams {
@@ -171,6 +199,7 @@ impl Default for GaParams {
             crossover: 0.5,
             mutation_rate: 0.05,
             mutation: Mutation::Uniform,
+            keep_greedy: false,
         }
     }
 }
@@ -179,8 +208,13 @@ impl Validate for GaParams {
     fn validate(&self) -> Result<(), RangeError> {
         at_least("population", self.population, 1)?;
         at_least("generations", self.generations, 1)?;
-        if let InitialPopulation::AroundInitial { gene_rate } = self.initial {
-            in_closed("initial.gene_rate", gene_rate, 0.0, 1.0)?;
+        match self.initial {
+            InitialPopulation::Uniform => {}
+            InitialPopulation::AroundInitial { gene_rate } => in_closed("initial.gene_rate", gene_rate, 0.0, 1.0)?,
+            InitialPopulation::Mixed { uniform, gene_rate } => {
+                in_closed("initial.uniform", uniform, 0.0, 1.0)?;
+                in_closed("initial.gene_rate", gene_rate, 0.0, 1.0)?;
+            }
         }
         if let Selection::Tournament { size } = self.selection {
             at_least("selection.size", size, 1)?;

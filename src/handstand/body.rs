@@ -156,6 +156,12 @@ impl Handstand {
         self.arm.tip(&self.arm.angles(levels))[1]
     }
 
+    /// Whether `levels` is in the goal region (tip height ≥ `goal_height` × arm length).
+    pub fn reached(&self, levels: &[u8]) -> bool {
+        // A small slack so that exactly 0.95·L is not lost to rounding of sin/cos sums.
+        self.tip_height(levels) >= self.params.goal_height * self.length - 1e-9
+    }
+
     /// The shaping potential Φ ∈ [0, 1] (0 hanging, 1 straight up).
     pub fn potential(&self, levels: &[u8]) -> f64 {
         (self.tip_height(levels) + self.length) / (2.0 * self.length)
@@ -174,8 +180,7 @@ impl Task<ArmBody> for Handstand {
     }
 
     fn is_goal(&self, levels: &[u8], _physical: &Levels) -> bool {
-        // A small slack so that exactly 0.95·L is not lost to rounding of sin/cos sums.
-        self.tip_height(levels) >= self.params.goal_height * self.length - 1e-9
+        self.reached(levels)
     }
 }
 

@@ -2,4 +2,6 @@
 
 pub mod arm;
 pub mod body;
+pub mod lens;
 pub mod repro;
+pub mod run;

@@ -1,29 +1,32 @@
 //! `qdsega reproduce handstand`: the paper's §6 (Figs. 6–7), on one figure seed, on many
-//! seeds, and over a sweep of the torque limit.
+//! seeds, and over a sweep of the torque limit, as one run set ([`crate::runset`]).
 //!
-//! Outputs under `<out>/handstand/`: `generations.csv` (per-generation records of the figure
-//! seed), `behaviour.ron` (the acquired pose sequence), `fig6.svg`, `fig7.svg`,
-//! `seeds.csv` (every seed's claim verdicts), `fig7_seeds.svg` (median and interquartile
-//! band across seeds), `sweep.csv` and `sweep.svg` (success against torque limit),
-//! `claims.csv`, and `checkpoint.ron` (the figure run's resumable state).
+//! Runs, in order: the figure seed (checkpointed after every generation), the seeds of the
+//! rates, then per sweep limit a feasibility witness ([`crate::reachable::witness`]) and the
+//! sweep seeds. Outputs under `<out>/handstand/`: `generations.csv` (per-generation records
+//! of the figure seed, with the lens's subset columns), `behaviour.ron` (the acquired pose
+//! sequence), `fig6.svg`, `fig7.svg`, `runs.csv` (one summary row per run: what every claim
+//! is judged from), `seeds.csv` (every seed's verdicts and diagnosis), `fig7_seeds.svg`
+//! (median and interquartile band across seeds), `sweep.csv` and `sweep.svg` (success and
+//! witness against the torque limit), `claims.csv` and the manifest `run.ron`.
 
 use std::path::Path;
-use std::time::Instant;
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::arm::{Arm, ArmParams, MoveCheck, ReferencePose};
+use super::arm::{Arm, ArmParams, ReferencePose};
 use super::body::{ArmBody, Handstand, TaskParams};
+use super::run::{judge_row, run_one, RunRecord, RunRow};
 use crate::claims::Claim;
 use crate::config::{at_least, in_closed, positive, require, RangeError, Validate};
-use crate::engine::observers::{Checkpoint, Progress};
-use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
+use crate::engine::{Behaviour, GenerationRecord, QdsegaParams};
 use crate::plot::{self, Axis, Band, Frame, Series, Style};
+use crate::reachable::witness::{find_witness, lower_bound, WitnessParams};
 use crate::repro::{
-    gain_size_bands, gain_size_chart, load_checkpoint, load_config, rate_claims, write_claims, write_csv, write_ron,
-    write_text, ReproError, RunOptions, SeedRange,
+    gain_size_bands, load_config, rate_claims, read_csv, write_claims, write_csv, write_ron, write_text, ReproError,
+    RunOptions, SeedRange,
 };
+use crate::runset::{self, Plan};
 use crate::stats::Rate;
 
 /// The embedded default configuration.
@@ -105,6 +108,8 @@ pub struct HandstandConfig {
     pub seeds: SeedRange,
     /// Torque-limit sweep.
     pub sweep: Sweep,
+    /// The feasibility witness searched at every sweep limit.
+    pub witness: WitnessParams,
     /// Claim thresholds.
     pub claims: ClaimThresholds,
 }
@@ -120,6 +125,7 @@ impl Default for HandstandConfig {
             qdsega: QdsegaParams::default(),
             seeds: SeedRange::default(),
             sweep: Sweep::default(),
+            witness: WitnessParams::default(),
             claims: ClaimThresholds::default(),
         }
     }
@@ -137,6 +143,7 @@ impl Validate for HandstandConfig {
         for (i, r) in self.sweep.references.iter().enumerate() {
             check_reference(&format!("sweep.references[{i}]"), r, &self.arm)?;
         }
+        self.witness.validate().map_err(|e| e.within("witness"))?;
         let c = &self.claims;
         positive("claims.h2_min_growth", c.h2_min_growth)?;
         at_least("claims.h3_latest_generation", c.h3_latest_generation, 1)?;
@@ -170,21 +177,6 @@ fn check_reference(field: &str, r: &ReferencePose, arm: &ArmParams) -> Result<()
     }
 }
 
-/// One seed's run: records, acquired behaviour and verdicts.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SeedResult {
-    /// The seed.
-    pub seed: u64,
-    /// Per-generation records.
-    pub records: Vec<GenerationRecord>,
-    /// The final generation's greedy behaviour.
-    pub behaviour: Behaviour,
-    /// Claims H1–H6 judged on this seed.
-    pub claims: Vec<Claim>,
-    /// Distinct moves the lower agents checked.
-    pub distinct_moves: usize,
-}
-
 /// The arm, its torque limit, the body and the task of a config, for `reference`.
 pub fn setup(cfg: &HandstandConfig, reference: &ReferencePose) -> (ArmBody, Handstand, f64) {
     let arm = Arm::new(&cfg.arm);
@@ -194,150 +186,373 @@ pub fn setup(cfg: &HandstandConfig, reference: &ReferencePose) -> (ArmBody, Hand
     (body, task, limit)
 }
 
-/// Runs one seed to the end (no observers but those given).
-pub fn run_seed(
-    cfg: &HandstandConfig,
-    reference: &ReferencePose,
-    seed: u64,
-    observers: &mut [&mut dyn Observer],
-    resume: Option<RunState>,
-) -> Result<(SeedResult, ArmBody), ReproError> {
-    let (body, task, _) = setup(cfg, reference);
-    let mut q = match resume {
-        Some(state) => Qdsega::resume(body, task, cfg.qdsega.clone(), state),
-        None => Qdsega::new(body, task, cfg.qdsega.clone(), seed),
-    };
-    let last = q.run(observers)?;
-    let records = q.state().records.clone();
-    let behaviour = match last {
-        Some(o) => o.behaviour,
-        None => {
-            return Err(ReproError::Other(
-                "the run had no generation left to run (already finished?)".into(),
-            ))
+/// One run of the handstand run set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum HandstandSpec {
+    /// The figure seed (Figs. 6–7), checkpointed after every generation.
+    Figure {
+        /// The seed.
+        seed: u64,
+    },
+    /// A seed of the rates.
+    Seed {
+        /// The seed.
+        seed: u64,
+    },
+    /// The feasibility witness at sweep limit `reference`.
+    Witness {
+        /// Index into `sweep.references`.
+        reference: usize,
+    },
+    /// A seed at sweep limit `reference`.
+    Sweep {
+        /// Index into `sweep.references`.
+        reference: usize,
+        /// The seed.
+        seed: u64,
+    },
+}
+
+/// What a witness run found (a row of `sweep.csv`'s witness columns).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WitnessRecord {
+    /// Fewest moves of the witness, if one was found.
+    pub moves: Option<usize>,
+    /// Its peak static torque, m g l.
+    pub peak_torque: Option<f64>,
+    /// Planner expansions spent.
+    pub expansions: usize,
+}
+
+/// What one run of the handstand run set returns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum HandstandRecord {
+    /// A QDSEGA run.
+    Run(Box<RunRecord>),
+    /// A witness search.
+    Witness(WitnessRecord),
+}
+
+/// The handstand reproduction as a run set.
+pub struct HandstandPlan {
+    /// The effective config.
+    pub cfg: HandstandConfig,
+}
+
+impl HandstandPlan {
+    fn reference(&self, spec: &HandstandSpec) -> &ReferencePose {
+        match spec {
+            HandstandSpec::Figure { .. } | HandstandSpec::Seed { .. } => &self.cfg.reference,
+            HandstandSpec::Witness { reference } | HandstandSpec::Sweep { reference, .. } => {
+                &self.cfg.sweep.references[*reference]
+            }
         }
-    };
-    let claims = judge(cfg, &records, &behaviour, &mut q.body);
-    let distinct_moves = q.body.visited().len();
-    Ok((
-        SeedResult {
-            seed,
-            records,
-            behaviour,
-            claims,
-            distinct_moves,
-        },
-        q.body,
-    ))
+    }
+
+    fn limit(&self, spec: &HandstandSpec) -> f64 {
+        Arm::new(&self.cfg.arm).torque_limit(self.reference(spec))
+    }
+
+    fn role(spec: &HandstandSpec) -> &'static str {
+        match spec {
+            HandstandSpec::Figure { .. } => "figure",
+            HandstandSpec::Seed { .. } => "seed",
+            HandstandSpec::Witness { .. } => "witness",
+            HandstandSpec::Sweep { .. } => "sweep",
+        }
+    }
+
+    /// The summary rows of every QDSEGA run, in run-set order.
+    fn rows(&self, specs: &[HandstandSpec], records: &[HandstandRecord]) -> Vec<RunRow> {
+        specs
+            .iter()
+            .zip(records)
+            .enumerate()
+            .filter_map(|(i, (spec, rec))| match (spec, rec) {
+                (
+                    HandstandSpec::Figure { seed } | HandstandSpec::Seed { seed } | HandstandSpec::Sweep { seed, .. },
+                    HandstandRecord::Run(r),
+                ) => Some(RunRow::of(i, Self::role(spec), *seed, self.limit(spec), r)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Claims from the summary rows: the figure run's H1–H6, then each one's rate over the
+    /// seeds.
+    pub fn judge(&self, rows: &[RunRow]) -> Result<Vec<Claim>, ReproError> {
+        let c = &self.cfg.claims;
+        let figure = rows
+            .iter()
+            .find(|r| r.role == "figure")
+            .ok_or_else(|| ReproError::Other("runs.csv has no figure run".into()))?;
+        let mut claims = judge_row(figure, c);
+        let per_seed: Vec<Vec<Claim>> = rows
+            .iter()
+            .filter(|r| r.role == "seed")
+            .map(|r| judge_row(r, c))
+            .collect();
+        let refs: Vec<&[Claim]> = per_seed.iter().map(Vec::as_slice).collect();
+        claims.extend(rate_claims(&claims.clone(), &refs, c.min_rate));
+        Ok(claims)
+    }
 }
 
-/// The first generation (1-based) in which an episode reached the goal.
-pub fn first_success(records: &[GenerationRecord]) -> Option<usize> {
-    records.iter().find(|r| r.goal_episodes > 0).map(|r| r.generation)
+impl Plan for HandstandPlan {
+    type Spec = HandstandSpec;
+    type Record = HandstandRecord;
+
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn config_ron(&self) -> String {
+        crate::repro::config_text(&self.cfg)
+    }
+
+    fn specs(&self) -> Vec<HandstandSpec> {
+        let mut v = vec![HandstandSpec::Figure { seed: self.cfg.seed }];
+        let seeds = self.cfg.seeds.seeds();
+        v.extend(seeds.iter().map(|&seed| HandstandSpec::Seed { seed }));
+        for reference in 0..self.cfg.sweep.references.len() {
+            v.push(HandstandSpec::Witness { reference });
+            v.extend(
+                seeds
+                    .iter()
+                    .take(self.cfg.sweep.seeds)
+                    .map(|&seed| HandstandSpec::Sweep { reference, seed }),
+            );
+        }
+        v
+    }
+
+    fn checkpointed(&self, spec: &HandstandSpec) -> bool {
+        matches!(spec, HandstandSpec::Figure { .. })
+    }
+
+    fn label(&self, spec: &HandstandSpec) -> String {
+        match spec {
+            HandstandSpec::Figure { seed } => format!("figure seed {seed}"),
+            HandstandSpec::Seed { seed } => format!("seed {seed}"),
+            HandstandSpec::Witness { reference } => {
+                format!("witness at {}", reference_label(self.reference(spec))) + &format!(" (sweep {reference})")
+            }
+            HandstandSpec::Sweep { reference, seed } => {
+                format!(
+                    "sweep {reference} ({}), seed {seed}",
+                    reference_label(self.reference(spec))
+                )
+            }
+        }
+    }
+
+    fn run(&self, spec: &HandstandSpec, checkpoint: &Path) -> Result<HandstandRecord, ReproError> {
+        let reference = self.reference(spec);
+        match spec {
+            HandstandSpec::Witness { .. } => {
+                let arm = Arm::new(&self.cfg.arm);
+                let limit = arm.torque_limit(reference);
+                let floor = lower_bound(&arm, limit, 1e-3);
+                let (w, expansions) = find_witness(&arm, limit, self.cfg.max_step_deg, &self.cfg.witness, floor);
+                Ok(HandstandRecord::Witness(WitnessRecord {
+                    moves: w.as_ref().map(|w| w.moves.len() - 1),
+                    peak_torque: w.as_ref().map(|w| w.peak_torque),
+                    expansions,
+                }))
+            }
+            HandstandSpec::Figure { seed } | HandstandSpec::Seed { seed } | HandstandSpec::Sweep { seed, .. } => {
+                let cp = self.checkpointed(spec).then_some(checkpoint);
+                let (record, _) = run_one(&self.cfg, reference, *seed, cp)?;
+                Ok(HandstandRecord::Run(Box::new(record)))
+            }
+        }
+    }
+
+    fn outputs(&self) -> Vec<String> {
+        [
+            "generations.csv",
+            "behaviour.ron",
+            "fig6.svg",
+            "fig7.svg",
+            "runs.csv",
+            "seeds.csv",
+            "fig7_seeds.svg",
+            "sweep.csv",
+            "sweep.svg",
+            "claims.csv",
+        ]
+        .map(String::from)
+        .to_vec()
+    }
+
+    fn write(
+        &self,
+        specs: &[HandstandSpec],
+        records: &[HandstandRecord],
+        dir: &Path,
+    ) -> Result<Vec<Claim>, ReproError> {
+        let arm = Arm::new(&self.cfg.arm);
+        let run_of = |want: fn(&HandstandSpec) -> bool| {
+            specs
+                .iter()
+                .zip(records)
+                .filter(move |(s, _)| want(s))
+                .filter_map(|(_, r)| match r {
+                    HandstandRecord::Run(r) => Some(r.as_ref()),
+                    HandstandRecord::Witness(_) => None,
+                })
+        };
+        let figure = run_of(|s| matches!(s, HandstandSpec::Figure { .. }))
+            .next()
+            .ok_or_else(|| ReproError::Other("the run set has no figure run".into()))?;
+        write_figure(&arm, figure, dir)?;
+
+        let rows = self.rows(specs, records);
+        write_csv(&dir.join("runs.csv"), &rows)?;
+        let c = &self.cfg.claims;
+        let seed_rows: Vec<SeedRow> = rows
+            .iter()
+            .filter(|r| r.role == "seed")
+            .map(|r| SeedRow::of(r, &judge_row(r, c)))
+            .collect();
+        write_csv(&dir.join("seeds.csv"), &seed_rows)?;
+        let seed_runs: Vec<&[GenerationRecord]> = run_of(|s| matches!(s, HandstandSpec::Seed { .. }))
+            .map(|r| r.records.as_slice())
+            .collect();
+        write_text(
+            &dir.join("fig7_seeds.svg"),
+            &gain_size_bands(&format!("Fig. 7 across {} seeds", seed_runs.len()), &seed_runs)?,
+        )?;
+
+        let mut sweep_rows = Vec::new();
+        for (k, reference) in self.cfg.sweep.references.iter().enumerate() {
+            let limit = arm.torque_limit(reference);
+            let witness = specs.iter().zip(records).find_map(|(s, r)| match (s, r) {
+                (HandstandSpec::Witness { reference }, HandstandRecord::Witness(w)) if *reference == k => Some(w),
+                _ => None,
+            });
+            let sweep: Vec<&RunRow> = rows
+                .iter()
+                .filter(|r| matches!(&specs[r.index], HandstandSpec::Sweep { reference, .. } if *reference == k))
+                .collect();
+            let successes = sweep.iter().filter(|r| r.success()).count();
+            let rate = Rate::wilson(successes, sweep.len());
+            let straight = arm.check_move(&arm.hanging(), &arm.handstand(), limit, self.cfg.max_step_deg)
+                == super::arm::MoveCheck::Realised;
+            sweep_rows.push(SweepRow {
+                reference: reference_label(reference),
+                torque_limit: limit,
+                straight_swing_possible: straight,
+                witness_found: witness.is_some_and(|w| w.moves.is_some()),
+                witness_moves: witness.and_then(|w| w.moves),
+                witness_peak_torque: witness.and_then(|w| w.peak_torque),
+                runs: sweep.len(),
+                successes,
+                rate: rate.rate,
+                ci_lo: rate.lo,
+                ci_hi: rate.hi,
+            });
+        }
+        write_csv(&dir.join("sweep.csv"), &sweep_rows)?;
+        write_text(&dir.join("sweep.svg"), &sweep_figure(&sweep_rows)?)?;
+        write_claims(dir, self.judge(&rows)?)
+    }
+
+    fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
+        self.judge(&read_csv(&dir.join("runs.csv"))?)
+    }
 }
 
-/// Judges H1–H6 on one seed.
-pub fn judge(
-    cfg: &HandstandConfig,
-    records: &[GenerationRecord],
-    behaviour: &Behaviour,
-    body: &mut ArmBody,
-) -> Vec<Claim> {
-    let c = &cfg.claims;
-    let mut out = Vec::new();
-    let first = &records[0];
-    out.push(Claim::new(
-        "H1",
-        "Fig. 7",
-        "first generation: gain 0, the task is not realised",
-        format!("gain {:.4}, {} goal episodes", first.gain, first.goal_episodes),
-        "gain = 0 and no goal episode".into(),
-        first.gain == 0.0 && first.goal_episodes == 0,
-    ));
-    let success = first_success(records);
-    let upto = success.unwrap_or(records.len());
-    let peak_early = records[..upto].iter().map(|r| r.q_size).max().unwrap_or(0);
-    let growth = peak_early as f64 / first.q_size as f64;
-    out.push(Claim::new(
-        "H2",
-        "Fig. 7",
-        "the Q-table grows while the gain is 0",
-        format!("{} → {} (×{growth:.2}) by generation {upto}", first.q_size, peak_early),
-        format!("growth ≥ ×{}", c.h2_min_growth),
-        growth >= c.h2_min_growth,
-    ));
-    out.push(Claim::new(
-        "H3",
-        "Fig. 7",
-        "the task is realised by the 2nd generation",
-        success.map_or("never".into(), |g| format!("generation {g}")),
-        format!("≤ generation {}", c.h3_latest_generation),
-        success.is_some_and(|g| g <= c.h3_latest_generation),
-    ));
-    let peak = records.iter().map(|r| r.q_size).max().unwrap_or(0);
-    let last = records.last().map_or(0, |r| r.q_size);
-    let max_gain = records.iter().map(|r| r.gain).fold(0.0, f64::max);
-    let after: Vec<f64> = success.map_or(Vec::new(), |g| {
-        records.iter().filter(|r| r.generation > g).map(|r| r.gain).collect()
-    });
-    let mean_after = if after.is_empty() {
-        0.0
-    } else {
-        after.iter().sum::<f64>() / after.len() as f64
-    };
-    let size_ratio = last as f64 / peak.max(1) as f64;
-    let gain_ratio = if max_gain > 0.0 { mean_after / max_gain } else { 0.0 };
-    out.push(Claim::new(
-        "H4",
-        "Fig. 7",
-        "after the 3rd generation the Q-table shrinks while the gain stays high",
-        format!("final/peak size {size_ratio:.2}; mean gain after first success / max gain {gain_ratio:.2}"),
-        format!(
-            "size ratio ≤ {}, gain ratio ≥ {}",
-            c.h4_max_final_size_ratio, c.h4_min_gain_ratio
-        ),
-        success.is_some() && size_ratio <= c.h4_max_final_size_ratio && gain_ratio >= c.h4_min_gain_ratio,
-    ));
-    let (lo, hi) = c.h5_size_range;
-    out.push(Claim::new(
-        "H5",
-        "§6.3",
-        "the largest Q-table is about 10 000 entries, against 19^20 in all",
-        format!("{peak} entries ({:.1e} of 19^20)", peak as f64 / 19f64.powi(20)),
-        format!("in [{lo}, {hi}]"),
-        (lo..=hi).contains(&(peak as f64)),
-    ));
-    // H6: re-check every move of the behaviour from scratch (not from the memo).
-    let moves_ok = behaviour
-        .states
-        .windows(2)
-        .all(|w| body.arm.check_move(&w[0], &w[1], body.limit, body.max_step_deg) == MoveCheck::Realised);
-    let ok6 = behaviour.reached_goal && behaviour.penalised.is_none() && moves_ok;
-    out.push(Claim::new(
-        "H6",
-        "Fig. 6",
-        "the acquired behaviour reaches the handstand using only realisable moves",
-        format!(
-            "{} in {} moves; all moves realisable: {}",
-            if behaviour.reached_goal {
-                "reaches the goal"
-            } else {
-                "does not reach the goal"
-            },
-            behaviour.states.len() - 1,
-            moves_ok && behaviour.penalised.is_none()
-        ),
-        "goal reached, every move within the torque limit".into(),
-        ok6,
-    ));
-    out
+/// The figure run's files: `generations.csv`, `behaviour.ron`, `fig6.svg`, `fig7.svg`.
+pub fn write_figure(arm: &Arm, figure: &RunRecord, dir: &Path) -> Result<(), ReproError> {
+    let gen_rows: Vec<GenerationRow> = figure.records.iter().map(GenerationRow::from).collect();
+    write_csv(&dir.join("generations.csv"), &gen_rows)?;
+    write_behaviour(&dir.join("behaviour.ron"), arm, &figure.behaviour)?;
+    write_text(&dir.join("fig6.svg"), &fig6(arm, &figure.behaviour)?)?;
+    write_text(&dir.join("fig7.svg"), &fig7(&figure.records)?)
 }
 
-/// Per-seed verdict row of `seeds.csv`.
+/// The configuration `opts` asks for (file or built-in, with the seed overrides).
+pub fn config(opts: &RunOptions) -> Result<HandstandConfig, ReproError> {
+    let mut cfg: HandstandConfig = load_config(opts, "reproductions/handstand/config.ron (built in)", DEFAULT_CONFIG)?;
+    if let Some(s) = opts.seed {
+        cfg.seed = s;
+    }
+    if let Some(r) = &opts.seeds {
+        cfg.seeds = SeedRange::from_range(r);
+    }
+    Ok(cfg)
+}
+
+/// The plan of a config text (a manifest's or a shard's).
+pub fn plan_of(config: &str) -> Result<HandstandPlan, ReproError> {
+    Ok(HandstandPlan {
+        cfg: crate::config::parse("the recorded handstand config", config)?,
+    })
+}
+
+/// Runs the reproduction as `opts` says; its claims (none for a shard).
+pub fn reproduce(opts: &RunOptions) -> Result<runset::Outcome, ReproError> {
+    let plan = HandstandPlan { cfg: config(opts)? };
+    runset::execute(&plan, &opts.out, &opts.execution())
+}
+
+/// One row of `generations.csv`: the engine's record with the lens's columns.
+#[derive(Debug, Serialize)]
+pub struct GenerationRow {
+    generation: usize,
+    gain: f64,
+    greedy_gain: f64,
+    greedy_goal: bool,
+    greedy_steps: usize,
+    q_states: usize,
+    q_actions: usize,
+    q_size: usize,
+    steps: u64,
+    penalties: u64,
+    goal_episodes: u64,
+    best_fitness: f64,
+    mean_fitness: f64,
+    subset_solvable: Option<bool>,
+    subset_fewest_moves: Option<u32>,
+    subset_reachable: Option<u32>,
+    subset_best_tip: Option<f64>,
+    lens_checks: Option<u64>,
+}
+
+impl From<&GenerationRecord> for GenerationRow {
+    fn from(r: &GenerationRecord) -> Self {
+        Self {
+            generation: r.generation,
+            gain: r.gain,
+            greedy_gain: r.greedy_gain,
+            greedy_goal: r.greedy_goal,
+            greedy_steps: r.greedy_steps,
+            q_states: r.q_states,
+            q_actions: r.q_actions,
+            q_size: r.q_size,
+            steps: r.steps,
+            penalties: r.penalties,
+            goal_episodes: r.goal_episodes,
+            best_fitness: r.best_fitness,
+            mean_fitness: r.mean_fitness,
+            subset_solvable: r.subset.map(|d| d.subset_solvable),
+            subset_fewest_moves: r.subset.map(|d| d.subset_fewest_moves),
+            subset_reachable: r.subset.map(|d| d.subset_reachable),
+            subset_best_tip: r.subset.map(|d| d.subset_best_progress),
+            lens_checks: r.subset.map(|d| d.lens_checks),
+        }
+    }
+}
+
+/// Per-seed row of `seeds.csv`: verdicts and where the run lost the task.
 #[derive(Debug, Serialize)]
 struct SeedRow {
     seed: u64,
     first_success: Option<usize>,
+    first_solvable: Option<usize>,
+    solvable_generations: usize,
+    diagnosis: &'static str,
     peak_q_size: usize,
     final_q_size: usize,
     behaviour_moves: usize,
@@ -349,12 +564,37 @@ struct SeedRow {
     h6: bool,
 }
 
+impl SeedRow {
+    fn of(r: &RunRow, claims: &[Claim]) -> Self {
+        let pass = |i: usize| claims.get(i).is_some_and(|c| c.verdict == crate::claims::Verdict::Pass);
+        Self {
+            seed: r.seed,
+            first_success: r.first_success,
+            first_solvable: r.first_solvable,
+            solvable_generations: r.solvable_generations,
+            diagnosis: r.diagnosis.label(),
+            peak_q_size: r.peak_q_size,
+            final_q_size: r.final_q_size,
+            behaviour_moves: r.moves,
+            h1: pass(0),
+            h2: pass(1),
+            h3: pass(2),
+            h4: pass(3),
+            h5: pass(4),
+            h6: pass(5),
+        }
+    }
+}
+
 /// A sweep row of `sweep.csv`.
 #[derive(Debug, Serialize)]
 struct SweepRow {
     reference: String,
     torque_limit: f64,
     straight_swing_possible: bool,
+    witness_found: bool,
+    witness_moves: Option<usize>,
+    witness_peak_torque: Option<f64>,
     runs: usize,
     successes: usize,
     rate: f64,
@@ -362,149 +602,8 @@ struct SweepRow {
     ci_hi: f64,
 }
 
-/// The figure run: the figure seed with progress and a checkpoint after every generation;
-/// writes `generations.csv`, `behaviour.ron`, `fig6.svg` and `fig7.svg`.
-pub fn figure(cfg: &HandstandConfig, opts: &RunOptions) -> Result<(SeedResult, ArmBody), ReproError> {
-    let dir = opts.dir(NAME);
-    let checkpoint_path = dir.join("checkpoint.ron");
-    let resume = load_checkpoint(&checkpoint_path, opts.resume)?;
-    let mut progress = Progress::new("handstand", cfg.qdsega.ga.generations, opts.quiet);
-    let mut checkpoint = Checkpoint { path: checkpoint_path };
-    let (single, body) = run_seed(
-        cfg,
-        &cfg.reference,
-        cfg.seed,
-        &mut [&mut progress, &mut checkpoint],
-        resume,
-    )?;
-    drop(progress);
-    write_csv(&dir.join("generations.csv"), &single.records)?;
-    write_behaviour(&dir.join("behaviour.ron"), &body.arm, &single.behaviour)?;
-    write_text(&dir.join("fig6.svg"), &fig6(&body.arm, &single.behaviour)?)?;
-    write_text(&dir.join("fig7.svg"), &fig7(&single.records)?)?;
-    Ok((single, body))
-}
-
-/// The configuration `opts` asks for (file or built-in, with the seed overrides).
-pub fn config(opts: &RunOptions) -> Result<HandstandConfig, ReproError> {
-    let mut cfg: HandstandConfig = load_config(opts, "reproductions/handstand/config.ron (built in)", DEFAULT_CONFIG)?;
-    if let Some(s) = opts.seed {
-        cfg.seed = s;
-    }
-    if let Some(r) = &opts.seeds {
-        cfg.seeds = SeedRange {
-            first: r.start,
-            count: (r.end - r.start) as usize,
-        };
-    }
-    Ok(cfg)
-}
-
-/// Runs the reproduction; returns its claims.
-pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
-    let started = Instant::now();
-    let cfg = config(opts)?;
-    let dir = opts.dir(NAME);
-    let reference = cfg.reference.clone();
-
-    // 1. The figure seed, with progress and a checkpoint after every generation.
-    let t0 = Instant::now();
-    let (single, _body) = figure(&cfg, opts)?;
-    let single_time = t0.elapsed();
-
-    // 2. Many seeds, in parallel; each seed's result depends only on its seed.
-    let t1 = Instant::now();
-    let seeds = cfg.seeds.seeds();
-    let results = run_seeds(&cfg, &reference, &seeds)?;
-    let seeds_time = t1.elapsed();
-    let rows: Vec<SeedRow> = results.iter().map(seed_row).collect();
-    write_csv(&dir.join("seeds.csv"), &rows)?;
-    write_text(&dir.join("fig7_seeds.svg"), &fig7_seeds(&results)?)?;
-
-    // 3. Torque-limit sweep.
-    let t2 = Instant::now();
-    let sweep_seeds: Vec<u64> = seeds.iter().copied().take(cfg.sweep.seeds).collect();
-    let mut sweep_rows = Vec::new();
-    for r in &cfg.sweep.references {
-        let (body, _, limit) = setup(&cfg, r);
-        let straight = body
-            .arm
-            .check_move(&body.arm.hanging(), &body.arm.handstand(), limit, cfg.max_step_deg)
-            == MoveCheck::Realised;
-        let res = run_seeds(&cfg, r, &sweep_seeds)?;
-        let successes = res
-            .iter()
-            .filter(|s| s.behaviour.reached_goal && s.behaviour.penalised.is_none())
-            .count();
-        let rate = Rate::wilson(successes, res.len());
-        sweep_rows.push(SweepRow {
-            reference: reference_label(r),
-            torque_limit: limit,
-            straight_swing_possible: straight,
-            runs: res.len(),
-            successes,
-            rate: rate.rate,
-            ci_lo: rate.lo,
-            ci_hi: rate.hi,
-        });
-    }
-    let sweep_time = t2.elapsed();
-    write_csv(&dir.join("sweep.csv"), &sweep_rows)?;
-    write_text(&dir.join("sweep.svg"), &sweep_figure(&sweep_rows)?)?;
-
-    // 4. Claims: the figure seed's, then each claim's rate over seeds.
-    let mut claims = single.claims.clone();
-    let per_seed: Vec<&[Claim]> = results.iter().map(|r| r.claims.as_slice()).collect();
-    claims.extend(rate_claims(&single.claims, &per_seed, cfg.claims.min_rate));
-    let claims = write_claims(&dir, claims)?;
-    if !opts.quiet {
-        eprintln!(
-            "handstand: figure seed {} in {:.2} s ({} distinct moves checked); {} seeds in {:.2} s; sweep of {} limits × {} seeds in {:.2} s; total {:.2} s",
-            cfg.seed,
-            single_time.as_secs_f64(),
-            single.distinct_moves,
-            seeds.len(),
-            seeds_time.as_secs_f64(),
-            cfg.sweep.references.len(),
-            sweep_seeds.len(),
-            sweep_time.as_secs_f64(),
-            started.elapsed().as_secs_f64()
-        );
-    }
-    Ok(claims)
-}
-
-/// Runs `seeds` in parallel (rayon); the result is in seed order and identical to a serial
-/// run, since each seed owns its generators and body.
-pub fn run_seeds(
-    cfg: &HandstandConfig,
-    reference: &ReferencePose,
-    seeds: &[u64],
-) -> Result<Vec<SeedResult>, ReproError> {
-    seeds
-        .par_iter()
-        .map(|&s| run_seed(cfg, reference, s, &mut [], None).map(|(r, _)| r))
-        .collect()
-}
-
-fn seed_row(r: &SeedResult) -> SeedRow {
-    let pass = |i: usize| r.claims[i].verdict == crate::claims::Verdict::Pass;
-    SeedRow {
-        seed: r.seed,
-        first_success: first_success(&r.records),
-        peak_q_size: r.records.iter().map(|x| x.q_size).max().unwrap_or(0),
-        final_q_size: r.records.last().map_or(0, |x| x.q_size),
-        behaviour_moves: r.behaviour.states.len() - 1,
-        h1: pass(0),
-        h2: pass(1),
-        h3: pass(2),
-        h4: pass(3),
-        h5: pass(4),
-        h6: pass(5),
-    }
-}
-
-fn reference_label(r: &ReferencePose) -> String {
+/// A short label of a reference pose.
+pub fn reference_label(r: &ReferencePose) -> String {
     match r {
         ReferencePose::FirstKHorizontal { k } => format!("first {k} horizontal"),
         ReferencePose::Angles(a) => format!("angles {a:?}"),
@@ -573,19 +672,56 @@ pub fn fig6(arm: &Arm, b: &Behaviour) -> Result<String, ReproError> {
     Ok(plot::stick_figures(&title, &frames, frames.len().clamp(1, 6))?)
 }
 
-/// Fig. 7: gain and Q-table size against generation.
+/// Fig. 7: gain and Q-table size against generation, over a band marking the generations
+/// whose closed subset was solvable (the lens).
 pub fn fig7(records: &[GenerationRecord]) -> Result<String, ReproError> {
-    gain_size_chart("Fig. 7 — gain and size of the exploration subset", records)
-}
-
-/// Fig. 7 across seeds: medians with interquartile bands.
-pub fn fig7_seeds(results: &[SeedResult]) -> Result<String, ReproError> {
-    let runs: Vec<&[GenerationRecord]> = results.iter().map(|r| r.records.as_slice()).collect();
-    gain_size_bands(&format!("Fig. 7 across {} seeds", results.len()), &runs)
+    let gain = Series {
+        name: "gain (task reward per step)".into(),
+        points: records.iter().map(|r| [r.generation as f64, r.gain]).collect(),
+        style: Style::LineWithCircles,
+    };
+    let size = Series {
+        name: "Q-table size N_s × N_a".into(),
+        points: records.iter().map(|r| [r.generation as f64, r.q_size as f64]).collect(),
+        style: Style::Dashed,
+    };
+    let top = records.iter().map(|r| r.gain).fold(0.0, f64::max).max(0.01);
+    let mut band = Band {
+        name: "closed subset solvable (lens)".into(),
+        x: Vec::new(),
+        lo: Vec::new(),
+        hi: Vec::new(),
+    };
+    for r in records {
+        let h = if r.subset.is_some_and(|d| d.subset_solvable) {
+            top
+        } else {
+            0.0
+        };
+        for x in [r.generation as f64 - 0.5, r.generation as f64 + 0.5] {
+            band.x.push(x);
+            band.lo.push(0.0);
+            band.hi.push(h);
+        }
+    }
+    Ok(plot::two_axis_chart(
+        "Fig. 7 — gain and size of the exploration subset",
+        &Axis::auto("generation"),
+        &Axis::auto("gain"),
+        &Axis::auto("Q-table size"),
+        &[gain],
+        &[size],
+        &[band],
+        &[],
+    )?)
 }
 
 fn sweep_figure(rows: &[SweepRow]) -> Result<String, ReproError> {
     let pts: Vec<[f64; 2]> = rows.iter().map(|r| [r.torque_limit, r.rate]).collect();
+    let witness: Vec<[f64; 2]> = rows
+        .iter()
+        .map(|r| [r.torque_limit, if r.witness_found { 1.0 } else { 0.0 }])
+        .collect();
     let band = Band {
         name: "95% Wilson interval".into(),
         x: rows.iter().map(|r| r.torque_limit).collect(),
@@ -593,20 +729,27 @@ fn sweep_figure(rows: &[SweepRow]) -> Result<String, ReproError> {
         hi: rows.iter().map(|r| r.ci_hi).collect(),
     };
     Ok(plot::xy_chart(
-        "Success rate against the torque limit",
+        "Success rate against the torque limit, beside the feasibility witness",
         &Axis {
             label: "torque limit (m g l)".into(),
             range: None,
         },
         &Axis {
-            label: "success rate".into(),
-            range: Some((0.0, 1.0)),
+            label: "success rate / witness found (1 = yes)".into(),
+            range: Some((0.0, 1.05)),
         },
-        &[Series {
-            name: "acquired behaviour reaches the handstand".into(),
-            points: pts,
-            style: Style::LineWithCircles,
-        }],
+        &[
+            Series {
+                name: "acquired behaviour reaches the handstand".into(),
+                points: pts,
+                style: Style::LineWithCircles,
+            },
+            Series {
+                name: "planner finds a realisable handstand".into(),
+                points: witness,
+                style: Style::Circles,
+            },
+        ],
         &[band],
     )?)
 }
@@ -615,34 +758,43 @@ fn sweep_figure(rows: &[SweepRow]) -> Result<String, ReproError> {
 mod tests {
     use super::*;
 
-    fn record(generation: usize, gain: f64, q_size: usize) -> GenerationRecord {
-        GenerationRecord {
-            generation,
-            gain,
-            greedy_gain: 0.0,
-            greedy_goal: false,
-            greedy_steps: 0,
-            q_states: 0,
-            q_actions: 0,
-            q_size,
-            steps: 100,
-            penalties: 0,
-            goal_episodes: u64::from(gain > 0.0),
-            best_fitness: 0.0,
-            mean_fitness: 0.0,
-        }
+    fn row(records: &[(usize, f64, usize)], reached: bool) -> RunRow {
+        let recs: Vec<GenerationRecord> = records
+            .iter()
+            .map(|&(generation, gain, q_size)| GenerationRecord {
+                generation,
+                gain,
+                greedy_gain: 0.0,
+                greedy_goal: false,
+                greedy_steps: 0,
+                q_states: 0,
+                q_actions: 0,
+                q_size,
+                steps: 100,
+                penalties: 0,
+                goal_episodes: u64::from(gain > 0.0),
+                best_fitness: 0.0,
+                mean_fitness: 0.0,
+                subset: None,
+            })
+            .collect();
+        let cfg = HandstandConfig::default();
+        let arm = Arm::new(&cfg.arm);
+        let record = RunRecord {
+            records: recs,
+            behaviour: Behaviour {
+                states: vec![arm.hanging()],
+                rewards: vec![],
+                reached_goal: reached,
+                penalised: None,
+            },
+            moves_realisable: true,
+        };
+        RunRow::of(0, "figure", 1, 25.5, &record)
     }
 
-    /// The verdicts of H1–H6 for `records` and a behaviour that stays hanging.
-    fn verdicts(cfg: &HandstandConfig, records: &[GenerationRecord]) -> Vec<bool> {
-        let (mut body, _, _) = setup(cfg, &cfg.reference);
-        let b = Behaviour {
-            states: vec![body.arm.hanging()],
-            rewards: vec![],
-            reached_goal: false,
-            penalised: None,
-        };
-        judge(cfg, records, &b, &mut body)
+    fn verdicts(r: &RunRow) -> Vec<bool> {
+        judge_row(r, &ClaimThresholds::default())
             .iter()
             .map(|c| c.verdict == crate::claims::Verdict::Pass)
             .collect()
@@ -653,23 +805,39 @@ mod tests {
         // HS.R4: a run shaped like the paper's Fig. 7 — gain 0 and size 4 000 in generation 1,
         // 9 000 and success in generation 2, then the size falls to 5 000 with the gain kept —
         // passes H1–H5; the behaviour decides H6.
-        let cfg = HandstandConfig::default();
-        let records = vec![
-            record(1, 0.0, 4000),
-            record(2, 0.2, 9000),
-            record(3, 0.25, 7000),
-            record(4, 0.25, 5000),
-        ];
-        let verdicts = verdicts(&cfg, &records);
-        assert_eq!(verdicts, [true, true, true, true, true, false], "{verdicts:?}");
+        let r = row(
+            &[(1, 0.0, 4000), (2, 0.2, 9000), (3, 0.25, 7000), (4, 0.25, 5000)],
+            false,
+        );
+        assert_eq!(verdicts(&r), [true, true, true, true, true, false]);
     }
 
     #[test]
     fn claims_fail_when_never_solved() {
         // HS.R5: a run that never reaches the goal fails H3, H4 and H6 and keeps H1.
-        let cfg = HandstandConfig::default();
-        let records = vec![record(1, 0.0, 4000), record(2, 0.0, 9000), record(3, 0.0, 9000)];
-        let verdicts = verdicts(&cfg, &records);
-        assert_eq!(verdicts, [true, true, false, false, true, false], "{verdicts:?}");
+        let r = row(&[(1, 0.0, 4000), (2, 0.0, 9000), (3, 0.0, 9000)], false);
+        assert_eq!(verdicts(&r), [true, true, false, false, true, false]);
+    }
+
+    #[test]
+    fn the_plan_lists_figure_seeds_witnesses_and_sweep() {
+        // HS.R10: run-set order: figure, the seeds of the rates, then per sweep limit its
+        // witness and its seeds.
+        let cfg: HandstandConfig = crate::config::parse(
+            "t",
+            "(seeds: (first: 5, count: 2), sweep: (references: [FirstKHorizontal(k: 2)], seeds: 1))",
+        )
+        .unwrap();
+        let plan = HandstandPlan { cfg };
+        assert_eq!(
+            plan.specs(),
+            vec![
+                HandstandSpec::Figure { seed: 1 },
+                HandstandSpec::Seed { seed: 5 },
+                HandstandSpec::Seed { seed: 6 },
+                HandstandSpec::Witness { reference: 0 },
+                HandstandSpec::Sweep { reference: 0, seed: 5 },
+            ]
+        );
     }
 }

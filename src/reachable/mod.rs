@@ -4,3 +4,4 @@ pub mod graph;
 pub mod lp;
 pub mod repro;
 pub mod socp;
+pub mod witness;

@@ -237,7 +237,7 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
         config: None,
         ..opts.clone()
     })?;
-    let (run, body) = hs::run_seed(&hcfg, &hcfg.reference, hcfg.seed, &mut [], None)?;
+    let (run, body) = crate::handstand::run::run_one(&hcfg, &hcfg.reference, hcfg.seed, None)?;
     let arm = body.arm.clone();
     let limit = body.limit;
     let visited = body.visited();
