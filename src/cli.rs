@@ -29,12 +29,14 @@ pub enum Name {
     Reachable,
     /// §7, Figs. 9–10: the 5-link snake.
     Snake,
+    /// The pre-registered study of the paper's open choices (spec/study.md).
+    Study,
     /// Every reproduction above, in order.
     All,
 }
 
 /// The reproductions `reproduce all` and `verify` cover, in order.
-pub const NAMES: [Name; 3] = [Name::Handstand, Name::Reachable, Name::Snake];
+pub const NAMES: [Name; 4] = [Name::Handstand, Name::Reachable, Name::Snake, Name::Study];
 
 impl Name {
     /// The directory name under the output root.
@@ -43,6 +45,7 @@ impl Name {
             Name::Handstand => "handstand",
             Name::Reachable => "reachable",
             Name::Snake => "snake",
+            Name::Study => "study",
             Name::All => "all",
         }
     }
@@ -113,8 +116,9 @@ pub enum Command {
 pub fn reproduce_one(name: Name, opts: &RunOptions) -> Result<Outcome, ReproError> {
     match name {
         Name::Handstand => crate::handstand::repro::reproduce(opts),
-        Name::Reachable => crate::reachable::repro::reproduce(opts).map(Outcome::Finished),
+        Name::Reachable => crate::reachable::repro::reproduce(opts),
         Name::Snake => crate::snake::repro::reproduce(opts).map(Outcome::Finished),
+        Name::Study => crate::study::reproduce(opts),
         Name::All => Err(ReproError::Other("`all` is not one reproduction".into())),
     }
 }
@@ -124,8 +128,10 @@ pub fn verify_one(name: Name, root: &Path) -> Verified {
     let dir = root.join(name.dir());
     match name {
         Name::Handstand => runset::verify_dir(&dir, crate::handstand::repro::plan_of),
-        // Not yet run sets: their claims as written.
-        Name::Reachable | Name::Snake | Name::All => match claims::read(&dir.join("claims.csv")) {
+        Name::Reachable => runset::verify_dir(&dir, crate::reachable::repro::plan_of),
+        Name::Study => runset::verify_dir(&dir, crate::study::plan_of),
+        // Not yet a run set: its claims as written.
+        Name::Snake | Name::All => match claims::read(&dir.join("claims.csv")) {
             Ok(c) => Verified::Claims(c),
             Err(e) => Verified::Broken(e.to_string()),
         },
@@ -326,6 +332,8 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
         let config = found[0].1.config.clone();
         let claims = match n {
             Name::Handstand => runset::merge(&crate::handstand::repro::plan_of(&config)?, &found, out)?,
+            Name::Reachable => runset::merge(&crate::reachable::repro::plan_of(&config)?, &found, out)?,
+            Name::Study => runset::merge(&crate::study::plan_of(&config)?, &found, out)?,
             _ => {
                 return Err(runset::RunError::Merge(format!("{} cannot be sharded yet", n.dir())).into());
             }

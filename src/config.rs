@@ -160,6 +160,45 @@ pub fn load<T: DeserializeOwned + Validate>(path: &Path) -> Result<T, ConfigErro
     parse(&path.display().to_string(), &text)
 }
 
+/// Parses `text` (from `path`) merged onto the preset `preset` ([`crate::ronmerge`]): every
+/// field the text leaves out, at any depth, keeps the preset's value. Syntax errors and
+/// unknown fields are found in `text` itself, so their positions are the file's; a range
+/// error names the line of the file that sets the field (0 if the preset's value is out of
+/// range together with one the file sets).
+pub fn parse_onto<T: DeserializeOwned + Validate>(path: &str, text: &str, preset: &str) -> Result<T, ConfigError> {
+    // The file alone: its own syntax, field names and types.
+    let _: T = ron::from_str(text).map_err(|e| ConfigError::Parse {
+        path: path.to_owned(),
+        line: e.position.line,
+        column: e.position.col,
+        message: e.code.to_string(),
+    })?;
+    let merged = crate::ronmerge::merge(preset, text).map_err(|e| ConfigError::Parse {
+        path: path.to_owned(),
+        line: 0,
+        column: 0,
+        message: e.to_string(),
+    })?;
+    let value: T = ron::from_str(&merged).map_err(|e| ConfigError::Parse {
+        path: path.to_owned(),
+        line: 0,
+        column: 0,
+        message: format!("merged onto the preset: {}", e.code),
+    })?;
+    value.validate().map_err(|error| ConfigError::Range {
+        path: path.to_owned(),
+        line: line_of_field(text, &error.field),
+        error,
+    })?;
+    Ok(value)
+}
+
+/// Reads the RON file at `path` and merges it onto `preset` ([`parse_onto`]).
+pub fn load_onto<T: DeserializeOwned + Validate>(path: &Path, preset: &str) -> Result<T, ConfigError> {
+    let text = crate::io::read_text(path)?;
+    parse_onto(&path.display().to_string(), &text, preset)
+}
+
 /// The 1-based line where the last component of the dotted `field` is set (`name:`), or 0.
 ///
 /// A heuristic, good enough for messages: it takes the first line whose code (before any

@@ -27,6 +27,8 @@ pub mod qtable;
 pub mod reachable;
 pub mod repro;
 pub mod rng;
+pub mod ronmerge;
 pub mod runset;
 pub mod snake;
 pub mod stats;
+pub mod study;

@@ -17,9 +17,13 @@
 //! | [`panels`] | Fig. 9: one small chart per joint, sharing one legend |
 //! | [`stick_figures`] | Fig. 6: poses of the manipulator at one common scale |
 //! | [`plane`] | Fig. 10: body outlines and CoM path in the plane; also the reachable-tip figure |
+//! | [`interval_chart`] | rates with intervals, one row per category (the study's arms) |
 
+mod intervals;
 mod layout;
 mod svg;
+
+pub use intervals::{interval_chart, IntervalRow};
 
 use layout::{Fonts, Plot, Range, Rect, VAxis, INK, MAIN_FONTS, PANEL_FONTS};
 use svg::{Anchor, Fill, Font, Stroke, Svg};

@@ -90,14 +90,15 @@ pub enum ReproError {
     Other(String),
 }
 
-/// The config: from `opts.config` if given, else the embedded `default_text`.
+/// The config: `opts.config` merged onto the embedded `default_text` if given, else the
+/// embedded text itself.
 pub fn load_config<T: DeserializeOwned + Validate>(
     opts: &RunOptions,
     default_name: &str,
     default_text: &str,
 ) -> Result<T, ConfigError> {
     match &opts.config {
-        Some(path) => config::load(path),
+        Some(path) => config::load_onto(path, default_text),
         None => config::parse(default_name, default_text),
     }
 }

@@ -368,6 +368,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             &individual_fitness,
             self.body.levels(),
             protected,
+            &initial,
             &mut self.state.rng_ga,
         );
         if self.params.learning.q_init == QInit::Inherit {

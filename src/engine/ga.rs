@@ -83,6 +83,7 @@ pub fn next_population(
     fitness: &[f64],
     levels: usize,
     protected: &[Levels],
+    initial: &[u8],
     rng: &mut Rng,
 ) -> Vec<Levels> {
     debug_assert_eq!(population.len(), fitness.len());
@@ -103,7 +104,9 @@ pub fn next_population(
             next.push(population[i].clone());
         }
     }
-    while next.len() < params.population {
+    let immigrants = ((params.population as f64) * params.immigrants).round() as usize;
+    let children_end = params.population.saturating_sub(immigrants).max(next.len());
+    while next.len() < children_end {
         let a = select(params.selection, fitness, rng);
         let mut child = population[a].clone();
         if rng.random_bool(params.crossover) {
@@ -120,6 +123,13 @@ pub fn next_population(
             }
         }
         next.push(child);
+    }
+    if next.len() < params.population {
+        let fresh = GaParams {
+            population: params.population - next.len(),
+            ..params.clone()
+        };
+        next.extend(initial_population(&fresh, initial, levels, rng));
     }
     next
 }
@@ -184,7 +194,7 @@ mod tests {
         };
         let pop = vec![vec![0u8, 0], vec![1, 1], vec![1, 1], vec![2, 2]];
         let fit = [0.1, 0.9, 0.9, 0.5];
-        let next = next_population(&params, &pop, &fit, 3, &[], &mut stream(3, 0));
+        let next = next_population(&params, &pop, &fit, 3, &[], &[0, 0], &mut stream(3, 0));
         assert_eq!(next.len(), 4);
         assert_eq!(next[0], vec![1, 1]);
         assert_eq!(next[1], vec![2, 2]);
@@ -202,11 +212,11 @@ mod tests {
         let pop = vec![vec![0u8, 0], vec![1, 1], vec![2, 2]];
         let fit = [0.1, 0.9, 0.5];
         let protected = vec![vec![2u8, 0], vec![2, 0], vec![0, 2]];
-        let next = next_population(&params, &pop, &fit, 3, &protected, &mut stream(4, 0));
+        let next = next_population(&params, &pop, &fit, 3, &protected, &[0, 0], &mut stream(4, 0));
         assert_eq!(&next[..3], &[vec![2u8, 0], vec![0, 2], vec![1, 1]]);
-        let a = next_population(&params, &pop, &fit, 3, &[], &mut stream(4, 0));
+        let a = next_population(&params, &pop, &fit, 3, &[], &[0, 0], &mut stream(4, 0));
         let mut r = stream(4, 0);
-        let b = next_population(&params, &pop, &fit, 3, &[], &mut r);
+        let b = next_population(&params, &pop, &fit, 3, &[], &[0, 0], &mut r);
         assert_eq!(a, b);
         assert_eq!(a[0], vec![1u8, 1]);
     }

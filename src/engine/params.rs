@@ -186,6 +186,10 @@ pub struct GaParams {
     /// Copy the actions of the generation's greedy behaviour (the desired states it
     /// realised) unchanged into the next population, before the elites. Default false.
     pub keep_greedy: bool,
+    /// Share of every next population (rounded to whole individuals, after protected and
+    /// elite ones) drawn afresh as the first population is ("random immigrants"), in
+    /// [0, 1]. Default 0.
+    pub immigrants: f64,
 }
 
 impl Default for GaParams {
@@ -200,6 +204,7 @@ impl Default for GaParams {
             mutation_rate: 0.05,
             mutation: Mutation::Uniform,
             keep_greedy: false,
+            immigrants: 0.0,
         }
     }
 }
@@ -221,6 +226,7 @@ impl Validate for GaParams {
         }
         require(self.elite <= self.population, "elite", self.elite, "<= population")?;
         in_closed("crossover", self.crossover, 0.0, 1.0)?;
+        in_closed("immigrants", self.immigrants, 0.0, 1.0)?;
         in_closed("mutation_rate", self.mutation_rate, 0.0, 1.0)?;
         if let Mutation::Step { max } = self.mutation {
             require(max >= 1, "mutation.max", max, ">= 1")?;

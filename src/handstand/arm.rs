@@ -164,6 +164,9 @@ pub enum ReferencePose {
     },
     /// Joint angles in degrees, one per joint (same convention as the configuration).
     Angles(Vec<f64>),
+    /// No pose: the limit itself, m g l (for curves below the first-k family's weakest
+    /// limit).
+    Limit(f64),
 }
 
 impl Default for ReferencePose {
@@ -197,6 +200,7 @@ impl ReferencePose {
                 require(deg.iter().all(|d| d.is_finite()), "Angles", deg, "finite angles")?;
                 Ok(deg.iter().map(|d| d.to_radians()).collect())
             }
+            ReferencePose::Limit(t) => Err(RangeError::new("Limit", t, "a pose (a limit given directly has none)")),
         }
     }
 }
@@ -414,6 +418,10 @@ impl Arm {
 
     /// $|\tau_1|$ needed to hold `reference`, or why the reference does not fit this arm.
     pub fn try_torque_limit(&self, reference: &ReferencePose) -> Result<f64, RangeError> {
+        if let ReferencePose::Limit(t) = reference {
+            require(t.is_finite() && *t > 0.0, "Limit", t, "finite and > 0")?;
+            return Ok(*t);
+        }
         let q = self.reference_angles(reference)?;
         Ok(self.static_torques(&q).first().map_or(0.0, |t| t.abs()))
     }

@@ -114,16 +114,18 @@ pub struct HandstandConfig {
     pub claims: ClaimThresholds,
 }
 
+/// The paper-literal configuration (`reproductions/handstand/variants/paper_literal.ron`);
+/// the shipped `config.ron` is the study's best one (spec/study.md).
 impl Default for HandstandConfig {
     fn default() -> Self {
         Self {
-            seed: 1,
+            seed: 1000,
             arm: ArmParams::default(),
             reference: ReferencePose::FirstKHorizontal { k: 3 },
             max_step_deg: 1.0,
             task: TaskParams::default(),
             qdsega: QdsegaParams::default(),
-            seeds: SeedRange::default(),
+            seeds: SeedRange { first: 1000, count: 40 },
             sweep: Sweep::default(),
             witness: WitnessParams::default(),
             claims: ClaimThresholds::default(),
@@ -173,6 +175,12 @@ fn check_reference(field: &str, r: &ReferencePose, arm: &ArmParams) -> Result<()
             field,
             a,
             &format!("{} finite angles (degrees)", arm.n_links),
+        ),
+        ReferencePose::Limit(t) => require(
+            t.is_finite() && *t > 0.0,
+            &format!("{field}.Limit"),
+            t,
+            "a finite limit > 0 (m g l); a zero limit penalises every move",
         ),
     }
 }
@@ -607,6 +615,7 @@ pub fn reference_label(r: &ReferencePose) -> String {
     match r {
         ReferencePose::FirstKHorizontal { k } => format!("first {k} horizontal"),
         ReferencePose::Angles(a) => format!("angles {a:?}"),
+        ReferencePose::Limit(t) => format!("limit {t}"),
     }
 }
 

@@ -124,6 +124,8 @@ pub struct RunRow {
     pub greedy_goal_generations: usize,
     /// Where the run lost the task ([`RunDiagnosis`]).
     pub diagnosis: RunDiagnosis,
+    /// Learning steps taken over the run (a move the lower agents try counts as one).
+    pub learning_steps: u64,
     /// Move tests the lens asked (not learning steps).
     pub lens_checks: u64,
 }
@@ -164,6 +166,7 @@ impl RunRow {
             solvable_generations: r.iter().filter(|x| solvable(x)).count(),
             greedy_goal_generations: r.iter().filter(|x| x.greedy_goal).count(),
             diagnosis: RunDiagnosis::of(&per_gen),
+            learning_steps: r.iter().map(|x| x.steps).sum(),
             lens_checks: r.iter().filter_map(|x| x.subset.map(|d| d.lens_checks)).sum(),
         }
     }

@@ -1,21 +1,28 @@
-//! `qdsega reproduce reachable`: the lower agents' torque rule checked independently.
+//! `qdsega reproduce reachable`: the lower agents' torque rule checked independently, and
+//! whether the handstand is possible at all — one run set ([`crate::runset`]).
 //!
 //! 1. Reduced arms (2 and 3 links by default): every configuration, its holdability and the
 //!    graph of realisable stepping-motor moves; BFS gives the exact fewest moves from
 //!    hanging to handstand. Every configuration is cross-checked by the LP.
 //! 2. QDSEGA on the same reduced arms (goal: exactly the handstand configuration), scored
-//!    by its acquired behaviour's move count divided by the BFS optimum, over seeds.
+//!    by its acquired behaviour's move count divided by the BFS optimum, over seeds, each
+//!    run diagnosed by the lens (where it lost the task).
 //! 3. The 10-link handstand figure run: every configuration it visited, every move of its
 //!    acquired behaviour and a seeded sample of its other visited moves are cross-checked
 //!    by the LP (all samples of each move). A disagreement fails the run.
 //! 4. The SOCP outer bound of the holdable tips of the 10-link arm; every holdable pose
 //!    sampled and every pose of the acquired behaviour must lie inside it.
+//! 5. The feasibility witness of the 10-link arm at the handstand's limit
+//!    ([`super::witness`]): a realisable path merged into the fewest moves it allows, every
+//!    sample re-checked by `check_move` and by the LP; bounds on the critical limit (the
+//!    planner's bisection from above, the pose every path passes through from below).
 //!
-//! Outputs under `<out>/reachable/`: `summary.ron`, `reduced.csv`, `reachable.svg`,
-//! `claims.csv`.
+//! Outputs under `<out>/reachable/`: `summary.ron` (everything measured; the claims are
+//! judged from it), `reduced.csv`, `witness.csv`, `reachable.svg`, `claims.csv` and the
+//! manifest `run.ron`.
 
 use std::collections::BTreeSet;
-use std::time::Instant;
+use std::path::Path;
 
 use rand::seq::IteratorRandom;
 use rand::Rng as _;
@@ -25,15 +32,18 @@ use serde::{Deserialize, Serialize};
 use super::graph::{cross_check_configs, explore, reduced_limit};
 use super::lp::{cross_check_move, cross_check_pose, CrossCheck};
 use super::socp::{inside, tip_bound, BoundPoint};
+use super::witness::{self, find_witness, lower_bound, PlannerParams, Witness, WitnessParams};
 use crate::claims::Claim;
 use crate::config::{at_least, in_closed, RangeError, Validate};
-use crate::engine::{Qdsega, QdsegaParams};
-use crate::handstand::arm::{Arm, ArmParams};
+use crate::engine::{Qdsega, QdsegaParams, RunDiagnosis};
+use crate::handstand::arm::{Arm, ArmParams, MoveCheck};
 use crate::handstand::body::{ArmBody, Handstand, TaskParams};
+use crate::handstand::lens::ArmLens;
 use crate::handstand::repro::{self as hs, HandstandConfig};
 use crate::plot;
 use crate::repro::{load_config, write_claims, write_csv, write_ron, write_text, ReproError, RunOptions, SeedRange};
 use crate::rng;
+use crate::runset::{self, Plan};
 
 /// The embedded default configuration.
 pub const DEFAULT_CONFIG: &str = include_str!("../../reproductions/reachable/config.ron");
@@ -60,6 +70,9 @@ pub struct ReachableConfig {
     pub reduced: Vec<Reduced>,
     /// QDSEGA on the reduced arms.
     pub qdsega: QdsegaParams,
+    /// Reward and shaping of the reduced-arm task (its goal is always the exact handstand:
+    /// `goal_height` is ignored and taken as 1).
+    pub task: TaskParams,
     /// Seeds for QDSEGA on each reduced arm.
     pub seeds: SeedRange,
     /// Visited 10-link moves cross-checked besides those of the acquired behaviour
@@ -75,6 +88,34 @@ pub struct ReachableConfig {
     pub min_success_rate: f64,
     /// Claim: median (moves / optimum) over successful seeds at most this.
     pub max_median_ratio: f64,
+    /// The 10-link feasibility witness.
+    pub witness: WitnessParams,
+    /// Bisection of the critical limit from above.
+    pub bisect: Bisect,
+    /// Absolute width to which the lower bound on the critical limit is bisected, m g l.
+    pub lower_bound_tolerance: f64,
+}
+
+/// Bisection of the smallest limit at which the planner still finds a handstand.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Bisect {
+    /// Planner limits of each call.
+    pub planner: PlannerParams,
+    /// Joints per unit step tried at each limit (found if any finds a path).
+    pub joints: Vec<usize>,
+    /// Absolute width of the final bracket, m g l, > 0.
+    pub tolerance: f64,
+}
+
+impl Default for Bisect {
+    fn default() -> Self {
+        Self {
+            planner: PlannerParams::default(),
+            joints: vec![2, 3],
+            tolerance: 0.05,
+        }
+    }
 }
 
 impl Default for ReachableConfig {
@@ -92,6 +133,7 @@ impl Default for ReachableConfig {
                 },
             ],
             qdsega: QdsegaParams::default(),
+            task: TaskParams::default(),
             seeds: SeedRange { first: 1, count: 10 },
             move_sample: Some(300),
             directions: 180,
@@ -99,6 +141,9 @@ impl Default for ReachableConfig {
             sample_seed: 1,
             min_success_rate: 0.5,
             max_median_ratio: 2.0,
+            witness: WitnessParams::default(),
+            bisect: Bisect::default(),
+            lower_bound_tolerance: 1e-3,
         }
     }
 }
@@ -118,6 +163,7 @@ impl Validate for ReachableConfig {
             }
         }
         self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
+        self.task.validate().map_err(|e| e.within("task"))?;
         at_least("seeds.count", self.seeds.count, 1)?;
         at_least("directions", self.directions, 3)?;
         in_closed("min_success_rate", self.min_success_rate, 0.0, 1.0)?;
@@ -126,12 +172,143 @@ impl Validate for ReachableConfig {
             "max_median_ratio",
             self.max_median_ratio,
             ">= 1",
-        )
+        )?;
+        self.witness.validate().map_err(|e| e.within("witness"))?;
+        self.bisect.planner.validate().map_err(|e| e.within("bisect.planner"))?;
+        crate::config::require(
+            !self.bisect.joints.is_empty() && self.bisect.joints.iter().all(|j| (1..=3).contains(j)),
+            "bisect.joints",
+            &self.bisect.joints,
+            "a non-empty list of values in 1..=3",
+        )?;
+        crate::config::positive("bisect.tolerance", self.bisect.tolerance)?;
+        crate::config::positive("lower_bound_tolerance", self.lower_bound_tolerance)
     }
 }
 
+/// One run of the reachable run set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ReachableSpec {
+    /// Reduced arm `arm`: BFS over every configuration and the LP on each.
+    Reduced {
+        /// Index into `reduced`.
+        arm: usize,
+    },
+    /// QDSEGA on reduced arm `arm` with `seed`.
+    ReducedSeed {
+        /// Index into `reduced`.
+        arm: usize,
+        /// The seed.
+        seed: u64,
+    },
+    /// The 10-link figure run cross-checked by the LP, and the SOCP bound.
+    Handstand,
+    /// The 10-link feasibility witness at the handstand's limit, every sample re-checked.
+    Witness,
+    /// The planner's bisection of the critical limit (an upper bound).
+    Bisect,
+    /// The proven lower bound on the critical limit.
+    LowerBound,
+}
+
+/// A reduced arm's BFS and LP results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReducedArm {
+    /// Links.
+    pub n_links: usize,
+    /// Torque limit, m g l.
+    pub limit: f64,
+    /// Configurations.
+    pub configs: usize,
+    /// Holdable configurations.
+    pub holdable: usize,
+    /// Reachable from hanging.
+    pub reachable: usize,
+    /// BFS fewest moves, if reachable.
+    pub optimum: Option<usize>,
+    /// One optimal behaviour.
+    pub optimal_path: Vec<Vec<u8>>,
+    /// LP cross-check of every configuration.
+    pub lp: CrossCheck,
+}
+
+/// One QDSEGA run on a reduced arm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReducedSeed {
+    /// Links.
+    pub n_links: usize,
+    /// The seed.
+    pub seed: u64,
+    /// Moves of the acquired behaviour when it reaches the handstand with realisable moves.
+    pub moves: Option<usize>,
+    /// Where the run lost the task (the lens).
+    pub diagnosis: RunDiagnosis,
+    /// First generation whose closed subset was solvable.
+    pub first_solvable: Option<usize>,
+    /// First generation with a goal episode.
+    pub first_success: Option<usize>,
+}
+
+/// The 10-link figure run's cross-check and the SOCP bound.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HandstandCheck {
+    /// LP tally over visited configurations and moves.
+    pub tally: CrossCheck,
+    /// Distinct configurations and moves visited, and moves cross-checked.
+    pub visited: (usize, usize, usize),
+    /// The bound.
+    pub bound: Vec<BoundPoint>,
+    /// Random holdable tips tested against it.
+    pub samples: Vec<[f64; 2]>,
+    /// The acquired behaviour's tip path.
+    pub path: Vec<[f64; 2]>,
+    /// Poses tested, and outside the bound.
+    pub bound_tested: (usize, usize),
+}
+
+/// The witness at the handstand's limit, re-checked.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WitnessCheck {
+    /// The handstand's limit, m g l.
+    pub limit: f64,
+    /// The witness found, if any.
+    pub witness: Option<Witness>,
+    /// Every move re-checked by `check_move` is realised.
+    pub realised: bool,
+    /// LP tally over every sample of every move.
+    pub lp: CrossCheck,
+}
+
+/// The bisection's calls: (limit, path found), in order; and the bracket.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BisectRecord {
+    /// Every limit tried and whether the planner found a path.
+    pub calls: Vec<(f64, bool)>,
+    /// The smallest limit at which a path was found (an upper bound on the critical limit).
+    pub upper_bound: Option<f64>,
+    /// Its witness's moves (merged at that limit).
+    pub upper_bound_moves: Option<usize>,
+}
+
+/// What one reachable run returns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ReachableRecord {
+    /// [`ReachableSpec::Reduced`].
+    Reduced(ReducedArm),
+    /// [`ReachableSpec::ReducedSeed`].
+    ReducedSeed(ReducedSeed),
+    /// [`ReachableSpec::Handstand`].
+    Handstand(Box<HandstandCheck>),
+    /// [`ReachableSpec::Witness`].
+    Witness(Box<WitnessCheck>),
+    /// [`ReachableSpec::Bisect`].
+    Bisect(BisectRecord),
+    /// [`ReachableSpec::LowerBound`]: the bound, m g l.
+    LowerBound(f64),
+}
+
 /// One reduced arm's results (a row of `reduced.csv`).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReducedRow {
     /// Links.
     pub n_links: usize,
@@ -151,7 +328,15 @@ pub struct ReducedRow {
     pub qdsega_runs: usize,
     /// Median over successful seeds of moves / optimum.
     pub median_ratio: Option<f64>,
-    /// LP cross-check of every configuration: poses, disagreements, unresolved.
+    /// Seeds whose subset never held a solution (lens diagnosis).
+    pub never_in_subset: usize,
+    /// Seeds whose subset held one that Q-learning did not learn.
+    pub in_subset_not_learned: usize,
+    /// Seeds that learned it and lost it to selection.
+    pub learned_then_lost: usize,
+    /// Seeds that kept it.
+    pub kept: usize,
+    /// LP cross-check of every configuration: poses.
     pub lp_poses: u64,
     /// Disagreements.
     pub lp_disagreements: usize,
@@ -159,11 +344,54 @@ pub struct ReducedRow {
     pub lp_unresolved: u64,
 }
 
-/// Everything measured (`summary.ron`).
-#[derive(Debug, Clone, Serialize)]
+/// The critical limit: the smallest torque limit under which the handstand is realisable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CriticalLimit {
+    /// Proven: no grid configuration with the first link horizontal (a pose every path
+    /// passes through) is held below this, m g l.
+    pub lower_bound: f64,
+    /// Found: the planner realises a handstand at this limit, m g l.
+    pub upper_bound: Option<f64>,
+    /// Moves of the witness at the upper bound.
+    pub upper_bound_moves: Option<usize>,
+    /// The bisection's calls (limit, found).
+    pub bisection: Vec<(f64, bool)>,
+}
+
+/// The witness at the handstand's limit (`summary.ron`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WitnessSummary {
+    /// The handstand's limit, m g l.
+    pub limit: f64,
+    /// A witness was found.
+    pub found: bool,
+    /// Its fewest moves.
+    pub moves: Option<usize>,
+    /// Its unit-step path's length.
+    pub path_steps: Option<usize>,
+    /// Largest static torque over every sample, m g l.
+    pub peak_torque: Option<f64>,
+    /// The limit its path was planned at, and the joints per unit step.
+    pub planned_at: Option<(f64, usize)>,
+    /// Every move realised by `check_move`.
+    pub realised: bool,
+    /// LP poses checked.
+    pub lp_poses: u64,
+    /// LP disagreements.
+    pub lp_disagreements: usize,
+    /// LP unresolved.
+    pub lp_unresolved: u64,
+    /// Planner expansions.
+    pub expansions: usize,
+}
+
+/// Everything measured (`summary.ron`): what the claims are judged from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Reduced arms.
     pub reduced: Vec<ReducedRow>,
+    /// Every QDSEGA seed on the reduced arms.
+    pub reduced_seeds: Vec<ReducedSeed>,
     /// LP cross-check of the 10-link handstand run.
     pub handstand_cross_check: CrossCheck,
     /// Distinct configurations and moves the handstand run visited, and moves checked.
@@ -172,220 +400,575 @@ pub struct Summary {
     pub bound: Vec<BoundPoint>,
     /// Poses tested against the bound, and how many were outside.
     pub bound_tested: (usize, usize),
+    /// The witness at the handstand's limit.
+    pub witness: WitnessSummary,
+    /// Bounds on the critical limit.
+    pub critical_limit: CriticalLimit,
 }
 
-/// Runs the reproduction.
-pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
-    let started = Instant::now();
+/// The reachable reproduction as a run set.
+pub struct ReachablePlan {
+    /// The effective config.
+    pub cfg: ReachableConfig,
+    /// The handstand config whose 10-link arm, limit and figure run are checked.
+    pub handstand: HandstandConfig,
+}
+
+impl ReachablePlan {
+    fn reduced_arm(&self, i: usize) -> (Arm, f64) {
+        let r = &self.cfg.reduced[i];
+        let arm = Arm::new(&ArmParams::with_links(r.n_links));
+        let limit = r.limit.unwrap_or_else(|| reduced_limit(&arm));
+        (arm, limit)
+    }
+
+    fn handstand_arm(&self) -> (Arm, f64) {
+        let arm = Arm::new(&self.handstand.arm);
+        let limit = arm.torque_limit(&self.handstand.reference);
+        (arm, limit)
+    }
+
+    /// QDSEGA on reduced arm `i` with `seed`, diagnosed by the lens.
+    pub fn reduced_seed(&self, i: usize, seed: u64) -> ReducedSeed {
+        let (arm, limit) = self.reduced_arm(i);
+        let body = ArmBody::new(arm.clone(), limit, self.cfg.max_step_deg);
+        // The BFS goal is the handstand configuration itself: tip at full height.
+        let task = Handstand::new(
+            arm.clone(),
+            TaskParams {
+                goal_height: 1.0,
+                ..self.cfg.task.clone()
+            },
+            self.cfg.qdsega.learning.gamma,
+        );
+        let lens = ArmLens::new(arm, limit, self.cfg.max_step_deg, task.clone());
+        let mut q = Qdsega::new(body, task, self.cfg.qdsega.clone(), seed).with_lens(Box::new(lens));
+        let _ = q.run(&mut []);
+        let records = &q.state().records;
+        let per_gen: Vec<(bool, bool)> = records
+            .iter()
+            .map(|r| (r.subset.is_some_and(|d| d.subset_solvable), r.greedy_goal))
+            .collect();
+        let moves = q
+            .final_behaviour()
+            .filter(|b| b.reached_goal && b.penalised.is_none())
+            .map(|b| b.states.len() - 1);
+        ReducedSeed {
+            n_links: self.cfg.reduced[i].n_links,
+            seed,
+            moves,
+            diagnosis: RunDiagnosis::of(&per_gen),
+            first_solvable: records
+                .iter()
+                .find(|r| r.subset.is_some_and(|d| d.subset_solvable))
+                .map(|r| r.generation),
+            first_success: crate::handstand::run::first_success(records),
+        }
+    }
+
+    fn handstand_check(&self) -> Result<HandstandCheck, ReproError> {
+        let bad = |e: &dyn std::fmt::Display| ReproError::Other(e.to_string());
+        let hcfg = &self.handstand;
+        let (run, body) = crate::handstand::run::run_one(hcfg, &hcfg.reference, hcfg.seed, None)?;
+        let arm = body.arm.clone();
+        let limit = body.limit;
+        let visited = body.visited();
+        let configs: BTreeSet<&Vec<u8>> = visited.keys().flat_map(|(a, b)| [a, b]).collect();
+        let mut tally = CrossCheck::default();
+        for c in &configs {
+            cross_check_pose(&arm, &arm.angles(c), limit, &mut tally);
+        }
+        let mut moves: Vec<(Vec<u8>, Vec<u8>)> = run
+            .behaviour
+            .states
+            .windows(2)
+            .map(|w| (w[0].clone(), w[1].clone()))
+            .collect();
+        let others = visited.keys().filter(|k| !moves.contains(k));
+        let mut sample_rng = rng::stream(self.cfg.sample_seed, 0);
+        let chosen: Vec<&(Vec<u8>, Vec<u8>)> = match self.cfg.move_sample {
+            Some(n) => others.choose_multiple(&mut sample_rng, n),
+            None => others.collect(),
+        };
+        moves.extend(chosen.into_iter().cloned());
+        let parts: Vec<CrossCheck> = moves
+            .par_iter()
+            .map(|(a, b)| {
+                let mut t = CrossCheck::default();
+                cross_check_move(&arm, a, b, limit, self.cfg.max_step_deg, &mut t);
+                t
+            })
+            .collect();
+        for p in parts {
+            tally.merge(p);
+        }
+        let bound = tip_bound(&arm, limit, self.cfg.directions).map_err(|e| bad(&e))?;
+        let mut samples = Vec::new();
+        let mut tries = 0usize;
+        while samples.len() < self.cfg.tip_samples && tries < self.cfg.tip_samples * 1000 {
+            tries += 1;
+            let c: Vec<u8> = (0..arm.n_links())
+                .map(|_| sample_rng.random_range(0..arm.levels() as u8))
+                .collect();
+            let q = arm.angles(&c);
+            if arm.holds(&q, limit) {
+                samples.push(arm.tip(&q));
+            }
+        }
+        let path: Vec<[f64; 2]> = run
+            .behaviour
+            .states
+            .windows(2)
+            .flat_map(|w| arm.move_samples(&w[0], &w[1], self.cfg.max_step_deg))
+            .map(|q| arm.tip(&q))
+            .collect();
+        let tested: Vec<[f64; 2]> = samples.iter().chain(&path).copied().collect();
+        let outside = tested.iter().filter(|p| !inside(&bound, **p, 1e-6)).count();
+        Ok(HandstandCheck {
+            tally,
+            visited: (configs.len(), visited.len(), moves.len()),
+            bound,
+            samples,
+            path,
+            bound_tested: (tested.len(), outside),
+        })
+    }
+
+    fn witness_check(&self) -> WitnessCheck {
+        let (arm, limit) = self.handstand_arm();
+        let h = self.cfg.max_step_deg;
+        let floor = lower_bound(&arm, limit, self.cfg.lower_bound_tolerance);
+        let (w, _) = find_witness(&arm, limit, h, &self.cfg.witness, floor);
+        let mut lp = CrossCheck::default();
+        let mut realised = false;
+        if let Some(w) = &w {
+            realised = w
+                .moves
+                .windows(2)
+                .all(|m| arm.check_move(&m[0], &m[1], limit, h) == MoveCheck::Realised);
+            let parts: Vec<CrossCheck> = w
+                .moves
+                .windows(2)
+                .collect::<Vec<_>>()
+                .par_iter()
+                .map(|m| {
+                    let mut t = CrossCheck::default();
+                    cross_check_move(&arm, &m[0], &m[1], limit, h, &mut t);
+                    t
+                })
+                .collect();
+            for p in parts {
+                lp.merge(p);
+            }
+        }
+        WitnessCheck {
+            limit,
+            witness: w,
+            realised,
+            lp,
+        }
+    }
+
+    fn bisect(&self) -> BisectRecord {
+        let (arm, limit) = self.handstand_arm();
+        let h = self.cfg.max_step_deg;
+        let b = &self.cfg.bisect;
+        let found = |at: f64| {
+            b.joints.iter().find_map(|&joints| {
+                let p = witness::plan(
+                    &arm,
+                    at,
+                    h,
+                    &PlannerParams {
+                        max_joints: joints,
+                        ..b.planner
+                    },
+                );
+                p.path.map(|path| witness::merge(&arm, &path, at, h).len() - 1)
+            })
+        };
+        let mut calls = Vec::new();
+        let mut lo = lower_bound(&arm, limit, self.cfg.lower_bound_tolerance);
+        let mut hi = limit;
+        let mut best = found(hi).map(|m| (hi, m));
+        calls.push((hi, best.is_some()));
+        if best.is_some() {
+            while hi - lo > b.tolerance {
+                let mid = 0.5 * (lo + hi);
+                let f = found(mid);
+                calls.push((mid, f.is_some()));
+                match f {
+                    Some(m) => {
+                        hi = mid;
+                        best = Some((mid, m));
+                    }
+                    None => lo = mid,
+                }
+            }
+        }
+        BisectRecord {
+            calls,
+            upper_bound: best.map(|b| b.0),
+            upper_bound_moves: best.map(|b| b.1),
+        }
+    }
+
+    /// The summary of all records, in run-set order.
+    fn summary(&self, specs: &[ReachableSpec], records: &[ReachableRecord]) -> Result<Summary, ReproError> {
+        let missing = |what: &str| ReproError::Other(format!("the run set has no {what} run"));
+        let mut reduced_arms = Vec::new();
+        let mut seeds = Vec::new();
+        let (mut check, mut wit, mut bis, mut lb) = (None, None, None, None);
+        for (_, r) in specs.iter().zip(records) {
+            match r {
+                ReachableRecord::Reduced(a) => reduced_arms.push(a.clone()),
+                ReachableRecord::ReducedSeed(s) => seeds.push(s.clone()),
+                ReachableRecord::Handstand(h) => check = Some(h.as_ref().clone()),
+                ReachableRecord::Witness(w) => wit = Some(w.as_ref().clone()),
+                ReachableRecord::Bisect(b) => bis = Some(b.clone()),
+                ReachableRecord::LowerBound(l) => lb = Some(*l),
+            }
+        }
+        let check = check.ok_or_else(|| missing("handstand cross-check"))?;
+        let wit = wit.ok_or_else(|| missing("witness"))?;
+        let bis = bis.ok_or_else(|| missing("bisection"))?;
+        let lb = lb.ok_or_else(|| missing("lower-bound"))?;
+        let rows = reduced_arms
+            .iter()
+            .map(|a| {
+                let mine: Vec<&ReducedSeed> = seeds.iter().filter(|s| s.n_links == a.n_links).collect();
+                let ratios: Vec<f64> = match a.optimum {
+                    Some(opt) if opt > 0 => mine
+                        .iter()
+                        .filter_map(|s| s.moves)
+                        .map(|m| m as f64 / opt as f64)
+                        .collect(),
+                    _ => Vec::new(),
+                };
+                let count = |d: RunDiagnosis| mine.iter().filter(|s| s.diagnosis == d).count();
+                ReducedRow {
+                    n_links: a.n_links,
+                    limit: a.limit,
+                    configs: a.configs,
+                    holdable: a.holdable,
+                    reachable: a.reachable,
+                    optimum: a.optimum,
+                    qdsega_successes: mine.iter().filter(|s| s.moves.is_some()).count(),
+                    qdsega_runs: mine.len(),
+                    median_ratio: crate::stats::quantile(&ratios, 0.5),
+                    never_in_subset: count(RunDiagnosis::NeverInSubset),
+                    in_subset_not_learned: count(RunDiagnosis::InSubsetNotLearned),
+                    learned_then_lost: count(RunDiagnosis::LearnedThenLost),
+                    kept: count(RunDiagnosis::Kept),
+                    lp_poses: a.lp.poses,
+                    lp_disagreements: a.lp.disagreements.len(),
+                    lp_unresolved: a.lp.unresolved,
+                }
+            })
+            .collect();
+        let w = wit.witness.as_ref();
+        Ok(Summary {
+            reduced: rows,
+            reduced_seeds: seeds,
+            handstand_cross_check: check.tally,
+            handstand_visited: check.visited,
+            bound: check.bound,
+            bound_tested: check.bound_tested,
+            witness: WitnessSummary {
+                limit: wit.limit,
+                found: w.is_some(),
+                moves: w.map(|w| w.moves.len() - 1),
+                path_steps: w.map(|w| w.path.len() - 1),
+                peak_torque: w.map(|w| w.peak_torque),
+                planned_at: w.map(|w| (w.planned_at, w.joints)),
+                realised: wit.realised,
+                lp_poses: wit.lp.poses,
+                lp_disagreements: wit.lp.disagreements.len(),
+                lp_unresolved: wit.lp.unresolved,
+                expansions: w.map_or(0, |w| w.expansions),
+            },
+            critical_limit: CriticalLimit {
+                lower_bound: lb,
+                upper_bound: bis.upper_bound,
+                upper_bound_moves: bis.upper_bound_moves,
+                bisection: bis.calls,
+            },
+        })
+    }
+
+    /// Claims from the summary alone.
+    pub fn judge(&self, s: &Summary) -> Vec<Claim> {
+        let cfg = &self.cfg;
+        let reduced_lp_bad: usize = s
+            .reduced
+            .iter()
+            .map(|r| r.lp_disagreements + r.lp_unresolved as usize)
+            .sum();
+        let reduced_poses: u64 = s.reduced.iter().map(|r| r.lp_poses).sum();
+        let t = &s.handstand_cross_check;
+        let (configs, _, moves) = s.handstand_visited;
+        let (tested, outside) = s.bound_tested;
+        let mut claims = vec![
+            Claim::new(
+                "R1",
+                "§4.3, §6.1",
+                "lower agents reject exactly the desired states the actuators cannot hold",
+                format!(
+                    "{} poses checked by LP ({} reduced-arm configurations, {} 10-link poses of {} configurations and {} moves): {} disagreements, {} unresolved",
+                    reduced_poses + t.poses,
+                    reduced_poses,
+                    t.poses,
+                    configs,
+                    moves,
+                    reduced_lp_bad + t.disagreements.len(),
+                    t.unresolved
+                ),
+                "0 disagreements, 0 unresolved".into(),
+                reduced_lp_bad == 0 && t.is_clean(),
+            ),
+            Claim::new(
+                "R2",
+                "§6.1",
+                "the torque limit bounds where the arm can hold its tip",
+                format!(
+                    "{outside} of {tested} accepted poses outside the SOCP bound ({} directions)",
+                    s.bound.len()
+                ),
+                "0 outside (tolerance 1e-6)".into(),
+                outside == 0 && tested > 0,
+            ),
+        ];
+        for r in &s.reduced {
+            claims.push(Claim::new(
+                &format!("R3-{}", r.n_links),
+                "§6.1",
+                "actuators too weak to swing the straight arm up, yet the handstand is possible",
+                format!(
+                    "{}-link arm, limit {:.4}: fewest moves {}",
+                    r.n_links,
+                    r.limit,
+                    r.optimum.map_or("none (unreachable)".into(), |o| o.to_string())
+                ),
+                "fewest moves exists and is ≥ 2".into(),
+                r.optimum.is_some_and(|o| o >= 2),
+            ));
+            let rate = r.qdsega_successes as f64 / r.qdsega_runs.max(1) as f64;
+            claims.push(Claim::new(
+                &format!("R4-{}", r.n_links),
+                "Fig. 6 (ours: quality)",
+                "QDSEGA acquires a handstand behaviour of realisable moves",
+                format!(
+                    "{}/{} seeds reach the handstand; median moves/optimum {}",
+                    r.qdsega_successes,
+                    r.qdsega_runs,
+                    r.median_ratio.map_or("-".into(), |m| format!("{m:.2}"))
+                ),
+                format!(
+                    "success rate ≥ {}, median ratio ≤ {}",
+                    cfg.min_success_rate, cfg.max_median_ratio
+                ),
+                rate >= cfg.min_success_rate && r.median_ratio.is_some_and(|m| m <= cfg.max_median_ratio),
+            ));
+        }
+        let w = &s.witness;
+        claims.push(Claim::new(
+            "R5",
+            "§6.1",
+            "a realisable handstand exists at the paper's limit",
+            match (w.moves, w.peak_torque) {
+                (Some(m), Some(p)) => format!(
+                    "witness of {m} moves at {:.4} m g l: peak torque {p:.4}, every move realised: {}; LP on {} samples: {} disagreements, {} unresolved",
+                    w.limit, w.realised, w.lp_poses, w.lp_disagreements, w.lp_unresolved
+                ),
+                _ => format!("no witness found at {:.4} m g l", w.limit),
+            },
+            "a witness, every sample within the limit, 0 LP disagreements".into(),
+            w.found
+                && w.realised
+                && w.peak_torque.is_some_and(|p| p <= w.limit * (1.0 + crate::handstand::arm::LIMIT_REL_TOL))
+                && w.lp_disagreements == 0
+                && w.lp_unresolved == 0
+                && w.lp_poses > 0,
+        ));
+        claims
+    }
+}
+
+impl Plan for ReachablePlan {
+    type Spec = ReachableSpec;
+    type Record = ReachableRecord;
+
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn config_ron(&self) -> String {
+        // The checked handstand config is part of what the results depend on.
+        format!(
+            "{}\n// handstand\n{}",
+            crate::repro::config_text(&self.cfg),
+            crate::repro::config_text(&self.handstand)
+        )
+    }
+
+    fn specs(&self) -> Vec<ReachableSpec> {
+        let mut v = Vec::new();
+        for arm in 0..self.cfg.reduced.len() {
+            v.push(ReachableSpec::Reduced { arm });
+            v.extend(
+                self.cfg
+                    .seeds
+                    .seeds()
+                    .into_iter()
+                    .map(|seed| ReachableSpec::ReducedSeed { arm, seed }),
+            );
+        }
+        v.extend([
+            ReachableSpec::Handstand,
+            ReachableSpec::Witness,
+            ReachableSpec::Bisect,
+            ReachableSpec::LowerBound,
+        ]);
+        v
+    }
+
+    fn run(&self, spec: &ReachableSpec, _checkpoint: &Path) -> Result<ReachableRecord, ReproError> {
+        let bad = |e: &dyn std::fmt::Display| ReproError::Other(e.to_string());
+        Ok(match spec {
+            ReachableSpec::Reduced { arm } => {
+                let (a, limit) = self.reduced_arm(*arm);
+                let set = explore(&a, limit, self.cfg.max_step_deg).map_err(|e| bad(&e))?;
+                let lp = cross_check_configs(&a, limit).map_err(|e| bad(&e))?;
+                ReachableRecord::Reduced(ReducedArm {
+                    n_links: a.n_links(),
+                    limit,
+                    configs: set.configs,
+                    holdable: set.holdable_count,
+                    reachable: set.reachable,
+                    optimum: set.optimum,
+                    optimal_path: set.optimal_path,
+                    lp,
+                })
+            }
+            ReachableSpec::ReducedSeed { arm, seed } => ReachableRecord::ReducedSeed(self.reduced_seed(*arm, *seed)),
+            ReachableSpec::Handstand => ReachableRecord::Handstand(Box::new(self.handstand_check()?)),
+            ReachableSpec::Witness => ReachableRecord::Witness(Box::new(self.witness_check())),
+            ReachableSpec::Bisect => ReachableRecord::Bisect(self.bisect()),
+            ReachableSpec::LowerBound => {
+                let (arm, limit) = self.handstand_arm();
+                ReachableRecord::LowerBound(lower_bound(&arm, limit, self.cfg.lower_bound_tolerance))
+            }
+        })
+    }
+
+    fn outputs(&self) -> Vec<String> {
+        [
+            "summary.ron",
+            "reduced.csv",
+            "witness.csv",
+            "reachable.svg",
+            "claims.csv",
+        ]
+        .map(String::from)
+        .to_vec()
+    }
+
+    fn write(
+        &self,
+        specs: &[ReachableSpec],
+        records: &[ReachableRecord],
+        dir: &Path,
+    ) -> Result<Vec<Claim>, ReproError> {
+        let s = self.summary(specs, records)?;
+        write_csv(&dir.join("reduced.csv"), &s.reduced)?;
+        let (arm, limit) = self.handstand_arm();
+        let witness = records.iter().find_map(|r| match r {
+            ReachableRecord::Witness(w) => w.witness.clone(),
+            _ => None,
+        });
+        write_text(&dir.join("witness.csv"), &witness_csv(arm.n_links(), witness.as_ref()))?;
+        let check = records.iter().find_map(|r| match r {
+            ReachableRecord::Handstand(h) => Some(h.as_ref()),
+            _ => None,
+        });
+        if let Some(h) = check {
+            write_text(
+                &dir.join("reachable.svg"),
+                &figure(&h.bound, &h.samples, &h.path, limit)?,
+            )?;
+        }
+        write_ron(&dir.join("summary.ron"), &s)?;
+        let claims = write_claims(dir, self.judge(&s))?;
+        let bad = s.reduced.iter().map(|r| r.lp_disagreements).sum::<usize>()
+            + s.handstand_cross_check.disagreements.len()
+            + s.witness.lp_disagreements;
+        if bad > 0 {
+            return Err(ReproError::CrossCheck(format!(
+                "the LP and the lower agents disagree on {bad} poses (see {})",
+                dir.join("summary.ron").display()
+            )));
+        }
+        Ok(claims)
+    }
+
+    fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
+        let text = crate::io::read_text(&dir.join("summary.ron"))?;
+        let s: Summary = ron::from_str(&text)
+            .map_err(|e| ReproError::Other(format!("{}: unreadable: {e}", dir.join("summary.ron").display())))?;
+        Ok(self.judge(&s))
+    }
+}
+
+/// `witness.csv`: `move,q1,…,qn`, one row per configuration from the start (move 0) to the
+/// goal, level indices (0 = −90°); only the header when no witness was found.
+pub fn witness_csv(n: usize, w: Option<&Witness>) -> String {
+    let mut out = String::from("move");
+    for i in 1..=n {
+        out.push_str(&format!(",q{i}"));
+    }
+    out.push('\n');
+    for (k, c) in w.map_or(&[][..], |w| &w.moves[..]).iter().enumerate() {
+        out.push_str(&k.to_string());
+        for l in c {
+            out.push_str(&format!(",{l}"));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The effective configs `opts` asks for.
+pub fn config(opts: &RunOptions) -> Result<ReachableConfig, ReproError> {
     let mut cfg: ReachableConfig = load_config(opts, "reproductions/reachable/config.ron (built in)", DEFAULT_CONFIG)?;
     if let Some(r) = &opts.seeds {
         cfg.seeds = SeedRange::from_range(r);
     }
-    let dir = opts.dir(NAME);
-    let bad = |e: &dyn std::fmt::Display| ReproError::Other(e.to_string());
+    Ok(cfg)
+}
 
-    // 1–2. Reduced arms: BFS, LP over every configuration, QDSEGA against the optimum.
-    let mut rows = Vec::new();
-    for r in &cfg.reduced {
-        let arm = Arm::new(&ArmParams::with_links(r.n_links));
-        let limit = r.limit.unwrap_or_else(|| reduced_limit(&arm));
-        let set = explore(&arm, limit, cfg.max_step_deg).map_err(|e| bad(&e))?;
-        let tally = cross_check_configs(&arm, limit).map_err(|e| bad(&e))?;
-        let seeds = cfg.seeds.seeds();
-        let moves: Vec<Option<usize>> = seeds
-            .par_iter()
-            .map(|&seed| {
-                let body = ArmBody::new(arm.clone(), limit, cfg.max_step_deg);
-                // The BFS goal is the handstand configuration itself: tip at full height.
-                let task = Handstand::new(
-                    arm.clone(),
-                    TaskParams {
-                        goal_height: 1.0,
-                        ..TaskParams::default()
-                    },
-                    cfg.qdsega.learning.gamma,
-                );
-                let mut q = Qdsega::new(body, task, cfg.qdsega.clone(), seed);
-                let last = q.run(&mut []).ok().flatten()?;
-                let b = last.behaviour;
-                (b.reached_goal && b.penalised.is_none()).then(|| b.states.len() - 1)
-            })
-            .collect();
-        let ratios: Vec<f64> = match set.optimum {
-            Some(opt) if opt > 0 => moves.iter().flatten().map(|&m| m as f64 / opt as f64).collect(),
-            _ => Vec::new(),
-        };
-        rows.push(ReducedRow {
-            n_links: r.n_links,
-            limit,
-            configs: set.configs,
-            holdable: set.holdable_count,
-            reachable: set.reachable,
-            optimum: set.optimum,
-            qdsega_successes: moves.iter().flatten().count(),
-            qdsega_runs: moves.len(),
-            median_ratio: crate::stats::quantile(&ratios, 0.5),
-            lp_poses: tally.poses,
-            lp_disagreements: tally.disagreements.len(),
-            lp_unresolved: tally.unresolved,
-        });
-    }
-    write_csv(&dir.join("reduced.csv"), &rows)?;
+/// The plan of a recorded config text (a manifest's or a shard's).
+pub fn plan_of(config: &str) -> Result<ReachablePlan, ReproError> {
+    let (mine, theirs) = config
+        .split_once("\n// handstand\n")
+        .ok_or_else(|| ReproError::Other("the recorded reachable config lacks its handstand part".into()))?;
+    Ok(ReachablePlan {
+        cfg: crate::config::parse("the recorded reachable config", mine)?,
+        handstand: crate::config::parse("the recorded handstand config", theirs)?,
+    })
+}
 
-    // 3. The 10-link handstand figure run, cross-checked.
-    let hcfg: HandstandConfig = hs::config(&RunOptions {
-        config: None,
-        ..opts.clone()
-    })?;
-    let (run, body) = crate::handstand::run::run_one(&hcfg, &hcfg.reference, hcfg.seed, None)?;
-    let arm = body.arm.clone();
-    let limit = body.limit;
-    let visited = body.visited();
-    let configs: BTreeSet<&Vec<u8>> = visited.keys().flat_map(|(a, b)| [a, b]).collect();
-    let mut tally = CrossCheck::default();
-    for c in &configs {
-        cross_check_pose(&arm, &arm.angles(c), limit, &mut tally);
-    }
-    let mut moves: Vec<(Vec<u8>, Vec<u8>)> = run
-        .behaviour
-        .states
-        .windows(2)
-        .map(|w| (w[0].clone(), w[1].clone()))
-        .collect();
-    let others = visited.keys().filter(|k| !moves.contains(k));
-    let mut sample_rng = rng::stream(cfg.sample_seed, 0);
-    let chosen: Vec<&(Vec<u8>, Vec<u8>)> = match cfg.move_sample {
-        Some(n) => others.choose_multiple(&mut sample_rng, n),
-        None => others.collect(),
+/// Runs the reproduction as `opts` says.
+pub fn reproduce(opts: &RunOptions) -> Result<runset::Outcome, ReproError> {
+    let plan = ReachablePlan {
+        cfg: config(opts)?,
+        handstand: hs::config(&RunOptions {
+            config: None,
+            seed: None,
+            seeds: None,
+            ..opts.clone()
+        })?,
     };
-    moves.extend(chosen.into_iter().cloned());
-    let parts: Vec<CrossCheck> = moves
-        .par_iter()
-        .map(|(a, b)| {
-            let mut t = CrossCheck::default();
-            cross_check_move(&arm, a, b, limit, cfg.max_step_deg, &mut t);
-            t
-        })
-        .collect();
-    for p in parts {
-        tally.merge(p);
-    }
-
-    // 4. SOCP outer bound, holdable samples, and the behaviour's tip path.
-    let bound = tip_bound(&arm, limit, cfg.directions).map_err(|e| bad(&e))?;
-    let mut samples = Vec::new();
-    let mut tries = 0usize;
-    while samples.len() < cfg.tip_samples && tries < cfg.tip_samples * 1000 {
-        tries += 1;
-        let c: Vec<u8> = (0..arm.n_links())
-            .map(|_| sample_rng.random_range(0..arm.levels() as u8))
-            .collect();
-        let q = arm.angles(&c);
-        if arm.holds(&q, limit) {
-            samples.push(arm.tip(&q));
-        }
-    }
-    let path: Vec<[f64; 2]> = run
-        .behaviour
-        .states
-        .windows(2)
-        .flat_map(|w| arm.move_samples(&w[0], &w[1], cfg.max_step_deg))
-        .map(|q| arm.tip(&q))
-        .collect();
-    let tested: Vec<[f64; 2]> = samples.iter().chain(&path).copied().collect();
-    let outside = tested.iter().filter(|p| !inside(&bound, **p, 1e-6)).count();
-    write_text(&dir.join("reachable.svg"), &figure(&bound, &samples, &path, limit)?)?;
-
-    let summary = Summary {
-        reduced: rows.clone(),
-        handstand_cross_check: tally.clone(),
-        handstand_visited: (configs.len(), visited.len(), moves.len()),
-        bound: bound.clone(),
-        bound_tested: (tested.len(), outside),
-    };
-    write_ron(&dir.join("summary.ron"), &summary)?;
-
-    // Claims.
-    let reduced_lp_bad: usize = rows.iter().map(|r| r.lp_disagreements + r.lp_unresolved as usize).sum();
-    let reduced_poses: u64 = rows.iter().map(|r| r.lp_poses).sum();
-    let mut claims = vec![
-        Claim::new(
-            "R1",
-            "§4.3, §6.1",
-            "lower agents reject exactly the desired states the actuators cannot hold",
-            format!(
-                "{} poses checked by LP ({} reduced-arm configurations, {} 10-link poses of {} configurations and {} moves): {} disagreements, {} unresolved",
-                reduced_poses + tally.poses,
-                reduced_poses,
-                tally.poses,
-                configs.len(),
-                moves.len(),
-                reduced_lp_bad + tally.disagreements.len(),
-                tally.unresolved
-            ),
-            "0 disagreements, 0 unresolved".into(),
-            reduced_lp_bad == 0 && tally.is_clean(),
-        ),
-        Claim::new(
-            "R2",
-            "§6.1",
-            "the torque limit bounds where the arm can hold its tip",
-            format!("{} of {} accepted poses outside the SOCP bound ({} directions)", outside, tested.len(), cfg.directions),
-            "0 outside (tolerance 1e-6)".into(),
-            outside == 0 && !tested.is_empty(),
-        ),
-    ];
-    for r in &rows {
-        claims.push(Claim::new(
-            &format!("R3-{}", r.n_links),
-            "§6.1",
-            "actuators too weak to swing the straight arm up, yet the handstand is possible",
-            format!(
-                "{}-link arm, limit {:.4}: fewest moves {}",
-                r.n_links,
-                r.limit,
-                r.optimum.map_or("none (unreachable)".into(), |o| o.to_string())
-            ),
-            "fewest moves exists and is ≥ 2".into(),
-            r.optimum.is_some_and(|o| o >= 2),
-        ));
-        let rate = r.qdsega_successes as f64 / r.qdsega_runs as f64;
-        claims.push(Claim::new(
-            &format!("R4-{}", r.n_links),
-            "Fig. 6 (ours: quality)",
-            "QDSEGA acquires a handstand behaviour of realisable moves",
-            format!(
-                "{}/{} seeds reach the handstand; median moves/optimum {}",
-                r.qdsega_successes,
-                r.qdsega_runs,
-                r.median_ratio.map_or("-".into(), |m| format!("{m:.2}"))
-            ),
-            format!(
-                "success rate ≥ {}, median ratio ≤ {}",
-                cfg.min_success_rate, cfg.max_median_ratio
-            ),
-            rate >= cfg.min_success_rate && r.median_ratio.is_some_and(|m| m <= cfg.max_median_ratio),
-        ));
-    }
-    let claims = write_claims(&dir, claims)?;
-    if !opts.quiet {
-        eprintln!(
-            "reachable: {} reduced arms, {} LP poses, bound of {} directions, {} tips tested; total {:.2} s",
-            rows.len(),
-            reduced_poses + tally.poses,
-            cfg.directions,
-            tested.len(),
-            started.elapsed().as_secs_f64()
-        );
-    }
-    if !(reduced_lp_bad == 0 && tally.disagreements.is_empty()) {
-        return Err(ReproError::CrossCheck(format!(
-            "the LP and the lower agents disagree on {} poses (see {})",
-            reduced_lp_bad + tally.disagreements.len(),
-            dir.join("summary.ron").display()
-        )));
-    }
-    Ok(claims)
+    runset::execute(&plan, &opts.out, &opts.execution())
 }
 
 /// The bound polygon (intersections of consecutive support lines), holdable tips and the

@@ -1,0 +1,158 @@
+//! The handstand study (spec/study.md): seeds split by stage, arms as changes of the
+//! paper-literal config, claims judged from the written rows.
+
+use qdsega::config;
+use qdsega::engine::{Behaviour, GenerationRecord};
+use qdsega::handstand::repro::{HandstandConfig, DEFAULT_CONFIG as SHIPPED};
+use qdsega::handstand::run::{RunRecord, RunRow};
+use qdsega::runset::Plan;
+use qdsega::study::{
+    arm_config, ReducedSummary, Stage, StudyConfig, StudyPlan, StudySpec, DEFAULT_CONFIG, PAPER_LITERAL,
+};
+
+const SMALL: &str = r#"(
+    dev_seeds: (first: 50, count: 2),
+    heldout_seeds: (first: 60, count: 2),
+    arms: [
+        (name: "s-one", added: "2026-12-13", stage: Screening,
+         changes: "(qdsega: (ga: (generations: 2, population: 10), learning: (episodes: 10)))", why: "x"),
+        (name: "paper-literal", added: "2026-12-13", stage: Judged,
+         changes: "(qdsega: (ga: (generations: 2, population: 10), learning: (episodes: 10)))", why: "x"),
+        (name: "best", added: "2026-12-13", stage: Judged,
+         changes: "(qdsega: (ga: (generations: 2, population: 10, immigrants: 0.5), learning: (episodes: 10, q_init: Inherit)))", why: "x"),
+    ],
+    curve: (arm: "best", limits: [25.5], seeds: (first: 60, count: 1)),
+    reduced: (arm: "best", n_links: 2, limit: Some(1.6), seeds: (first: 60, count: 1)),
+    witness: (planner: (max_expansions: 100), joints: [2], margins: [1.0]),
+)"#;
+
+#[test]
+fn seeds_are_split_by_stage() {
+    // STUDY.R4: screening arms run on development seeds only, judged arms on held-out seeds
+    // only, and overlapping ranges are refused.
+    let cfg: StudyConfig = config::parse("small", SMALL).unwrap();
+    let plan = StudyPlan::new(cfg.clone()).unwrap();
+    for spec in plan.specs() {
+        if let StudySpec::Arm { arm, seed } = spec {
+            let range = match cfg.arms[arm].stage {
+                Stage::Screening => &cfg.dev_seeds,
+                Stage::Judged => &cfg.heldout_seeds,
+            };
+            assert!(range.seeds().contains(&seed), "{spec:?}");
+        }
+    }
+    let bad = SMALL.replace("heldout_seeds: (first: 60", "heldout_seeds: (first: 51");
+    let err = config::parse::<StudyConfig>("bad", &bad).unwrap_err().to_string();
+    assert!(err.contains("heldout_seeds") && err.contains("disjoint"), "{err}");
+    // The shipped study: development 100–119, held-out 1000–1039.
+    let shipped: StudyConfig = config::parse("study", DEFAULT_CONFIG).unwrap();
+    assert_eq!((shipped.dev_seeds.first, shipped.heldout_seeds.first), (100, 1000));
+}
+
+#[test]
+fn arms_are_the_paper_literal_config_with_their_changes() {
+    // STUDY.R5: an arm without changes is the paper-literal config; the shipped handstand
+    // config is the study's `best` arm; the paper-literal variant is `HandstandConfig::default`.
+    let literal: HandstandConfig = config::parse("paper_literal.ron", PAPER_LITERAL).unwrap();
+    assert_eq!(arm_config("()").unwrap(), literal);
+    assert_eq!(literal, HandstandConfig::default());
+    let study: StudyConfig = config::parse("study", DEFAULT_CONFIG).unwrap();
+    let best = study.arms.iter().find(|a| a.name == study.best).unwrap();
+    let shipped: HandstandConfig = config::parse("config.ron", SHIPPED).unwrap();
+    assert_eq!(arm_config(&best.changes).unwrap(), shipped);
+    let lit = study.arms.iter().find(|a| a.name == study.literal).unwrap();
+    assert_eq!(arm_config(&lit.changes).unwrap(), literal);
+}
+
+fn row(role: &str, reached: bool, moves: usize) -> RunRow {
+    let arm = qdsega::handstand::arm::Arm::new(&HandstandConfig::default().arm);
+    let record = RunRecord {
+        records: vec![GenerationRecord {
+            generation: 1,
+            gain: 0.0,
+            greedy_gain: 0.0,
+            greedy_goal: reached,
+            greedy_steps: moves,
+            q_states: 80,
+            q_actions: 80,
+            q_size: 6400,
+            steps: 100,
+            penalties: 0,
+            goal_episodes: 0,
+            best_fitness: 0.0,
+            mean_fitness: 0.0,
+            subset: None,
+        }],
+        behaviour: Behaviour {
+            states: vec![arm.hanging(); moves + 1],
+            rewards: vec![0.0; moves],
+            reached_goal: reached,
+            penalised: None,
+        },
+        moves_realisable: true,
+    };
+    RunRow::of(0, role, 1, 25.5, &record)
+}
+
+#[test]
+fn the_claims_are_judged_from_the_rows() {
+    // STUDY.R1–R3: H<k>-<arm> are Wilson rates of the per-run claims; M-best compares the
+    // median moves with twice the planner's fewest; R4-<n>-best uses the reduced summary.
+    // STUDY.R6: a finished study re-judges from its files to exactly its claims.csv.
+    let cfg: StudyConfig = config::parse("small", SMALL).unwrap();
+    let plan = StudyPlan::new(cfg).unwrap();
+    let mut rows: Vec<RunRow> = (0..10).map(|_| row("best", true, 3)).collect();
+    rows.extend((0..10).map(|_| row("paper-literal", false, 20)));
+    let reduced = ReducedSummary {
+        n_links: 2,
+        limit: 1.6,
+        optimum: Some(2),
+        runs: 4,
+        successes: 3,
+        median_ratio: Some(1.5),
+        never_in_subset: 1,
+        in_subset_not_learned: 0,
+        learned_then_lost: 0,
+        kept: 3,
+    };
+    let claims = plan.claims(&rows, Some(2), &reduced);
+    let verdict = |id: &str| {
+        claims
+            .iter()
+            .find(|c| c.id == id)
+            .map(|c| c.verdict.to_string())
+            .unwrap()
+    };
+    // 10/10 reach the goal: Wilson lower end 0.72 ≥ 0.5.
+    assert_eq!(verdict("H6-best"), "pass");
+    assert_eq!(verdict("H6-literal"), "fail");
+    // Median 3 moves ≤ 2 × 2.
+    assert_eq!(verdict("M-best"), "pass");
+    assert_eq!(
+        plan.claims(&rows, Some(1), &reduced)
+            .iter()
+            .find(|c| c.id == "M-best")
+            .unwrap()
+            .verdict
+            .to_string(),
+        "fail"
+    );
+    assert_eq!(verdict("R4-2-best"), "pass");
+
+    let out = tempfile::tempdir().unwrap();
+    let cfg_path = out.path().join("study.ron");
+    std::fs::write(&cfg_path, SMALL).unwrap();
+    let opts = qdsega::repro::RunOptions {
+        out: out.path().to_path_buf(),
+        config: Some(cfg_path),
+        quiet: true,
+        ..Default::default()
+    };
+    qdsega::cli::reproduce_one(qdsega::cli::Name::Study, &opts).unwrap();
+    match qdsega::cli::verify_one(qdsega::cli::Name::Study, out.path()) {
+        qdsega::runset::Verified::Claims(c) => {
+            assert_eq!(c, qdsega::claims::read(&out.path().join("study/claims.csv")).unwrap())
+        }
+        qdsega::runset::Verified::Broken(why) => panic!("{why}"),
+    }
+}
