@@ -138,6 +138,18 @@ pub fn verify_one(name: Name, root: &Path) -> Verified {
     }
 }
 
+/// The summary of `reproduce all`: per reproduction its wall time and claims, then the
+/// total.
+pub fn summary_lines(rows: &[(&str, usize, usize, f64)], total_seconds: f64) -> Vec<String> {
+    let mut out = vec!["summary:".to_owned()];
+    for (n, pass, fail, secs) in rows {
+        out.push(format!("  {n:<10} {secs:>7.1} s  {pass} pass, {fail} fail"));
+    }
+    let (p, f) = rows.iter().fold((0, 0), |a, s| (a.0 + s.1, a.1 + s.2));
+    out.push(format!("  {:<10} {total_seconds:>7.1} s  {p} pass, {f} fail", "total"));
+    out
+}
+
 fn tally(claims: &[Claim]) -> (usize, usize) {
     let fails = claims.iter().filter(|c| c.verdict == Verdict::Fail).count();
     (claims.len() - fails, fails)

@@ -138,14 +138,36 @@ pub enum ConfigError {
     },
 }
 
+/// The parser's message, in plainer words where RON's is misleading: a fraction where a
+/// whole number is expected stops the integer parser at the `.`, which RON reports as a
+/// missing comma.
+fn explain(text: &str, line: usize, column: usize, message: String) -> String {
+    let chars: Vec<char> = text.lines().nth(line.saturating_sub(1)).unwrap_or("").chars().collect();
+    let i = column.saturating_sub(1);
+    let digit = |j: usize| chars.get(j).is_some_and(|c| c.is_ascii_digit());
+    if chars.get(i) == Some(&'.') && i > 0 && digit(i - 1) && digit(i + 1) {
+        let start = (0..i).rev().take_while(|&j| digit(j)).last().unwrap_or(i);
+        let end = (i + 1..chars.len()).take_while(|&j| digit(j)).last().unwrap_or(i);
+        let number: String = chars[start..=end].iter().collect();
+        format!("a whole number is expected here, found the fraction {number}")
+    } else {
+        message
+    }
+}
+
+fn parse_error(path: &str, text: &str, e: ron::error::SpannedError) -> ConfigError {
+    let (line, column) = (e.position.line, e.position.col);
+    ConfigError::Parse {
+        path: path.to_owned(),
+        line,
+        column,
+        message: explain(text, line, column, e.code.to_string()),
+    }
+}
+
 /// Parses `text` (from `path`, used in messages) as a `T` and validates it.
 pub fn parse<T: DeserializeOwned + Validate>(path: &str, text: &str) -> Result<T, ConfigError> {
-    let value: T = ron::from_str(text).map_err(|e| ConfigError::Parse {
-        path: path.to_owned(),
-        line: e.position.line,
-        column: e.position.col,
-        message: e.code.to_string(),
-    })?;
+    let value: T = ron::from_str(text).map_err(|e| parse_error(path, text, e))?;
     value.validate().map_err(|error| ConfigError::Range {
         path: path.to_owned(),
         line: line_of_field(text, &error.field),
@@ -167,12 +189,7 @@ pub fn load<T: DeserializeOwned + Validate>(path: &Path) -> Result<T, ConfigErro
 /// range together with one the file sets).
 pub fn parse_onto<T: DeserializeOwned + Validate>(path: &str, text: &str, preset: &str) -> Result<T, ConfigError> {
     // The file alone: its own syntax, field names and types.
-    let _: T = ron::from_str(text).map_err(|e| ConfigError::Parse {
-        path: path.to_owned(),
-        line: e.position.line,
-        column: e.position.col,
-        message: e.code.to_string(),
-    })?;
+    let _: T = ron::from_str(text).map_err(|e| parse_error(path, text, e))?;
     let merged = crate::ronmerge::merge(preset, text).map_err(|e| ConfigError::Parse {
         path: path.to_owned(),
         line: 0,

@@ -7,7 +7,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::claims::{self, Claim, ClaimsError};
-use crate::config::{self, ConfigError, Validate};
+use crate::config::{self, ConfigError, RangeError, Validate};
 use crate::engine::{GenerationRecord, ObserverError};
 use crate::io::{write_atomic, IoError};
 use crate::plot::PlotError;
@@ -125,13 +125,33 @@ pub fn parse_seed_range(text: &str) -> Result<Range<u64>, String> {
     } else {
         return Err(bad());
     };
-    let a: u64 = a.trim().parse().map_err(|_| bad())?;
-    let mut b: u64 = b.trim().parse().map_err(|_| bad())?;
+    let num = |t: &str| -> Result<u64, String> {
+        t.trim().parse::<u64>().map_err(|e| match e.kind() {
+            std::num::IntErrorKind::PosOverflow => {
+                format!("`{text}`: {} is larger than the largest seed, {}", t.trim(), u64::MAX)
+            }
+            _ => bad(),
+        })
+    };
+    let a = num(a)?;
+    let mut b = num(b)?;
     if inclusive {
-        b = b.checked_add(1).ok_or_else(bad)?;
+        b = b.checked_add(1).ok_or_else(|| {
+            format!(
+                "`{text}`: a range that includes {} ends past the largest seed; write A..{} instead",
+                u64::MAX,
+                u64::MAX
+            )
+        })?;
     }
     if b <= a {
         return Err(format!("seed range `{text}` is empty"));
+    }
+    if b - a > MAX_SEEDS as u64 {
+        return Err(format!(
+            "seed range `{text}` holds {} seeds, more than {MAX_SEEDS}",
+            b - a
+        ));
     }
     Ok(a..b)
 }
@@ -182,10 +202,34 @@ impl Default for SeedRange {
     }
 }
 
+/// Most seeds a range may hold (a run set of a million runs is a typo, not a plan).
+pub const MAX_SEEDS: usize = 1_000_000;
+
+impl Validate for SeedRange {
+    fn validate(&self) -> Result<(), RangeError> {
+        config::require(
+            (1..=MAX_SEEDS).contains(&self.count),
+            "count",
+            self.count,
+            &format!("in 1..={MAX_SEEDS} (0 seeds would run nothing)"),
+        )?;
+        config::require(
+            self.first.checked_add(self.count as u64).is_some(),
+            "first",
+            self.first,
+            &format!(
+                "such that first + count ({}) does not overflow a 64-bit seed",
+                self.count
+            ),
+        )
+    }
+}
+
 impl SeedRange {
-    /// The seeds, in order.
+    /// The seeds, in order (saturating at the largest seed; [`Validate`] refuses ranges
+    /// that would overflow).
     pub fn seeds(&self) -> Vec<u64> {
-        (self.first..self.first + self.count as u64).collect()
+        (self.first..self.first.saturating_add(self.count as u64)).collect()
     }
 
     /// The range given on the command line.

@@ -80,6 +80,15 @@ pub trait Plan: Sync {
     /// from it when the file is there (the result must equal an uninterrupted run).
     fn run(&self, spec: &Self::Spec, checkpoint: &Path) -> Result<Self::Record, ReproError>;
 
+    /// A rough cost of one run on one core of this machine: for the time estimate printed
+    /// before long runs and the refusal of work whose memory cannot fit.
+    fn cost(&self, _spec: &Self::Spec) -> RunCost {
+        RunCost {
+            seconds: 1.0,
+            bytes: 0.0,
+        }
+    }
+
     /// Whether `spec` saves checkpoints (and so needs its checkpoint path kept).
     fn checkpointed(&self, _spec: &Self::Spec) -> bool {
         false
@@ -100,6 +109,60 @@ pub trait Plan: Sync {
 
     /// Recomputes the claims from the files in `dir` alone.
     fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError>;
+}
+
+/// A run's rough cost ([`Plan::cost`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunCost {
+    /// Seconds on one core.
+    pub seconds: f64,
+    /// Peak memory, bytes.
+    pub bytes: f64,
+}
+
+/// Memory the machine can give (MemAvailable of `/proc/meminfo`), bytes, where it tells.
+pub fn available_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Checks that `todo` runs fit in memory with `threads` at once, and prints the time
+/// estimate of long work (over a minute).
+fn check_budget<P: Plan>(plan: &P, specs: &[P::Spec], todo: &[usize], quiet: bool) -> Result<(), ReproError> {
+    let threads = rayon::current_num_threads().max(1) as f64;
+    let costs: Vec<RunCost> = todo.iter().map(|&i| plan.cost(&specs[i])).collect();
+    let mut peak: Vec<f64> = costs.iter().map(|c| c.bytes).collect();
+    peak.sort_by(|a, b| b.total_cmp(a));
+    let need: f64 = peak.iter().take(threads as usize).sum();
+    if let Some(have) = available_memory() {
+        if !need.is_finite() || need > 0.8 * have {
+            return Err(RunError::TooBig {
+                need_gib: need / f64::from(1u32 << 30),
+                have_gib: have / f64::from(1u32 << 30),
+                threads: threads as usize,
+            }
+            .into());
+        }
+    }
+    let seconds: f64 = costs.iter().map(|c| c.seconds).sum::<f64>() / threads;
+    if !quiet && seconds > 60.0 {
+        let (v, unit) = if seconds > 2.0 * 86_400.0 {
+            (seconds / 86_400.0, "days")
+        } else if seconds > 2.0 * 3600.0 {
+            (seconds / 3600.0, "hours")
+        } else {
+            (seconds / 60.0, "minutes")
+        };
+        eprintln!(
+            "{}: {} runs on {} threads: roughly {v:.1} {unit} (a coarse estimate; --shard K/N splits the work, --resume continues it)",
+            plan.name(),
+            todo.len(),
+            threads
+        );
+    }
+    Ok(())
 }
 
 /// Why a run set could not be run, merged or verified.
@@ -128,6 +191,16 @@ pub enum RunError {
     /// A shard set that cannot be merged.
     #[error("cannot merge: {0}")]
     Merge(String),
+    /// The runs cannot fit in memory.
+    #[error("the work cannot fit: about {need_gib:.1} GiB for {threads} runs at once, {have_gib:.1} GiB available; make the population or the number of generations smaller, or run fewer threads (--jobs)")]
+    TooBig {
+        /// Estimated need, GiB.
+        need_gib: f64,
+        /// Available, GiB.
+        have_gib: f64,
+        /// Runs at once.
+        threads: usize,
+    },
     /// A `--shard` argument out of range.
     #[error("--shard {0}: write K/N with 1 <= K <= N, e.g. 3/8")]
     Shard(String),
@@ -282,7 +355,8 @@ impl DirLock {
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
                     let pid = std::fs::read_to_string(&path).unwrap_or_default().trim().to_owned();
-                    if pid_alive(&pid) && pid != std::process::id().to_string() {
+                    // Our own pid counts too: two writers in one process are still two.
+                    if pid_alive(&pid) {
                         return Err(RunError::Locked {
                             dir: dir.to_path_buf(),
                             pid,
@@ -453,6 +527,7 @@ pub fn execute<P: Plan>(plan: &P, out: &Path, exec: &Execution) -> Result<Outcom
             todo.push(i);
         }
     }
+    check_budget(plan, &specs, &todo, exec.quiet)?;
     if exec.resume && !exec.quiet && todo.len() < mine.len() {
         eprintln!(
             "{}: resuming: {} of {} runs already finished",

@@ -159,8 +159,8 @@ impl Default for StudyConfig {
 
 impl Validate for StudyConfig {
     fn validate(&self) -> Result<(), RangeError> {
-        crate::config::at_least("dev_seeds.count", self.dev_seeds.count, 1)?;
-        crate::config::at_least("heldout_seeds.count", self.heldout_seeds.count, 1)?;
+        self.dev_seeds.validate().map_err(|e| e.within("dev_seeds"))?;
+        self.heldout_seeds.validate().map_err(|e| e.within("heldout_seeds"))?;
         let overlap = self.dev_seeds.first < self.heldout_seeds.first + self.heldout_seeds.count as u64
             && self.heldout_seeds.first < self.dev_seeds.first + self.dev_seeds.count as u64;
         require(
@@ -209,14 +209,14 @@ impl Validate for StudyConfig {
             &self.curve.limits,
             "a non-empty list of limits > 0",
         )?;
-        crate::config::at_least("curve.seeds.count", self.curve.seeds.count, 1)?;
+        self.curve.seeds.validate().map_err(|e| e.within("curve.seeds"))?;
         require(
             (2..=4).contains(&self.reduced.n_links),
             "reduced.n_links",
             self.reduced.n_links,
             "in 2..=4",
         )?;
-        crate::config::at_least("reduced.seeds.count", self.reduced.seeds.count, 1)?;
+        self.reduced.seeds.validate().map_err(|e| e.within("reduced.seeds"))?;
         in_closed("reduced.min_success_rate", self.reduced.min_success_rate, 0.0, 1.0)?;
         require(
             self.reduced.max_median_ratio >= 1.0,
@@ -496,6 +496,19 @@ impl Plan for StudyPlan {
                 .map(|seed| StudySpec::Reduced { seed }),
         );
         v
+    }
+
+    fn cost(&self, spec: &StudySpec) -> runset::RunCost {
+        match spec {
+            StudySpec::Arm { arm, .. } => crate::handstand::run::cost(&self.arms[*arm]),
+            StudySpec::Curve { .. } | StudySpec::Reduced { .. } => {
+                crate::handstand::run::cost(&self.arms[self.arm_index(&self.cfg.curve.arm)])
+            }
+            _ => runset::RunCost {
+                seconds: 2.0,
+                bytes: 1e8,
+            },
+        }
     }
 
     fn label(&self, spec: &StudySpec) -> String {

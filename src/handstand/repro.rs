@@ -140,7 +140,7 @@ impl Validate for HandstandConfig {
         in_closed("max_step_deg", self.max_step_deg, f64::MIN_POSITIVE, 1.0)?;
         self.task.validate().map_err(|e| e.within("task"))?;
         self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
-        at_least("seeds.count", self.seeds.count, 1)?;
+        self.seeds.validate().map_err(|e| e.within("seeds"))?;
         at_least("sweep.seeds", self.sweep.seeds, 1)?;
         for (i, r) in self.sweep.references.iter().enumerate() {
             check_reference(&format!("sweep.references[{i}]"), r, &self.arm)?;
@@ -163,6 +163,17 @@ impl Validate for HandstandConfig {
 }
 
 fn check_reference(field: &str, r: &ReferencePose, arm: &ArmParams) -> Result<(), RangeError> {
+    check_reference_shape(field, r, arm)?;
+    let limit = Arm::new(arm).try_torque_limit(r).map_err(|e| e.within(field))?;
+    require(
+        limit.is_finite() && limit > 1e-9 * arm.link_mass * arm.gravity * arm.link_length,
+        field,
+        r,
+        &format!("a pose whose joint-1 torque is > 0 (this one needs {limit} m g l: every move would be penalised)"),
+    )
+}
+
+fn check_reference_shape(field: &str, r: &ReferencePose, arm: &ArmParams) -> Result<(), RangeError> {
     match r {
         ReferencePose::FirstKHorizontal { k } => require(
             *k >= 1 && *k <= arm.n_links,
@@ -332,6 +343,16 @@ impl Plan for HandstandPlan {
             );
         }
         v
+    }
+
+    fn cost(&self, spec: &HandstandSpec) -> runset::RunCost {
+        match spec {
+            HandstandSpec::Witness { .. } => runset::RunCost {
+                seconds: 2.0,
+                bytes: 1e8,
+            },
+            _ => super::run::cost(&self.cfg),
+        }
     }
 
     fn checkpointed(&self, spec: &HandstandSpec) -> bool {

@@ -164,7 +164,7 @@ impl Validate for ReachableConfig {
         }
         self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
         self.task.validate().map_err(|e| e.within("task"))?;
-        at_least("seeds.count", self.seeds.count, 1)?;
+        self.seeds.validate().map_err(|e| e.within("seeds"))?;
         at_least("directions", self.directions, 3)?;
         in_closed("min_success_rate", self.min_success_rate, 0.0, 1.0)?;
         crate::config::require(

@@ -17,7 +17,7 @@ use super::dynamics::{SnakeModel, SnakeParams, SnakeState};
 use super::gait::{grid_search, GaitGrid, GaitParams};
 use super::lower::{execute_move, LowerAgentParams, MoveOutcome, MoveTrace};
 use crate::claims::Claim;
-use crate::config::{at_least, in_closed, non_negative, RangeError, Validate};
+use crate::config::{in_closed, non_negative, RangeError, Validate};
 use crate::engine::observers::{Checkpoint, Progress};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
 use crate::plot::{self, Axis, Panel, Series, Style};
@@ -131,7 +131,7 @@ impl Validate for SnakeConfig {
         self.levels.validate().map_err(|e| e.within("levels"))?;
         self.goal.validate().map_err(|e| e.within("goal"))?;
         self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
-        at_least("seeds.count", self.seeds.count, 1)?;
+        self.seeds.validate().map_err(|e| e.within("seeds"))?;
         self.baseline.validate().map_err(|e| e.within("baseline"))?;
         crate::config::positive("baseline_duration", self.baseline_duration)?;
         crate::config::in_closed_open(

@@ -1,0 +1,144 @@
+//! Fuzzing the config loader (BAD.R4): the shipped configs, mutated at random (numbers
+//! replaced by extreme, negative, fractional and non-finite values; characters deleted,
+//! inserted and repeated), never make the loader or the planner panic, and every rejection
+//! is a clear error naming the file and either a line or a field. 4 × 3 000 cases.
+
+use proptest::prelude::*;
+use qdsega::config::{parse_onto, ConfigError, Validate};
+use qdsega::runset::Plan;
+use serde::de::DeserializeOwned;
+
+/// A mutation of a config text.
+#[derive(Debug, Clone)]
+enum Edit {
+    /// Replace the n-th number with a value.
+    Number(usize, String),
+    /// Delete the character at a fraction of the text.
+    Delete(f64),
+    /// Insert a character at a fraction of the text.
+    Insert(f64, char),
+    /// Repeat a span at a fraction of the text.
+    Repeat(f64, usize),
+}
+
+fn edits() -> impl Strategy<Value = Vec<Edit>> {
+    let value = prop_oneof![
+        Just("0".to_owned()),
+        Just("-1".to_owned()),
+        Just("-0.5".to_owned()),
+        Just("2.5".to_owned()),
+        Just("1e308".to_owned()),
+        Just("NaN".to_owned()),
+        Just("inf".to_owned()),
+        Just("18446744073709551615".to_owned()),
+        Just("99999999999999999999999".to_owned()),
+        Just("100000000000".to_owned()),
+        (0u64..2000).prop_map(|v| v.to_string()),
+        (-10.0f64..10.0).prop_map(|v| format!("{v}")),
+    ];
+    let edit = prop_oneof![
+        4 => ((0usize..200), value).prop_map(|(n, v)| Edit::Number(n, v)),
+        1 => (0.0f64..1.0).prop_map(Edit::Delete),
+        1 => ((0.0f64..1.0), prop::sample::select(vec!['(', ')', ',', ':', '"', '[', ']', 'x', '1', '.', '/', '\n'])).prop_map(|(f, c)| Edit::Insert(f, c)),
+        1 => ((0.0f64..1.0), 1usize..40).prop_map(|(f, n)| Edit::Repeat(f, n)),
+    ];
+    prop::collection::vec(edit, 1..4)
+}
+
+fn apply(text: &str, edits: &[Edit]) -> String {
+    let mut s: Vec<char> = text.chars().collect();
+    for e in edits {
+        let at = |f: f64, len: usize| ((f * len as f64) as usize).min(len.saturating_sub(1));
+        match e {
+            Edit::Number(n, v) => {
+                // The n-th maximal run of digits (with an optional fraction), modulo their count.
+                let mut runs = Vec::new();
+                let mut i = 0;
+                while i < s.len() {
+                    if s[i].is_ascii_digit() && (i == 0 || !(s[i - 1].is_alphanumeric() || s[i - 1] == '_')) {
+                        let start = i;
+                        while i < s.len() && (s[i].is_ascii_digit() || s[i] == '.' || s[i] == 'e') {
+                            i += 1;
+                        }
+                        runs.push((start, i));
+                    } else {
+                        i += 1;
+                    }
+                }
+                if let Some(&(a, b)) = runs.get(n % runs.len().max(1)) {
+                    s.splice(a..b, v.chars());
+                }
+            }
+            Edit::Delete(f) if !s.is_empty() => {
+                s.remove(at(*f, s.len()));
+            }
+            Edit::Insert(f, c) => {
+                let i = at(*f, s.len() + 1);
+                s.insert(i, *c);
+            }
+            Edit::Repeat(f, n) if !s.is_empty() => {
+                let i = at(*f, s.len());
+                let span: Vec<char> = s[i..(i + n).min(s.len())].to_vec();
+                s.splice(i..i, span);
+            }
+            _ => {}
+        }
+    }
+    s.into_iter().collect()
+}
+
+/// Loads the mutated text; on error checks the message; on success runs `after`.
+fn check<T: DeserializeOwned + Validate>(
+    preset: &str,
+    edits: &[Edit],
+    after: impl Fn(&T),
+) -> Result<(), TestCaseError> {
+    let text = apply(preset, edits);
+    match parse_onto::<T>("fuzzed.ron", &text, preset) {
+        Ok(cfg) => after(&cfg),
+        Err(e) => {
+            let msg = e.to_string();
+            prop_assert!(msg.starts_with("fuzzed.ron:"), "{msg}");
+            match e {
+                ConfigError::Parse { .. } => prop_assert!(msg.contains("malformed config"), "{msg}"),
+                ConfigError::Range { error, .. } => {
+                    prop_assert!(!error.field.is_empty() && msg.contains("out of range"), "{msg}")
+                }
+                ConfigError::Io(_) => prop_assert!(false, "no I/O here: {msg}"),
+            }
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_handstand_config(e in edits()) {
+        check::<qdsega::handstand::repro::HandstandConfig>(qdsega::handstand::repro::DEFAULT_CONFIG, &e, |cfg| {
+            let plan = qdsega::handstand::repro::HandstandPlan { cfg: cfg.clone() };
+            let specs = plan.specs();
+            let _ = specs.iter().take(3).map(|s| plan.cost(s)).count();
+        })?;
+    }
+
+    #[test]
+    fn the_reachable_config(e in edits()) {
+        check::<qdsega::reachable::repro::ReachableConfig>(qdsega::reachable::repro::DEFAULT_CONFIG, &e, |_| {})?;
+    }
+
+    #[test]
+    fn the_snake_config(e in edits()) {
+        check::<qdsega::snake::repro::SnakeConfig>(qdsega::snake::repro::DEFAULT_CONFIG, &e, |_| {})?;
+    }
+
+    #[test]
+    fn the_study_config(e in edits()) {
+        check::<qdsega::study::StudyConfig>(qdsega::study::DEFAULT_CONFIG, &e, |cfg| {
+            if let Ok(plan) = qdsega::study::StudyPlan::new(cfg.clone()) {
+                let _ = plan.specs().len();
+            }
+        })?;
+    }
+}

@@ -1,0 +1,299 @@
+//! Run integrity, tried as a new user would, with faults and bad input (spec/config.md,
+//! RUN.R*, VER.R*, BAD.R*): resume, the lock, stale files, verify's re-judging and exit
+//! codes, bounds, and clear errors. Each test names the failure it guards against.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use qdsega::cli::Name;
+use qdsega::repro::RunOptions;
+use qdsega::runset::{Outcome, Verified};
+
+const SMALL: &str = "(
+    qdsega: (learning: (episodes: 10), ga: (population: 10, generations: 3)),
+    seeds: (first: 1, count: 2),
+    sweep: (references: [FirstKHorizontal(k: 3)], seeds: 1),
+    witness: (planner: (max_expansions: 100), joints: [2], margins: [1.0]),
+)";
+
+fn options(config: &str, out: &Path) -> RunOptions {
+    std::fs::create_dir_all(out).unwrap();
+    let cfg = out.join("small.ron");
+    std::fs::write(&cfg, config).unwrap();
+    RunOptions {
+        out: out.to_path_buf(),
+        config: Some(cfg),
+        quiet: true,
+        ..Default::default()
+    }
+}
+
+fn qdsega(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_qdsega")).args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn finished(root: &Path) -> PathBuf {
+    qdsega::cli::reproduce_one(Name::Handstand, &options(SMALL, root)).unwrap();
+    root.join("handstand")
+}
+
+#[test]
+fn resume_after_the_figure_run_continues_the_rest() {
+    // RUN.R7 (failure 1): killed after the figure run finished, `--resume` runs the rest
+    // instead of failing; a finished run leaves no checkpoint or work directory behind.
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("k");
+    let mut opts = options(SMALL, &dir);
+    opts.shard = Some((1, 3)); // holds run 0, the figure run
+    qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap();
+    std::fs::remove_file(dir.join("handstand/shard.ron")).unwrap();
+    let mut opts = options(SMALL, &dir);
+    opts.resume = true;
+    assert!(matches!(
+        qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap(),
+        Outcome::Finished(_)
+    ));
+    assert!(!dir.join("handstand/work").exists());
+    assert!(dir.join("handstand/run.ron").exists());
+}
+
+#[test]
+fn stale_temporary_files_are_removed() {
+    // RUN.R8 (failure 3): temporary files of killed writers (dead pids) do not survive the
+    // next run into the directory.
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("handstand");
+    std::fs::create_dir_all(&dir).unwrap();
+    let stale = dir.join(".generations.csv.tmp-4000000000");
+    std::fs::write(&stale, "half a file").unwrap();
+    finished(root.path());
+    assert!(!stale.exists());
+}
+
+#[test]
+fn a_second_writer_is_refused() {
+    // RUN.R6 (failure 4): while one run holds the directory, another is refused with a clear
+    // error (and exit code 1 from the command line).
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("handstand");
+    let _held = qdsega::runset::DirLock::acquire(&dir).unwrap();
+    let e = qdsega::cli::reproduce_one(Name::Handstand, &options(SMALL, root.path()))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("being written by another run"), "{e}");
+}
+
+#[test]
+fn a_fresh_run_never_mixes_with_an_old_one() {
+    // RUN.R9 (failure 4): a rerun without --resume first removes the old outputs and the
+    // manifest, so a directory either holds one complete run or says it is incomplete.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    let mut opts = options(SMALL, root.path());
+    opts.shard = Some((1, 2)); // an interrupted rerun: half the runs, no writers
+    qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap();
+    assert!(!dir.join("run.ron").exists() && !dir.join("claims.csv").exists());
+    match qdsega::cli::verify_one(Name::Handstand, root.path()) {
+        Verified::Broken(why) => assert!(why.contains("incomplete"), "{why}"),
+        Verified::Claims(_) => panic!("an interrupted run verified"),
+    }
+}
+
+fn rewrite(path: &Path, f: impl Fn(String) -> String) {
+    let text = std::fs::read_to_string(path).unwrap();
+    std::fs::write(path, f(text)).unwrap();
+}
+
+/// Rewrites the manifest's hash of `file` to match its current bytes (a careful forger).
+fn rehash(dir: &Path, file: &str) {
+    let bytes = std::fs::read(dir.join(file)).unwrap();
+    let new = qdsega::runset::sha256_hex(&bytes);
+    let mut m: qdsega::runset::Manifest =
+        ron::from_str(&std::fs::read_to_string(dir.join("run.ron")).unwrap()).unwrap();
+    for f in &mut m.files {
+        if f.0 == file {
+            f.1 = new.clone();
+        }
+    }
+    std::fs::write(dir.join("run.ron"), ron::to_string(&m).unwrap()).unwrap();
+}
+
+#[test]
+fn verify_rejudges_instead_of_trusting_claims_csv() {
+    // VER.R1 (failure 5): a `fail` edited to `pass`, a failing row deleted, or a made-up row
+    // is caught — by the file hashes, and, where the manifest was forged too, by re-judging
+    // every claim from the records.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    let original = std::fs::read_to_string(dir.join("claims.csv")).unwrap();
+    assert!(original.contains(",fail"), "the small run should fail some claims");
+    let broken = |why: &str| match qdsega::cli::verify_one(Name::Handstand, root.path()) {
+        Verified::Broken(w) => assert!(w.contains(why), "{w}"),
+        Verified::Claims(_) => panic!("tampered results verified"),
+    };
+    let edits: [(&str, Box<dyn Fn(String) -> String>); 3] = [
+        ("fail→pass", Box::new(|t: String| t.replace(",fail", ",pass"))),
+        (
+            "row deleted",
+            Box::new(|t: String| {
+                t.lines()
+                    .filter(|l| !l.ends_with(",fail"))
+                    .map(|l| format!("{l}\n"))
+                    .collect()
+            }),
+        ),
+        ("made up", Box::new(|t: String| t + "H99,Fig. 99,x,y,z,pass\n")),
+    ];
+    for (what, edit) in &edits {
+        std::fs::write(dir.join("claims.csv"), &original).unwrap();
+        rewrite(&dir.join("claims.csv"), edit);
+        broken("changed after the run");
+        rehash(&dir, "claims.csv");
+        broken("does not follow from the records");
+        let _ = what;
+    }
+    // Restored, it verifies again.
+    std::fs::write(dir.join("claims.csv"), &original).unwrap();
+    rehash(&dir, "claims.csv");
+    assert!(matches!(
+        qdsega::cli::verify_one(Name::Handstand, root.path()),
+        Verified::Claims(_)
+    ));
+}
+
+#[test]
+fn verify_exit_codes_and_report_refusal() {
+    // VER.R2 (failure 6): `verify EMPTYDIR --report R` exits 3 and leaves R untouched; a
+    // failing claim exits 1; usage errors exit 2.
+    let root = tempfile::tempdir().unwrap();
+    let report = root.path().join("REPORT.md");
+    let text = format!("# R\n{}\nkeep me\n{}\n", qdsega::claims::BEGIN, qdsega::claims::END);
+    std::fs::write(&report, &text).unwrap();
+    let empty = root.path().join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let (code, _, err) = qdsega(&["verify", empty.to_str().unwrap(), "--report", report.to_str().unwrap()]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("not updated"), "{err}");
+    assert_eq!(std::fs::read_to_string(&report).unwrap(), text);
+    let (code, _, _) = qdsega(&["verify", "--no-such-flag"]);
+    assert_eq!(code, 2);
+    let (code, _, err) = qdsega(&["reproduce", "handstnad"]);
+    assert_eq!(code, 2, "unknown reproduction: {err}");
+}
+
+#[test]
+fn empty_or_impossible_work_is_refused() {
+    // BAD.R1 (failure 7): a seed range that overflows and a zero torque limit are config
+    // errors naming the field, not runs of nothing.
+    let root = tempfile::tempdir().unwrap();
+    let cases = [
+        ("(seeds: (first: 18446744073709551615, count: 2))", "seeds.first"),
+        ("(seeds: (first: 1, count: 0))", "seeds.count"),
+        ("(reference: Limit(0.0))", "reference"),
+        (
+            "(reference: Angles([-90.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]))",
+            "reference",
+        ),
+    ];
+    for (i, (text, field)) in cases.iter().enumerate() {
+        let opts = options(text, &root.path().join(format!("c{i}")));
+        let e = qdsega::cli::reproduce_one(Name::Handstand, &opts)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(field) && e.contains("small.ron"), "{text}: {e}");
+        assert!(!root.path().join(format!("c{i}/handstand/claims.csv")).exists());
+    }
+}
+
+#[test]
+fn work_that_cannot_fit_is_refused_before_it_starts() {
+    // BAD.R2 (failure 8): a population of 10^11 is refused with a memory estimate (no
+    // abort, no output); a run of days is estimated (plan cost).
+    let root = tempfile::tempdir().unwrap();
+    let opts = options("(qdsega: (ga: (population: 100000000000)))", root.path());
+    let e = qdsega::cli::reproduce_one(Name::Handstand, &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cannot fit") && e.contains("GiB"), "{e}");
+    assert!(!root.path().join("handstand/claims.csv").exists());
+    let cfg: qdsega::handstand::repro::HandstandConfig =
+        qdsega::config::parse("x", "(qdsega: (ga: (generations: 1000000000000)))").unwrap();
+    assert!(qdsega::handstand::run::cost(&cfg).seconds > 86_400.0);
+}
+
+#[test]
+fn errors_come_early_and_in_plain_words() {
+    // BAD.R3 (failure 9): `--out` naming a file fails before any computing; an overflowing
+    // seed range says so; a fraction where a whole number belongs says so.
+    let root = tempfile::tempdir().unwrap();
+    let file = root.path().join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let t = std::time::Instant::now();
+    let (code, _, err) = qdsega(&["reproduce", "reachable", "--out", file.to_str().unwrap(), "-q"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("not a directory"), "{err}");
+    assert!(t.elapsed().as_secs_f64() < 5.0, "the error came late");
+    let e = qdsega::repro::parse_seed_range("1..=18446744073709551615").unwrap_err();
+    assert!(e.contains("largest seed"), "{e}");
+    let e = qdsega::repro::parse_seed_range("1..99999999999999999999").unwrap_err();
+    assert!(e.contains("larger than the largest seed"), "{e}");
+    let e = qdsega::config::parse::<qdsega::handstand::repro::HandstandConfig>(
+        "f.ron",
+        "(qdsega: (ga: (population: 2.5)))",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("whole number") && e.contains("2.5") && e.contains("f.ron:1:"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_partial_config_keeps_the_preset_everywhere() {
+    // CFG.R10 (failure 10): giving only `qdsega.ga.generations` keeps the rest of the
+    // reproduction's preset (population, mutation, …), for every reproduction.
+    let root = tempfile::tempdir().unwrap();
+    let p = root.path().join("partial.ron");
+    std::fs::write(&p, "(qdsega: (ga: (generations: 5)))").unwrap();
+    use qdsega::config::{load_onto, parse};
+    let snake_preset: qdsega::snake::repro::SnakeConfig = parse("s", qdsega::snake::repro::DEFAULT_CONFIG).unwrap();
+    let snake: qdsega::snake::repro::SnakeConfig = load_onto(&p, qdsega::snake::repro::DEFAULT_CONFIG).unwrap();
+    let mut expected = snake_preset.clone();
+    expected.qdsega.ga.generations = 5;
+    assert_eq!(snake, expected);
+    let hs_preset: qdsega::handstand::repro::HandstandConfig =
+        parse("h", qdsega::handstand::repro::DEFAULT_CONFIG).unwrap();
+    let hs: qdsega::handstand::repro::HandstandConfig =
+        load_onto(&p, qdsega::handstand::repro::DEFAULT_CONFIG).unwrap();
+    assert_eq!(hs.qdsega.ga.population, hs_preset.qdsega.ga.population);
+    assert_eq!(hs.qdsega.ga.immigrants, hs_preset.qdsega.ga.immigrants);
+    assert_eq!(hs.qdsega.ga.generations, 5);
+    let re_preset: qdsega::reachable::repro::ReachableConfig =
+        parse("r", qdsega::reachable::repro::DEFAULT_CONFIG).unwrap();
+    let re: qdsega::reachable::repro::ReachableConfig =
+        load_onto(&p, qdsega::reachable::repro::DEFAULT_CONFIG).unwrap();
+    assert_eq!(re.qdsega.ga.initial, re_preset.qdsega.ga.initial);
+    assert_eq!(re.qdsega.ga.generations, 5);
+}
+
+#[test]
+fn reproduce_all_prints_a_summary() {
+    // RUN.R10 (failure 11): the summary of several reproductions lists each one's time and
+    // claims and the total.
+    let lines = qdsega::cli::summary_lines(&[("handstand", 6, 6, 12.0), ("reachable", 6, 1, 3.5)], 15.5);
+    assert_eq!(lines.len(), 4);
+    assert!(
+        lines[1].contains("handstand") && lines[1].contains("6 pass, 6 fail"),
+        "{lines:?}"
+    );
+    assert!(
+        lines[3].contains("total") && lines[3].contains("12 pass, 7 fail"),
+        "{lines:?}"
+    );
+}
