@@ -14,6 +14,11 @@
 //! behaviour is then re-simulated continuously, without any reset, and judged on that
 //! (`repro`).
 //!
+//! With [`Execution::Continuous`] a move instead starts from the state the previous one
+//! left (joint residuals, joint and body velocities kept), exactly as the judged
+//! re-simulation executes it; nothing is memoised then (the state reached is a continuum),
+//! so every learning step costs one simulation.
+//!
 //! **Task** (§7.1). Get closer to a far goal: the reward of a move is the decrease of the
 //! distance from the centre of mass to the goal, in metres.
 
@@ -81,6 +86,19 @@ impl JointLevels {
     }
 }
 
+/// Where a move starts during learning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Execution {
+    /// From the rest state of the current levels (joints exactly at their levels, nothing
+    /// moving), carried by the rigid motion of the actual pose; memoised. Default.
+    #[default]
+    RestToRest,
+    /// From the physical state the previous move left, the lower agents' reference
+    /// starting at the measured joint angles (as in the judged re-simulation); not
+    /// memoised.
+    Continuous,
+}
+
 /// The snake driven by its lower agents.
 #[derive(Debug, Clone)]
 pub struct SnakeBody {
@@ -90,17 +108,43 @@ pub struct SnakeBody {
     pub lower: LowerAgentParams,
     /// The upper agent's joint levels.
     pub levels: JointLevels,
+    /// Where a learning move starts.
+    pub execution: Execution,
     memo: BTreeMap<(Levels, Levels), Option<SnakeState>>,
+    simulated: usize,
 }
 
 impl SnakeBody {
-    /// A body of `model` with lower agents `lower` and levels `levels`.
+    /// A body of `model` with lower agents `lower` and levels `levels`, executing
+    /// rest-to-rest.
     pub fn new(model: SnakeModel, lower: LowerAgentParams, levels: JointLevels) -> Self {
         Self {
             model,
             lower,
             levels,
+            execution: Execution::RestToRest,
             memo: BTreeMap::new(),
+            simulated: 0,
+        }
+    }
+
+    /// The same body executing moves as `execution` says.
+    pub fn with_execution(mut self, execution: Execution) -> Self {
+        self.execution = execution;
+        self
+    }
+
+    /// The move to `desired` from the physical state `physical`, simulated without reset or
+    /// memo; `None` for a penalty.
+    pub fn continuous_move(&mut self, physical: &SnakeState, desired: &[u8]) -> Option<SnakeState> {
+        self.simulated += 1;
+        let from = self.model.joint_angles(physical);
+        let to = self.levels.angles(desired);
+        let mut s = physical.clone();
+        // As in `canonical_move`: inputs of a validated config cannot be rejected.
+        match execute_move(&self.model, &self.lower, &mut s, &from, &to, 0.0, None) {
+            Ok(MoveOutcome::Realised { .. }) => Some(s),
+            _ => None,
         }
     }
 
@@ -113,6 +157,7 @@ impl SnakeBody {
         }
         let (a, b) = (self.levels.angles(from), self.levels.angles(to));
         let mut s = SnakeState::at_rest(&a, 0.0, [0.0, 0.0]);
+        self.simulated += 1;
         // Inputs are finite levels of a validated config, so the lower agents cannot reject
         // them; an error would be a bug, and is treated as the move failing.
         let result = match execute_move(&self.model, &self.lower, &mut s, &a, &b, 0.0, None) {
@@ -128,9 +173,9 @@ impl SnakeBody {
         self.initial().1
     }
 
-    /// Distinct moves simulated so far.
+    /// Moves simulated so far (rest-to-rest: the distinct moves; continuous: every move).
     pub fn distinct_moves(&self) -> usize {
-        self.memo.len()
+        self.simulated
     }
 }
 
@@ -166,10 +211,13 @@ impl Body for SnakeBody {
     }
 
     fn try_move(&mut self, current: &[u8], physical: &SnakeState, desired: &[u8]) -> MoveResult<SnakeState> {
-        match self.canonical_move(current, desired) {
-            Some(c) => MoveResult::Realised(transform(&c, physical.heading(), physical.p)),
-            None => MoveResult::Penalty,
-        }
+        let next = match self.execution {
+            Execution::RestToRest => self
+                .canonical_move(current, desired)
+                .map(|c| transform(&c, physical.heading(), physical.p)),
+            Execution::Continuous => self.continuous_move(physical, desired),
+        };
+        next.map_or(MoveResult::Penalty, MoveResult::Realised)
     }
 }
 

@@ -1,6 +1,7 @@
 //! The snake robot (paper §7).
 
 pub mod body;
+pub mod diagnosis;
 pub mod dynamics;
 pub mod gait;
 pub mod lower;

@@ -12,14 +12,15 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::body::{GoalParams, JointLevels, Locomotion, SnakeBody};
+use super::body::{Execution, GoalParams, JointLevels, Locomotion, SnakeBody};
+use super::diagnosis::{self, DiagnosisParams, Rollout, WaveResult};
 use super::dynamics::{SnakeModel, SnakeParams, SnakeState};
 use super::gait::{grid_search, GaitGrid, GaitParams};
 use super::lower::{execute_move, LowerAgentParams, MoveOutcome, MoveTrace};
 use crate::claims::Claim;
 use crate::config::{at_least, in_closed, non_negative, RangeError, Validate};
 use crate::engine::observers::{Checkpoint, Progress};
-use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams, RunState};
+use crate::engine::{Behaviour, GenerationRecord, Levels, Observer, Qdsega, QdsegaParams, RunState};
 use crate::plot::{self, Axis, Panel, Series, Style};
 use crate::repro::{
     gain_size_bands, gain_size_chart, load_checkpoint, load_config, rate_claims, write_claims, write_csv, write_ron,
@@ -43,6 +44,10 @@ pub struct SnakeClaims {
     pub s2_min_sign_changes: usize,
     /// Rates: pass when the 95% interval's lower end is at least this.
     pub min_rate: f64,
+    /// S4: the acquired gait's speed (continuous re-simulation) as a fraction of the best
+    /// lateral undulation's under the same lower agents and joint range, as a median over
+    /// the seeds, at least this.
+    pub s4_min_fraction: f64,
 }
 
 impl Default for SnakeClaims {
@@ -52,6 +57,7 @@ impl Default for SnakeClaims {
             s2_min_progress: 0.1,
             s2_min_sign_changes: 2,
             min_rate: 0.5,
+            s4_min_fraction: 0.5,
         }
     }
 }
@@ -68,6 +74,8 @@ pub struct SnakeConfig {
     pub lower: LowerAgentParams,
     /// The upper agent's joint levels.
     pub levels: JointLevels,
+    /// Where a learning move starts. Default rest-to-rest (memoised).
+    pub execution: Execution,
     /// The far goal.
     pub goal: GoalParams,
     /// The upper agent.
@@ -80,6 +88,8 @@ pub struct SnakeConfig {
     pub baseline_duration: f64,
     /// Transient excluded from the baseline speed, s.
     pub baseline_transient: f64,
+    /// What limits the gait (`diagnosis.rs`).
+    pub diagnosis: DiagnosisParams,
     /// Claim thresholds.
     pub claims: SnakeClaims,
 }
@@ -91,12 +101,14 @@ impl Default for SnakeConfig {
             robot: SnakeParams::default(),
             lower: LowerAgentParams::default(),
             levels: JointLevels::default(),
+            execution: Execution::RestToRest,
             goal: GoalParams::default(),
             qdsega: snake_qdsega(),
             seeds: SeedRange { first: 1, count: 8 },
             baseline: GaitGrid::default(),
             baseline_duration: 20.0,
             baseline_transient: 5.0,
+            diagnosis: DiagnosisParams::default(),
             claims: SnakeClaims::default(),
         }
     }
@@ -140,8 +152,10 @@ impl Validate for SnakeConfig {
             0.0,
             self.baseline_duration,
         )?;
+        self.diagnosis.validate().map_err(|e| e.within("diagnosis"))?;
         non_negative("claims.s1_max_error_deg", self.claims.s1_max_error_deg)?;
         non_negative("claims.s2_min_progress", self.claims.s2_min_progress)?;
+        non_negative("claims.s4_min_fraction", self.claims.s4_min_fraction)?;
         in_closed("claims.min_rate", self.claims.min_rate, 0.0, 1.0)
     }
 }
@@ -235,13 +249,27 @@ pub struct SeedResult {
     pub replay: Replay,
     /// Claims S1–S3 on this seed.
     pub claims: Vec<Claim>,
-    /// Distinct moves simulated while learning.
+    /// Moves simulated while learning (rest-to-rest: distinct moves).
     pub distinct_moves: usize,
+    /// The final generation's actions (distinct phenotypes).
+    pub final_actions: Vec<Levels>,
+    /// The behaviour executed rest-to-rest (the learner's own model of it).
+    pub rest: Rollout,
+    /// The best sequence over the final actions (beam search, rest-to-rest).
+    pub population_beam: diagnosis::BeamResult,
 }
 
-fn make_body(cfg: &SnakeConfig) -> Result<SnakeBody, ReproError> {
+impl SeedResult {
+    /// Speed of the continuous re-simulation toward the goal, m/s.
+    pub fn speed(&self) -> f64 {
+        self.replay.progress / self.replay.duration.max(f64::MIN_POSITIVE)
+    }
+}
+
+/// The body of `cfg`, executing as `execution`.
+pub fn make_body(cfg: &SnakeConfig, execution: Execution) -> Result<SnakeBody, ReproError> {
     let model = SnakeModel::new(&cfg.robot).map_err(|e| ReproError::Other(format!("robot: {e}")))?;
-    Ok(SnakeBody::new(model, cfg.lower.clone(), cfg.levels.clone()))
+    Ok(SnakeBody::new(model, cfg.lower.clone(), cfg.levels.clone()).with_execution(execution))
 }
 
 /// Runs one seed.
@@ -251,7 +279,7 @@ pub fn run_seed(
     observers: &mut [&mut dyn Observer],
     resume: Option<RunState>,
 ) -> Result<(SeedResult, SnakeBody), ReproError> {
-    let body = make_body(cfg)?;
+    let body = make_body(cfg, cfg.execution)?;
     let task = Locomotion::new(&cfg.goal);
     let mut q = match resume {
         Some(st) => Qdsega::resume(body, task, cfg.qdsega.clone(), st),
@@ -265,6 +293,22 @@ pub fn run_seed(
     let replay = replay(cfg, &q.body, &behaviour.states)?;
     let claims = judge(cfg, &behaviour, &replay);
     let distinct_moves = q.body.distinct_moves();
+    // Diagnosis on the learner's own (rest-to-rest) model; a rest-to-rest learner's memo
+    // is reused, which changes no result.
+    let mut rest_body = match cfg.execution {
+        Execution::RestToRest => q.body,
+        Execution::Continuous => make_body(cfg, Execution::RestToRest)?,
+    };
+    let task = Locomotion::new(&cfg.goal);
+    let rest = diagnosis::rollout(&mut rest_body, &task, &behaviour.states[1..]);
+    let final_actions = last.space.actions.clone();
+    let population_beam = diagnosis::beam_search(
+        &mut rest_body,
+        &task,
+        &final_actions,
+        cfg.diagnosis.population_beam,
+        cfg.qdsega.learning.max_steps,
+    );
     Ok((
         SeedResult {
             seed,
@@ -273,9 +317,56 @@ pub fn run_seed(
             replay,
             claims,
             distinct_moves,
+            final_actions,
+            rest,
+            population_beam,
         },
-        q.body,
+        rest_body,
     ))
+}
+
+/// Runs `seeds` in parallel (results in seed order, each exactly as a serial run).
+pub fn run_seeds(cfg: &SnakeConfig, seeds: &[u64]) -> Result<Vec<SeedResult>, ReproError> {
+    seeds
+        .par_iter()
+        .map(|&s| run_seed(cfg, s, &mut [], None).map(|r| r.0))
+        .collect()
+}
+
+/// The best lateral undulation of `cfg.baseline` under `cfg`'s lower agents and joint range.
+pub fn baseline(cfg: &SnakeConfig) -> Result<super::gait::GridResult, ReproError> {
+    let model = SnakeModel::new(&cfg.robot).map_err(|e| ReproError::Other(format!("robot: {e}")))?;
+    let lo = cfg.levels.angle(0);
+    let hi = cfg.levels.angle((cfg.levels.levels - 1) as u8);
+    let base = GaitParams {
+        duration: cfg.baseline_duration,
+        transient: cfg.baseline_transient,
+        joint_range: [lo, hi],
+        goal_direction: cfg.goal.direction_deg.to_radians(),
+        ..Default::default()
+    };
+    grid_search(&model, &cfg.lower, &base, &cfg.baseline).map_err(|e| ReproError::Other(format!("baseline: {e}")))
+}
+
+/// S4 over seeds: the median of each seed's speed over `best_speed`.
+pub fn judge_s4(cfg: &SnakeConfig, results: &[SeedResult], best_speed: f64, ceiling: Option<f64>) -> Claim {
+    let fractions: Vec<f64> = results.iter().map(|r| r.speed() / best_speed).collect();
+    let median = crate::stats::quantile(&fractions, 0.5).unwrap_or(f64::NAN);
+    let ceiling = ceiling.map_or(String::new(), |c| {
+        format!("; best wave cycle of the action set {:.0}%", 100.0 * c / best_speed)
+    });
+    Claim::new(
+        "S4",
+        "Fig. 10 (ours: speed)",
+        "the winding motion accomplishes the locomotion task",
+        format!(
+            "median speed {:.0}% of the best undulation ({best_speed:.3} m/s) over {} seeds{ceiling}",
+            100.0 * median,
+            results.len()
+        ),
+        format!("median ≥ {:.0}%", 100.0 * cfg.claims.s4_min_fraction),
+        median >= cfg.claims.s4_min_fraction,
+    )
 }
 
 /// Judges S1–S3.
@@ -326,16 +417,51 @@ pub fn judge(cfg: &SnakeConfig, b: &Behaviour, r: &Replay) -> Vec<Claim> {
     ]
 }
 
-#[derive(Serialize)]
-struct SeedRow {
-    seed: u64,
-    distinct_moves: usize,
-    final_gain: f64,
-    progress_m: f64,
-    speed_m_per_s: f64,
-    s1: bool,
-    s2: bool,
-    s3: bool,
+/// One row of `seeds.csv`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SeedRow {
+    /// The seed.
+    pub seed: u64,
+    /// Moves simulated while learning.
+    pub distinct_moves: usize,
+    /// Gain of the last generation.
+    pub final_gain: f64,
+    /// Progress of the continuous re-simulation, m.
+    pub progress_m: f64,
+    /// Its speed, m/s.
+    pub speed_m_per_s: f64,
+    /// Speed over the best undulation's.
+    pub fraction_of_best_undulation: f64,
+    /// Fewest sign changes of a joint's desired angle.
+    pub fewest_sign_changes: usize,
+    /// S1 on this seed.
+    pub s1: bool,
+    /// S2 on this seed.
+    pub s2: bool,
+    /// S3 on this seed.
+    pub s3: bool,
+}
+
+/// The rows of `seeds.csv`.
+pub fn seed_rows(results: &[SeedResult], best_speed: f64) -> Vec<SeedRow> {
+    results
+        .iter()
+        .map(|r| {
+            let pass = |i: usize| r.claims[i].verdict == crate::claims::Verdict::Pass;
+            SeedRow {
+                seed: r.seed,
+                distinct_moves: r.distinct_moves,
+                final_gain: r.records.last().map_or(0.0, |x| x.gain),
+                progress_m: r.replay.progress,
+                speed_m_per_s: r.speed(),
+                fraction_of_best_undulation: r.speed() / best_speed,
+                fewest_sign_changes: r.replay.sign_changes.iter().copied().min().unwrap_or(0),
+                s1: pass(0),
+                s2: pass(1),
+                s3: pass(2),
+            }
+        })
+        .collect()
 }
 
 #[derive(Serialize)]
@@ -347,6 +473,49 @@ struct BaselineRow {
     max_tracking_error_deg: f64,
     qdsega_speed_m_per_s: f64,
     qdsega_fraction_of_best: f64,
+}
+
+/// One row of `diagnosis.csv`: where each seed's gait stands (progress over the horizon, m).
+#[derive(Debug, Clone, Serialize)]
+pub struct DiagnosisRow {
+    /// The seed.
+    pub seed: u64,
+    /// The acquired behaviour executed rest-to-rest (the learner's model).
+    pub qdsega_rest_m: f64,
+    /// The same behaviour executed continuously (the judged re-simulation).
+    pub qdsega_continuous_m: f64,
+    /// The best sequence over the final generation's actions (beam, rest-to-rest).
+    pub population_beam_rest_m: f64,
+    /// Distinct actions of the final generation.
+    pub final_actions: usize,
+    /// The best wave cycle of the action set, rest-to-rest.
+    pub best_wave_rest_m: f64,
+    /// The best wave cycle of the action set, continuous.
+    pub best_wave_continuous_m: f64,
+    /// The best undulation's speed times the behaviour's duration.
+    pub best_undulation_m: f64,
+}
+
+/// One row of `cycles.csv`.
+#[derive(Serialize)]
+struct CycleRow {
+    period: usize,
+    amplitude_deg: f64,
+    phase_deg: f64,
+    direction: i8,
+    rest_progress_m: f64,
+    rest_realised: usize,
+    continuous_progress_m: Option<f64>,
+    continuous_realised: Option<usize>,
+}
+
+/// The best realised progress among the wave results, rest-to-rest and continuous.
+pub fn best_waves(waves: &[WaveResult]) -> (f64, f64) {
+    let best = |f: &dyn Fn(&WaveResult) -> Option<f64>| waves.iter().filter_map(f).fold(f64::NAN, f64::max);
+    (
+        best(&|w| (!w.rest.penalised).then_some(w.rest.progress)),
+        best(&|w| w.continuous.as_ref().filter(|c| !c.penalised).map(|c| c.progress)),
+    )
 }
 
 /// Runs the reproduction; returns its claims.
@@ -366,7 +535,7 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let mut progress = Progress::new("snake", cfg.qdsega.ga.generations, opts.quiet);
     let mut checkpoint = Checkpoint { path: checkpoint_path };
     let t0 = Instant::now();
-    let (single, body) = run_seed(&cfg, cfg.seed, &mut [&mut progress, &mut checkpoint], resume)?;
+    let (single, _) = run_seed(&cfg, cfg.seed, &mut [&mut progress, &mut checkpoint], resume)?;
     drop(progress);
     let single_time = t0.elapsed();
     write_csv(&dir.join("generations.csv"), &single.records)?;
@@ -378,73 +547,130 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
         &gain_size_chart("Snake — gain (m per step) and Q-table size", &single.records)?,
     )?;
 
+    // The seeds for the rates; the figure seed's run is reused when it is one of them
+    // (a run is a function of its seed and config alone).
     let t1 = Instant::now();
     let seeds = cfg.seeds.seeds();
+    let others: Vec<u64> = seeds.iter().copied().filter(|&s| s != cfg.seed).collect();
+    let mut rest = run_seeds(&cfg, &others)?.into_iter();
     let results: Vec<SeedResult> = seeds
-        .par_iter()
-        .map(|&s| run_seed(&cfg, s, &mut [], None).map(|r| r.0))
-        .collect::<Result<_, _>>()?;
-    let seeds_time = t1.elapsed();
-    let rows: Vec<SeedRow> = results
         .iter()
-        .map(|r| {
-            let pass = |i: usize| r.claims[i].verdict == crate::claims::Verdict::Pass;
-            SeedRow {
-                seed: r.seed,
-                distinct_moves: r.distinct_moves,
-                final_gain: r.records.last().map_or(0.0, |x| x.gain),
-                progress_m: r.replay.progress,
-                speed_m_per_s: r.replay.progress / r.replay.duration.max(f64::MIN_POSITIVE),
-                s1: pass(0),
-                s2: pass(1),
-                s3: pass(2),
+        .map(|&s| {
+            if s == cfg.seed {
+                Ok(single.clone())
+            } else {
+                rest.next()
+                    .ok_or_else(|| ReproError::Other("a seed's result is missing".into()))
             }
         })
-        .collect();
-    write_csv(&dir.join("seeds.csv"), &rows)?;
+        .collect::<Result<_, _>>()?;
+    let seeds_time = t1.elapsed();
+
+    // Baseline: the best lateral undulation under the same lower agents and joint range.
+    let t2 = Instant::now();
+    let grid = baseline(&cfg)?;
+    let baseline_time = t2.elapsed();
+    let best = grid
+        .best_point()
+        .ok_or_else(|| ReproError::Other("baseline: no gait of the grid has a finite speed".into()))?;
+    write_csv(
+        &dir.join("baseline.csv"),
+        &[BaselineRow {
+            amplitude_deg: best.undulation.amplitude.to_degrees(),
+            phase_offset_deg: best.undulation.phase_offset.to_degrees(),
+            frequency_rad_s: best.undulation.frequency,
+            speed_m_per_s: best.speed,
+            max_tracking_error_deg: best.max_tracking_error.to_degrees(),
+            qdsega_speed_m_per_s: single.speed(),
+            qdsega_fraction_of_best: single.speed() / best.speed,
+        }],
+    )?;
+    write_csv(&dir.join("seeds.csv"), &seed_rows(&results, best.speed))?;
     let runs: Vec<&[GenerationRecord]> = results.iter().map(|r| r.records.as_slice()).collect();
     write_text(
         &dir.join("fig_generations_seeds.svg"),
         &gain_size_bands(&format!("Snake across {} seeds", results.len()), &runs)?,
     )?;
 
-    // Baseline: the best lateral undulation under the same lower agents and joint range.
-    let t2 = Instant::now();
-    let lo = cfg.levels.angle(0);
-    let hi = cfg.levels.angle((cfg.levels.levels - 1) as u8);
-    let base = GaitParams {
-        duration: cfg.baseline_duration,
-        transient: cfg.baseline_transient,
-        joint_range: [lo, hi],
-        goal_direction: cfg.goal.direction_deg.to_radians(),
-        ..Default::default()
-    };
-    let grid = grid_search(&body.model, &cfg.lower, &base, &cfg.baseline)
-        .map_err(|e| ReproError::Other(format!("baseline: {e}")))?;
-    let baseline_time = t2.elapsed();
-    let qdsega_speed = single.replay.progress / single.replay.duration.max(f64::MIN_POSITIVE);
-    if let Some(best) = grid.best.map(|i| &grid.points[i]) {
-        write_csv(
-            &dir.join("baseline.csv"),
-            &[BaselineRow {
-                amplitude_deg: best.undulation.amplitude.to_degrees(),
-                phase_offset_deg: best.undulation.phase_offset.to_degrees(),
-                frequency_rad_s: best.undulation.frequency,
-                speed_m_per_s: best.speed,
-                max_tracking_error_deg: best.max_tracking_error.to_degrees(),
-                qdsega_speed_m_per_s: qdsega_speed,
-                qdsega_fraction_of_best: qdsega_speed / best.speed,
-            }],
-        )?;
-    }
+    // Diagnosis: the action set's wave cycles in both executions, each seed's position.
+    let t3 = Instant::now();
+    let task = Locomotion::new(&cfg.goal);
+    let horizon = cfg.qdsega.learning.max_steps;
+    let mut rest_body = make_body(&cfg, Execution::RestToRest)?;
+    let mut cont_body = make_body(&cfg, Execution::Continuous)?;
+    let waves = diagnosis::wave_search(&mut rest_body, &mut cont_body, &task, &cfg.diagnosis, horizon);
+    let (wave_rest, wave_cont) = best_waves(&waves);
+    let cycles: Vec<CycleRow> = waves
+        .iter()
+        .map(|w| CycleRow {
+            period: w.cycle.period,
+            amplitude_deg: f64::from(w.cycle.amplitude) * cfg.levels.step_deg,
+            phase_deg: w.cycle.phase_deg,
+            direction: w.cycle.direction,
+            rest_progress_m: w.rest.progress,
+            rest_realised: w.rest.realised,
+            continuous_progress_m: w.continuous.as_ref().map(|c| c.progress),
+            continuous_realised: w.continuous.as_ref().map(|c| c.realised),
+        })
+        .collect();
+    write_csv(&dir.join("cycles.csv"), &cycles)?;
+    let duration = horizon as f64 * cfg.lower.step_time;
+    let diag: Vec<DiagnosisRow> = results
+        .iter()
+        .map(|r| DiagnosisRow {
+            seed: r.seed,
+            qdsega_rest_m: r.rest.progress,
+            qdsega_continuous_m: r.replay.progress,
+            population_beam_rest_m: r.population_beam.progress,
+            final_actions: r.final_actions.len(),
+            best_wave_rest_m: wave_rest,
+            best_wave_continuous_m: wave_cont,
+            best_undulation_m: best.speed * duration,
+        })
+        .collect();
+    write_csv(&dir.join("diagnosis.csv"), &diag)?;
+    let pop_cont = (cfg.diagnosis.population_beam_continuous > 0).then(|| {
+        diagnosis::beam_search(
+            &mut cont_body,
+            &task,
+            &single.final_actions,
+            cfg.diagnosis.population_beam_continuous,
+            horizon,
+        )
+    });
+    let pool_cont = (cfg.diagnosis.pool_beam_continuous > 0).then(|| {
+        let pool = diagnosis::shape_pool(&waves.iter().map(|w| w.cycle.clone()).collect::<Vec<_>>());
+        diagnosis::beam_search(
+            &mut cont_body,
+            &task,
+            &pool,
+            cfg.diagnosis.pool_beam_continuous,
+            horizon,
+        )
+    });
+    write_ron(
+        &dir.join("diagnosis.ron"),
+        &DiagnosisSummary {
+            figure_seed: cfg.seed,
+            horizon,
+            best_undulation_speed: best.speed,
+            best_wave_rest: waves_best(&waves, false),
+            best_wave_continuous: waves_best(&waves, true),
+            figure_population_beam_rest: single.population_beam.clone(),
+            figure_population_beam_continuous: pop_cont,
+            pool_beam_continuous: pool_cont,
+        },
+    )?;
+    let diagnosis_time = t3.elapsed();
 
     let mut claims = single.claims.clone();
     let per_seed: Vec<&[Claim]> = results.iter().map(|r| r.claims.as_slice()).collect();
     claims.extend(rate_claims(&single.claims, &per_seed, cfg.claims.min_rate));
+    claims.push(judge_s4(&cfg, &results, best.speed, Some(wave_cont / duration)));
     let claims = write_claims(&dir, claims)?;
     if !opts.quiet {
         eprintln!(
-            "snake: figure seed {} in {:.2} s ({} distinct moves simulated); {} seeds in {:.2} s; baseline grid of {} gaits in {:.2} s; total {:.2} s",
+            "snake: figure seed {} in {:.2} s ({} moves simulated); {} seeds in {:.2} s; baseline grid of {} gaits in {:.2} s; diagnosis in {:.2} s; total {:.2} s",
             cfg.seed,
             single_time.as_secs_f64(),
             single.distinct_moves,
@@ -452,10 +678,52 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
             seeds_time.as_secs_f64(),
             grid.points.len(),
             baseline_time.as_secs_f64(),
+            diagnosis_time.as_secs_f64(),
             started.elapsed().as_secs_f64()
         );
     }
     Ok(claims)
+}
+
+/// `diagnosis.ron`: the figure seed's and the action set's best gaits.
+#[derive(Debug, Clone, Serialize)]
+pub struct DiagnosisSummary {
+    /// The figure seed.
+    pub figure_seed: u64,
+    /// Moves per gait.
+    pub horizon: usize,
+    /// The best undulation's speed, m/s.
+    pub best_undulation_speed: f64,
+    /// The best wave cycle, rest-to-rest.
+    pub best_wave_rest: Option<WaveResult>,
+    /// The best wave cycle re-simulated continuously.
+    pub best_wave_continuous: Option<WaveResult>,
+    /// The best sequence over the figure seed's final actions, rest-to-rest.
+    pub figure_population_beam_rest: diagnosis::BeamResult,
+    /// The same search executed continuously.
+    pub figure_population_beam_continuous: Option<diagnosis::BeamResult>,
+    /// The best sequence over every wave shape, executed continuously.
+    pub pool_beam_continuous: Option<diagnosis::BeamResult>,
+}
+
+/// The wave result of largest realised progress (rest-to-rest or continuous), first on ties.
+pub fn waves_best(waves: &[WaveResult], continuous: bool) -> Option<WaveResult> {
+    let value = |w: &WaveResult| {
+        if continuous {
+            w.continuous.as_ref().filter(|c| !c.penalised).map(|c| c.progress)
+        } else {
+            (!w.rest.penalised).then_some(w.rest.progress)
+        }
+    };
+    let mut best: Option<(usize, f64)> = None;
+    for (i, w) in waves.iter().enumerate() {
+        if let Some(v) = value(w) {
+            if best.is_none_or(|(_, b)| v > b) {
+                best = Some((i, v));
+            }
+        }
+    }
+    best.map(|(i, _)| waves[i].clone())
 }
 
 /// Fig. 9: per joint against time, desired states (circles), the lower agent's reference
