@@ -673,30 +673,174 @@ pub fn plane(
         colour: layout::colour(2),
         opacity: 1.0,
     };
+    // Everything drawn so far, sampled every few pixels, for label placement.
+    let mut ink: Vec<(f64, f64)> = Vec::new();
+    for line in outlines.iter().chain(std::iter::once(&path.to_vec())) {
+        let pts = px(line);
+        ink.extend(sampled(&pts, 3.0));
+    }
+    ink.extend(markers.iter().map(|(_, p)| plot.px(*p)));
     for (label, p) in markers {
         let (mx, my) = plot.px(*p);
         let diamond = [(mx, my - 7.0), (mx + 7.0, my), (mx, my + 7.0), (mx - 7.0, my)];
         svg.polygon(&diamond, Some(&green), Some(&Stroke::solid("#ffffff", 1.0)));
-        // Labels go right of the marker unless that would run off the figure.
         // (Bold text runs about a fifth wider than the estimate.)
-        let fits_right = mx + 10.0 + 1.2 * svg::text_width(label, MAIN_FONTS.legend) < WIDTH - 8.0;
-        let (x, anchor) = if fits_right {
-            (mx + 10.0, Anchor::Start)
-        } else {
-            (mx - 10.0, Anchor::End)
-        };
+        let w = 1.2 * svg::text_width(label, MAIN_FONTS.legend);
+        let spot = label_spot((mx, my), w, MAIN_FONTS.legend, &rect, &ink);
+        if spot.leader {
+            svg.line((mx, my), spot.leader_end, &Stroke::solid(FRAME_INK, 0.8));
+        }
         let font = Font {
             bold: true,
-            ..Font::new(MAIN_FONTS.legend, anchor)
+            ..Font::new(MAIN_FONTS.legend, spot.anchor)
         };
-        svg.text((x, my - 8.0), label, &font, INK);
+        svg.text(spot.at, label, &font, INK);
+        ink.extend(box_points(&spot.bounds));
     }
     Ok(svg.finish())
+}
+
+/// Leader lines of displaced labels.
+const FRAME_INK: &str = "#555555";
+
+/// Points along the polyline `pts` at most `every` pixels apart (its vertices included).
+fn sampled(pts: &[(f64, f64)], every: f64) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = pts.first().copied().into_iter().collect();
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let n = ((b.0 - a.0).hypot(b.1 - a.1) / every).ceil().max(1.0) as usize;
+        out.extend((1..=n).map(|k| {
+            let t = k as f64 / n as f64;
+            (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+        }));
+    }
+    out
+}
+
+/// The corners and edge midpoints of `r`, so later labels avoid earlier ones.
+fn box_points(r: &Rect) -> Vec<(f64, f64)> {
+    let (xm, ym) = (0.5 * (r.x0 + r.x1), 0.5 * (r.y0 + r.y1));
+    vec![
+        (r.x0, r.y0),
+        (xm, r.y0),
+        (r.x1, r.y0),
+        (r.x0, ym),
+        (xm, ym),
+        (r.x1, ym),
+        (r.x0, r.y1),
+        (xm, r.y1),
+        (r.x1, r.y1),
+    ]
+}
+
+/// Where a marker's label goes.
+#[derive(Clone)]
+struct LabelSpot {
+    at: (f64, f64),
+    anchor: Anchor,
+    bounds: Rect,
+    leader: bool,
+    leader_end: (f64, f64),
+}
+
+/// The spot for a label `w` × `size` pixels near the marker at `m`: the first of a fixed
+/// list of candidates (beside the marker, then farther above and below it with a leader
+/// line) that lies inside `plot` and covers the fewest `ink` points, with a margin of 3 px.
+fn label_spot(m: (f64, f64), w: f64, size: f64, plot: &Rect, ink: &[(f64, f64)]) -> LabelSpot {
+    let (mx, my) = m;
+    let mut best: Option<(usize, LabelSpot)> = None;
+    // (dy of the baseline, right of the marker?, leader?)
+    let offsets = [(-8.0, true), (-8.0, false), (18.0, true), (18.0, false)]
+        .into_iter()
+        .map(|(dy, r)| (dy, r, false))
+        .chain([30.0, 50.0, 70.0, 90.0].into_iter().flat_map(|d| {
+            [
+                (-d, true, true),
+                (-d, false, true),
+                (d + size, true, true),
+                (d + size, false, true),
+            ]
+        }));
+    for (dy, right, leader) in offsets {
+        let y = my + dy;
+        let (x, anchor, x0) = if right {
+            (mx + 10.0, Anchor::Start, mx + 10.0)
+        } else {
+            (mx - 10.0, Anchor::End, mx - 10.0 - w)
+        };
+        let bounds = Rect {
+            x0: x0 - 3.0,
+            y0: y - size - 3.0,
+            x1: x0 + w + 3.0,
+            y1: y + 0.3 * size + 3.0,
+        };
+        if bounds.x0 < plot.x0 || bounds.x1 > plot.x1 || bounds.y0 < plot.y0 || bounds.y1 > plot.y1 {
+            continue;
+        }
+        let covered = ink
+            .iter()
+            .filter(|&&(px, py)| bounds.x0 <= px && px <= bounds.x1 && bounds.y0 <= py && py <= bounds.y1)
+            .count();
+        let leader_end = (
+            if right { x0 } else { x0 + w },
+            if dy < 0.0 { bounds.y1 - 3.0 } else { bounds.y0 + 3.0 },
+        );
+        let spot = LabelSpot {
+            at: (x, y),
+            anchor,
+            bounds,
+            leader,
+            leader_end,
+        };
+        if best.as_ref().is_none_or(|(c, _)| covered < *c) {
+            best = Some((covered, spot));
+        }
+        if best.as_ref().is_some_and(|(c, _)| *c == 0) {
+            break;
+        }
+    }
+    best.map(|(_, s)| s).unwrap_or(LabelSpot {
+        at: (mx + 10.0, my - 8.0),
+        anchor: Anchor::Start,
+        bounds: Rect {
+            x0: mx + 10.0,
+            y0: my - 8.0 - size,
+            x1: mx + 10.0 + w,
+            y1: my - 8.0,
+        },
+        leader: false,
+        leader_end: m,
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn plane_labels_avoid_the_path() {
+        // A label right of its marker would lie on a path running right through it: the
+        // chosen spot covers no point of the path (sampled every 3 px).
+        let plot = Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 400.0,
+            y1: 300.0,
+        };
+        let path: Vec<(f64, f64)> = sampled(&[(100.0, 150.0), (390.0, 150.0)], 3.0);
+        let spot = label_spot((100.0, 150.0), 60.0, 12.0, &plot, &path);
+        let b = &spot.bounds;
+        assert!(path
+            .iter()
+            .all(|&(x, y)| !(b.x0 <= x && x <= b.x1 && b.y0 <= y && y <= b.y1)));
+        // With ink everywhere near the marker it moves away and draws a leader.
+        let mut ink = path.clone();
+        for dy in [-30.0, -20.0, -10.0, 10.0, 20.0, 30.0] {
+            ink.extend(sampled(&[(0.0, 150.0 + dy), (400.0, 150.0 + dy)], 3.0));
+        }
+        let spot = label_spot((100.0, 150.0), 60.0, 12.0, &plot, &ink);
+        assert!(spot.leader, "no leader at {:?}", spot.at);
+    }
 
     fn line(name: &str, points: Vec<[f64; 2]>) -> Series {
         Series::new(name, points, Style::Line)

@@ -179,12 +179,37 @@ fn nice_step(raw: f64) -> (i64, i32) {
     (1, k + 1)
 }
 
-/// Tick positions and labels: about `target` ticks at a nice step inside `range`.
+/// Fewest labelled ticks an axis gets (when its range allows them at a nice step).
+pub(super) const MIN_TICKS: usize = 3;
+
+/// The next nice step below `m·10^k`: 5 → 2 → 1 → 0.5 ….
+fn smaller_step((m, k): (i64, i32)) -> (i64, i32) {
+    match m {
+        5 => (2, k),
+        2 => (1, k),
+        _ => (5, k - 1),
+    }
+}
+
+/// Tick positions and labels: about `target` ticks at a nice step inside `range`, and at
+/// least [`MIN_TICKS`] (the step is refined until that many fit), so that a short panel
+/// still shows its scale.
 ///
 /// Values are `n·m·10^k` computed from integers, and labels use exactly as many decimals as
 /// the step has, so they read `0.25`, never `0.25000000000000006`.
 pub(super) fn ticks(range: &Range, target: f64) -> Vec<(f64, String)> {
-    let (m, k) = nice_step(range.span() / target.max(1.0));
+    let mut mk = nice_step(range.span() / target.max(1.0));
+    loop {
+        let t = ticks_at(range, mk);
+        if t.len() >= MIN_TICKS || mk.1 < -300 {
+            return t;
+        }
+        mk = smaller_step(mk);
+    }
+}
+
+/// The ticks of `range` at the step `m·10^k`.
+fn ticks_at(range: &Range, (m, k): (i64, i32)) -> Vec<(f64, String)> {
     let step = m as f64 * pow10(k);
     let value = |n: i64| {
         let units = (n * m) as f64;
@@ -585,6 +610,24 @@ mod tests {
         let t = ticks(&Range { lo: 0.0, hi: 3.0e6 }, 3.0);
         assert_eq!(t.last().map(|(_, l)| l.as_str()), Some("3e6"));
         assert_eq!(tick_label(-0.001, 2), "0.00");
+    }
+
+    #[test]
+    fn short_axes_get_at_least_three_ticks() {
+        // A Fig. 9 joint panel: −66°…66° with room for about one tick gave a step of 200
+        // and the single label 0; the step is refined (200 → 100 → 50) until three fit.
+        let t = ticks(&Range { lo: -66.0, hi: 66.0 }, 1.0);
+        let labels: Vec<_> = t.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(labels, ["-50", "0", "50"]);
+        // An axis that already has enough keeps its step.
+        assert_eq!(ticks(&Range { lo: -66.0, hi: 66.0 }, 6.0).len(), 6);
+        // Every range, however short its room, gets at least MIN_TICKS.
+        for (lo, hi) in [(0.0, 1e-9), (-3.0, 2.5), (1e5, 1e5 + 7.0), (-0.02, 0.01)] {
+            for target in [0.0, 0.5, 1.0, 2.0] {
+                let n = ticks(&Range { lo, hi }, target).len();
+                assert!(n >= MIN_TICKS, "{lo}..{hi} at {target}: {n} ticks");
+            }
+        }
     }
 
     #[test]
