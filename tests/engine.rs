@@ -1,6 +1,6 @@
 //! Integration tests of the upper agent (spec/engine.md) on a toy body.
 
-use qdsega::engine::{Body, GaParams, LearningParams, MoveResult, Qdsega, QdsegaParams, Reward, RunState, Task};
+use qdsega::engine::{Body, GaParams, LearningParams, MoveResult, QInit, Qdsega, QdsegaParams, Reward, RunState, Task};
 
 /// Two joints with 5 levels each; a move is realised iff it changes the levels by at most 2
 /// in total (L1), else the lower agents answer with a penalty; the goal is [4, 4].
@@ -93,6 +93,36 @@ fn resume_equals_uninterrupted() {
     let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, params(7), state);
     resumed.run(&mut []).unwrap();
     assert_eq!(resumed.state(), straight.state());
+}
+
+#[test]
+fn inherited_q_resumes_and_changes_the_run() {
+    // ENG.R11: with `QInit::Inherit` the last table is part of the resumable state (a run
+    // resumed through RON after generation 3 equals the uninterrupted one), the default
+    // keeps none, and inheriting changes what is learned.
+    let inherit = || {
+        let mut p = params(7);
+        p.learning.q_init = QInit::Inherit;
+        p
+    };
+    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, inherit(), 11);
+    straight.run(&mut []).unwrap();
+    assert!(straight.state().carried.is_some());
+
+    let mut first = Qdsega::new(Grid, Corner { shaping: 1.0 }, inherit(), 11);
+    for _ in 0..3 {
+        first.generation();
+    }
+    let text = ron::to_string(first.state()).unwrap();
+    let state: RunState = ron::from_str(&text).unwrap();
+    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, inherit(), state);
+    resumed.run(&mut []).unwrap();
+    assert_eq!(resumed.state(), straight.state());
+
+    let mut fresh = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    fresh.run(&mut []).unwrap();
+    assert!(fresh.state().carried.is_none());
+    assert_ne!(fresh.state().records, straight.state().records);
 }
 
 #[test]

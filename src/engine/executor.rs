@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::body::{Body, Levels, MoveResult, Task};
 use super::ga;
-use super::params::{Exploration, GaParams, LearningParams};
+use super::params::{Exploration, GaParams, LearningParams, QInit};
 use crate::config::{RangeError, Validate};
 use crate::equations::{eq1_update, eq23_normalise, eq4_fit_q, eq5_fit_u, eq6_fitness};
 use crate::qtable::QTable;
@@ -176,6 +176,32 @@ pub struct RunState {
     pub rng_learning: Rng,
     /// Records of the completed generations.
     pub records: Vec<GenerationRecord>,
+    /// The last generation's table, kept only with [`QInit::Inherit`].
+    #[serde(default)]
+    pub carried: Option<(Space, QTable)>,
+}
+
+/// A table for `space` holding `prev`'s value wherever both the state and the action (as
+/// level vectors) were in `prev_space`, zero elsewhere.
+pub fn inherit_q(prev_space: &Space, prev: &QTable, space: &Space) -> QTable {
+    let index: BTreeMap<&[u8], usize> = prev_space
+        .states
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.as_slice(), i))
+        .collect();
+    let mut q = QTable::zeros(space.states.len(), space.actions.len());
+    for (s, levels) in space.states.iter().enumerate() {
+        let Some(&ps) = index.get(levels.as_slice()) else {
+            continue;
+        };
+        for (a, action) in space.actions.iter().enumerate() {
+            if let Some(pa) = prev_space.action_index(action) {
+                q.set(s, a, prev.get(ps, pa));
+            }
+        }
+    }
+    q
 }
 
 /// The upper agent driving `body` on `task`.
@@ -200,6 +226,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             rng_ga,
             rng_learning: rng::stream(seed, STREAM_LEARNING),
             records: Vec::new(),
+            carried: None,
         };
         Self {
             body,
@@ -254,7 +281,10 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         let (initial, initial_physical) = self.body.initial();
         let space = Space::new(&initial, &self.state.population);
         let (n_s, n_a) = (space.states.len(), space.actions.len());
-        let mut q = QTable::zeros(n_s, n_a);
+        let mut q = match (lp.q_init, &self.state.carried) {
+            (QInit::Inherit, Some((prev_space, prev))) => inherit_q(prev_space, prev, &space),
+            _ => QTable::zeros(n_s, n_a),
+        };
         let mut usage = vec![0u64; n_a];
         let (mut steps, mut penalties, mut goals, mut task_reward) = (0u64, 0u64, 0u64, 0.0f64);
 
@@ -332,6 +362,9 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         );
         self.state.population = next;
         self.state.generation += 1;
+        if self.params.learning.q_init == QInit::Inherit {
+            self.state.carried = Some((space.clone(), q.clone()));
+        }
         self.state.records.push(record.clone());
         GenerationOutcome {
             record,
@@ -452,6 +485,19 @@ mod tests {
             let a = choose(&[0.0, 2.0, 1.0], Exploration::Boltzmann { temperature: 1e-3 }, &mut rng);
             assert_eq!(a, 1);
         }
+    }
+
+    #[test]
+    fn inherit_q_copies_shared_entries() {
+        // ENG.R11: previous space from {[0], [1]} (initial [0]): states [0], [1]; actions
+        // [0], [1]; Q = [[0.1, 0.2], [0.3, 0.4]]. New space from {[1], [2]}: states [0],
+        // [1], [2]; actions [1], [2]. Shared (state, action) pairs keep their values:
+        // ([0], [1]) = 0.2 and ([1], [1]) = 0.4; everything involving [2] starts at 0.
+        let prev_space = Space::new(&[0], &[vec![0], vec![1]]);
+        let prev = QTable::from_rows(&[vec![0.1, 0.2], vec![0.3, 0.4]]).unwrap();
+        let space = Space::new(&[0], &[vec![1], vec![2]]);
+        let q = inherit_q(&prev_space, &prev, &space);
+        assert_eq!(q.rows(), vec![vec![0.2, 0.0], vec![0.4, 0.0], vec![0.0, 0.0]]);
     }
 
     /// One joint, three levels; every move is realised; reaching level 2 is the goal.

@@ -16,4 +16,4 @@ pub use body::{Body, Levels, MoveResult, Reward, Task};
 pub use executor::{
     Behaviour, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Space,
 };
-pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, Selection};
+pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, QInit, Selection};

@@ -27,6 +27,19 @@ pub enum Exploration {
     },
 }
 
+/// How each generation's Q-table starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum QInit {
+    /// All zeros: knowledge passes between generations only through the population (our
+    /// reading of Fig. 3). Default.
+    #[default]
+    Fresh,
+    /// Every entry (s, a) whose state and action (as level vectors) were both in the previous
+    /// generation's table starts from the value learned there; the others from zero. A
+    /// departure from the fresh table, not from eqs. (1)–(6).
+    Inherit,
+}
+
 /// Q-learning and fitness parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -50,6 +63,8 @@ pub struct LearningParams {
     pub weights: WeightScheme,
     /// k_f of eq. (6), ≥ 0: weight of the usage fitness. Default 1.
     pub k_f: f64,
+    /// How each generation's Q-table starts. Default [`QInit::Fresh`].
+    pub q_init: QInit,
 }
 
 impl Default for LearningParams {
@@ -64,6 +79,7 @@ impl Default for LearningParams {
             p: 0.5,
             weights: WeightScheme::default(),
             k_f: 1.0,
+            q_init: QInit::Fresh,
         }
     }
 }
