@@ -294,3 +294,54 @@ pub fn shape_pool(cycles: &[WaveCycle]) -> Vec<Levels> {
     let set: BTreeSet<Levels> = cycles.iter().flat_map(|c| c.shapes.iter().cloned()).collect();
     set.into_iter().collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wave_shapes_by_hand() {
+        // SNT.D1: default levels (straight = 3), K = 4, A = 3, δ = 90°, s = +1. Move 0:
+        // sin(i·90°) = 0, 1, 0, −1 → 3, 6, 3, 0; move 1: sin(90° + i·90°) = 1, 0, −1, 0 →
+        // 6, 3, 0, 3; s = −1 runs the moves backwards (move 1 of s = −1 is move 3 of s = +1).
+        let lv = JointLevels::default();
+        let phase = std::f64::consts::FRAC_PI_2;
+        let c = wave_cycle(&lv, 4, 4, 3, phase, 1);
+        assert_eq!(c[0], vec![3, 6, 3, 0]);
+        assert_eq!(c[1], vec![6, 3, 0, 3]);
+        assert_eq!(c[2], vec![3, 0, 3, 6]);
+        assert_eq!(c[3], vec![0, 3, 6, 3]);
+        let back = wave_cycle(&lv, 4, 4, 3, phase, -1);
+        assert_eq!(back[1], c[3]);
+        // Amplitudes beyond the levels are clamped.
+        let big = wave_cycle(&lv, 4, 4, 9, phase, 1);
+        assert_eq!(big[0], vec![3, 6, 3, 0]);
+    }
+
+    #[test]
+    fn wave_family_size_and_repeat() {
+        // SNT.D2: periods 2..=8 × amplitudes 1..=3 × 11 phases × 2 directions = 462 cycles
+        // for the defaults; `repeat` cycles through the shapes.
+        let lv = JointLevels::default();
+        let cycles = wave_cycles(&lv, 4, &DiagnosisParams::default());
+        assert_eq!(cycles.len(), 7 * 3 * 11 * 2);
+        let seq = repeat(&[vec![1], vec![2], vec![3]], 7);
+        assert_eq!(seq, vec![vec![1], vec![2], vec![3], vec![1], vec![2], vec![3], vec![1]]);
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        // SNT.D3
+        assert!(DiagnosisParams::default().validate().is_ok());
+        let bad = DiagnosisParams {
+            max_period: 1,
+            ..Default::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "max_period");
+        let bad = DiagnosisParams {
+            population_beam: 0,
+            ..Default::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "population_beam");
+    }
+}

@@ -6,3 +6,4 @@ pub mod dynamics;
 pub mod gait;
 pub mod lower;
 pub mod repro;
+pub mod study;

@@ -348,10 +348,10 @@ pub fn baseline(cfg: &SnakeConfig) -> Result<super::gait::GridResult, ReproError
     grid_search(&model, &cfg.lower, &base, &cfg.baseline).map_err(|e| ReproError::Other(format!("baseline: {e}")))
 }
 
-/// S4 over seeds: the median of each seed's speed over `best_speed`.
-pub fn judge_s4(cfg: &SnakeConfig, results: &[SeedResult], best_speed: f64, ceiling: Option<f64>) -> Claim {
-    let fractions: Vec<f64> = results.iter().map(|r| r.speed() / best_speed).collect();
-    let median = crate::stats::quantile(&fractions, 0.5).unwrap_or(f64::NAN);
+/// S4 over seeds: the median of the seeds' speeds over `best_speed` (`fractions`, one per
+/// seed) against `claims.s4_min_fraction`; `ceiling` (m/s), when given, is quoted.
+pub fn judge_s4(cfg: &SnakeConfig, fractions: &[f64], best_speed: f64, ceiling: Option<f64>) -> Claim {
+    let median = crate::stats::quantile(fractions, 0.5).unwrap_or(f64::NAN);
     let ceiling = ceiling.map_or(String::new(), |c| {
         format!("; best wave cycle of the action set {:.0}%", 100.0 * c / best_speed)
     });
@@ -362,7 +362,7 @@ pub fn judge_s4(cfg: &SnakeConfig, results: &[SeedResult], best_speed: f64, ceil
         format!(
             "median speed {:.0}% of the best undulation ({best_speed:.3} m/s) over {} seeds{ceiling}",
             100.0 * median,
-            results.len()
+            fractions.len()
         ),
         format!("median ≥ {:.0}%", 100.0 * cfg.claims.s4_min_fraction),
         median >= cfg.claims.s4_min_fraction,
@@ -666,7 +666,8 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let mut claims = single.claims.clone();
     let per_seed: Vec<&[Claim]> = results.iter().map(|r| r.claims.as_slice()).collect();
     claims.extend(rate_claims(&single.claims, &per_seed, cfg.claims.min_rate));
-    claims.push(judge_s4(&cfg, &results, best.speed, Some(wave_cont / duration)));
+    let fractions: Vec<f64> = results.iter().map(|r| r.speed() / best.speed).collect();
+    claims.push(judge_s4(&cfg, &fractions, best.speed, Some(wave_cont / duration)));
     let claims = write_claims(&dir, claims)?;
     if !opts.quiet {
         eprintln!(

@@ -1,0 +1,37 @@
+//! The committed snake results are what the shipped config produces (spec/snake-task.md).
+
+use std::path::Path;
+
+use qdsega::repro::RunOptions;
+
+#[test]
+#[ignore = "a full snake reproduction (about a minute in release)"]
+fn committed_snake_results_regenerate_identically() {
+    // SNT.R6: `reproductions/snake/` holds exactly what `qdsega reproduce snake` writes with
+    // the built-in config (every file but the checkpoint). If this fails after a deliberate
+    // change, rerun `cargo run --release -- reproduce snake`, commit the results and say
+    // why in REPORT.md.
+    let out = tempfile::tempdir().unwrap();
+    let opts = RunOptions {
+        out: out.path().to_path_buf(),
+        quiet: true,
+        ..Default::default()
+    };
+    qdsega::snake::repro::reproduce(&opts).unwrap();
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/snake");
+    let mut names: Vec<String> = std::fs::read_dir(out.path().join("snake"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "checkpoint.ron")
+        .collect();
+    names.sort();
+    assert!(names.len() >= 10, "{names:?}");
+    for f in names {
+        let now = std::fs::read(out.path().join("snake").join(&f)).unwrap();
+        let then = std::fs::read(committed.join(&f)).unwrap_or_default();
+        assert!(
+            now == then,
+            "reproductions/snake/{f} differs from what the shipped config produces"
+        );
+    }
+}
