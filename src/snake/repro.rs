@@ -97,14 +97,14 @@ pub struct SnakeConfig {
 impl Default for SnakeConfig {
     fn default() -> Self {
         Self {
-            seed: 1,
+            seed: 1000,
             robot: SnakeParams::default(),
             lower: LowerAgentParams::default(),
             levels: JointLevels::default(),
             execution: Execution::RestToRest,
             goal: GoalParams::default(),
             qdsega: snake_qdsega(),
-            seeds: SeedRange { first: 1, count: 8 },
+            seeds: SeedRange { first: 1000, count: 20 },
             baseline: GaitGrid::default(),
             baseline_duration: 20.0,
             baseline_transient: 5.0,
@@ -114,26 +114,39 @@ impl Default for SnakeConfig {
     }
 }
 
-/// The snake's upper agent: a small subset (population 20 of 2 401 actions), fewer and
-/// shorter-lived episodes than the handstand's (every new move is a 1-s simulation), and
-/// step mutations, since neighbouring joint levels are similar shapes.
+/// The snake's upper agent, the study's best arm (`combo-gem`, spec/snake-study.md): a
+/// small subset (population 20 of 2 401 actions), 10 generations of 200 episodes of 20
+/// steps (40 000 learning steps), ε = 0.4 and uniform mutation.
 pub fn snake_qdsega() -> QdsegaParams {
-    use crate::engine::{GaParams, InitialPopulation, LearningParams, Mutation};
+    use crate::engine::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation};
     QdsegaParams {
         learning: LearningParams {
-            episodes: 100,
+            episodes: 200,
             max_steps: 20,
+            exploration: Exploration::EpsilonGreedy { epsilon: 0.4 },
             ..LearningParams::default()
         },
         ga: GaParams {
             population: 20,
-            generations: 20,
+            generations: 10,
             initial: InitialPopulation::AroundInitial { gene_rate: 0.3 },
             mutation_rate: 0.1,
-            mutation: Mutation::Step { max: 2 },
+            mutation: Mutation::Uniform,
             ..GaParams::default()
         },
     }
+}
+
+/// The paper-literal upper agent (before the study): 20 generations of 100 episodes,
+/// ε = 0.2 and step mutations of at most two levels (`variants/paper-literal.ron`).
+pub fn paper_literal_qdsega() -> QdsegaParams {
+    use crate::engine::Mutation;
+    let mut q = snake_qdsega();
+    q.learning.episodes = 100;
+    q.learning.exploration = crate::engine::Exploration::EpsilonGreedy { epsilon: 0.2 };
+    q.ga.generations = 20;
+    q.ga.mutation = Mutation::Step { max: 2 };
+    q
 }
 
 impl Validate for SnakeConfig {
