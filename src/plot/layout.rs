@@ -619,8 +619,8 @@ mod tests {
         let t = ticks(&Range { lo: -66.0, hi: 66.0 }, 1.0);
         let labels: Vec<_> = t.iter().map(|(_, l)| l.as_str()).collect();
         assert_eq!(labels, ["-50", "0", "50"]);
-        // An axis that already has enough keeps its step.
-        assert_eq!(ticks(&Range { lo: -66.0, hi: 66.0 }, 6.0).len(), 6);
+        // An axis that already has enough keeps its step (132 / 12 → 20: −60 … 60).
+        assert_eq!(ticks(&Range { lo: -66.0, hi: 66.0 }, 12.0).len(), 7);
         // Every range, however short its room, gets at least MIN_TICKS.
         for (lo, hi) in [(0.0, 1e-9), (-3.0, 2.5), (1e5, 1e5 + 7.0), (-0.02, 0.01)] {
             for target in [0.0, 0.5, 1.0, 2.0] {

@@ -39,6 +39,6 @@ mod tests {
         for bad in [1000..1020, 99..110, 190..201, 1..9, 1019..1020] {
             assert!(check_screening_seeds(&bad).is_err(), "{bad:?}");
         }
-        assert!(DEV_SEEDS.end <= HELD_OUT_SEEDS.start);
+        const { assert!(DEV_SEEDS.end <= HELD_OUT_SEEDS.start) };
     }
 }
