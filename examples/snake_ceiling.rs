@@ -15,8 +15,8 @@ fn main() -> anyhow::Result<()> {
         let task = Locomotion::new(&cfg.goal);
         let horizon = cfg.qdsega.learning.max_steps;
         let mut rest = make_body(&cfg, Execution::RestToRest)?;
-        let mut cont = make_body(&cfg, Execution::Continuous)?;
-        let waves = wave_search(&mut rest, &mut cont, &task, &cfg.diagnosis, horizon);
+        let cont = make_body(&cfg, Execution::Continuous)?;
+        let waves = wave_search(&mut rest, &cont, &task, &cfg.diagnosis, horizon);
         let (r, c) = best_waves(&waves);
         let t = horizon as f64 * cfg.lower.step_time;
         let describe = |w: Option<qdsega::snake::diagnosis::WaveResult>| {

@@ -136,3 +136,16 @@ fn bad_diagnosis_config_names_file_line_and_field() {
         "{err}"
     );
 }
+
+#[test]
+fn a_behaviour_without_moves_still_gets_its_figures() {
+    // SNT.R7: a greedy rollout penalised at its first move (held-out seed 1007 of the
+    // paper-literal config) leaves no move to re-simulate; Figs. 9 and 10 are still drawn,
+    // one (empty) panel per joint, instead of the run failing.
+    let (cfg, _, cont, _) = bodies();
+    let r = repro::replay(&cfg, &cont, &[cont.initial().0]).unwrap();
+    assert!(r.realised.is_empty());
+    let svg = repro::fig9(&cfg, &r).unwrap();
+    assert!(svg.contains("joint 1") && svg.contains("joint 4"), "{svg}");
+    repro::fig10(&cfg, &r).unwrap();
+}

@@ -21,6 +21,7 @@
 
 use std::collections::BTreeSet;
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::body::{JointLevels, Locomotion, SnakeBody};
@@ -203,10 +204,11 @@ pub struct WaveResult {
 
 /// Every wave cycle repeated over `horizon` moves, rest-to-rest with `rest` (memoised);
 /// the best `continuous_top` of them (by rest-to-rest progress among fully realised ones,
-/// ties in generation order) also continuously with `cont`. Results in generation order.
+/// ties in generation order, distinct sequences) also continuously with copies of `cont`.
+/// Results in generation order.
 pub fn wave_search(
     rest: &mut SnakeBody,
-    cont: &mut SnakeBody,
+    cont: &SnakeBody,
     task: &Locomotion,
     params: &DiagnosisParams,
     horizon: usize,
@@ -227,17 +229,23 @@ pub fn wave_search(
     // Stable sort: ties keep generation order.
     order.sort_by(|&a, &b| out[b].rest.progress.total_cmp(&out[a].rest.progress));
     let mut seen: BTreeSet<Vec<Levels>> = BTreeSet::new();
-    let mut done = 0;
+    let mut chosen = Vec::new();
     for i in order {
-        if done == params.continuous_top {
+        if chosen.len() == params.continuous_top {
             break;
         }
-        let seq = repeat(&out[i].cycle.shapes, horizon);
-        if !seen.insert(seq.clone()) {
-            continue;
+        if seen.insert(repeat(&out[i].cycle.shapes, horizon)) {
+            chosen.push(i);
         }
-        out[i].continuous = Some(rollout(cont, task, &seq));
-        done += 1;
+    }
+    // Continuous moves are not memoised, so each rollout is independent: they run in
+    // parallel, each on its own copy of `cont`, and are collected in `chosen` order.
+    let rollouts: Vec<Rollout> = chosen
+        .par_iter()
+        .map(|&i| rollout(&mut cont.clone(), task, &repeat(&out[i].cycle.shapes, horizon)))
+        .collect();
+    for (i, r) in chosen.into_iter().zip(rollouts) {
+        out[i].continuous = Some(r);
     }
     out
 }

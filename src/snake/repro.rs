@@ -547,10 +547,19 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let resume = load_checkpoint(&checkpoint_path, opts.resume)?;
     let mut progress = Progress::new("snake", cfg.qdsega.ga.generations, opts.quiet);
     let mut checkpoint = Checkpoint { path: checkpoint_path };
+    // The figure run (with progress and checkpoints) and the other seeds of the rates run
+    // side by side; the figure seed's run is reused when it is one of them (a run is a
+    // function of its seed and config alone, whoever observes it).
     let t0 = Instant::now();
-    let (single, _) = run_seed(&cfg, cfg.seed, &mut [&mut progress, &mut checkpoint], resume)?;
+    let seeds = cfg.seeds.seeds();
+    let others: Vec<u64> = seeds.iter().copied().filter(|&s| s != cfg.seed).collect();
+    let (single, rest) = rayon::join(
+        || run_seed(&cfg, cfg.seed, &mut [&mut progress, &mut checkpoint], resume).map(|r| r.0),
+        || run_seeds(&cfg, &others),
+    );
     drop(progress);
-    let single_time = t0.elapsed();
+    let single = single?;
+    let mut rest = rest?.into_iter();
     write_csv(&dir.join("generations.csv"), &single.records)?;
     write_ron(&dir.join("behaviour.ron"), &(&single.behaviour, &single.replay))?;
     write_text(&dir.join("fig9.svg"), &fig9(&cfg, &single.replay)?)?;
@@ -559,13 +568,6 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
         &dir.join("fig_generations.svg"),
         &gain_size_chart("Snake — gain (m per step) and Q-table size", &single.records)?,
     )?;
-
-    // The seeds for the rates; the figure seed's run is reused when it is one of them
-    // (a run is a function of its seed and config alone).
-    let t1 = Instant::now();
-    let seeds = cfg.seeds.seeds();
-    let others: Vec<u64> = seeds.iter().copied().filter(|&s| s != cfg.seed).collect();
-    let mut rest = run_seeds(&cfg, &others)?.into_iter();
     let results: Vec<SeedResult> = seeds
         .iter()
         .map(|&s| {
@@ -577,7 +579,7 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
             }
         })
         .collect::<Result<_, _>>()?;
-    let seeds_time = t1.elapsed();
+    let seeds_time = t0.elapsed();
 
     // Baseline: the best lateral undulation under the same lower agents and joint range.
     let t2 = Instant::now();
@@ -611,7 +613,7 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let horizon = cfg.qdsega.learning.max_steps;
     let mut rest_body = make_body(&cfg, Execution::RestToRest)?;
     let mut cont_body = make_body(&cfg, Execution::Continuous)?;
-    let waves = diagnosis::wave_search(&mut rest_body, &mut cont_body, &task, &cfg.diagnosis, horizon);
+    let waves = diagnosis::wave_search(&mut rest_body, &cont_body, &task, &cfg.diagnosis, horizon);
     let (wave_rest, wave_cont) = best_waves(&waves);
     let cycles: Vec<CycleRow> = waves
         .iter()
@@ -684,9 +686,8 @@ pub fn reproduce(opts: &RunOptions) -> Result<Vec<Claim>, ReproError> {
     let claims = write_claims(&dir, claims)?;
     if !opts.quiet {
         eprintln!(
-            "snake: figure seed {} in {:.2} s ({} moves simulated); {} seeds in {:.2} s; baseline grid of {} gaits in {:.2} s; diagnosis in {:.2} s; total {:.2} s",
+            "snake: figure seed {} ({} moves simulated) and {} seeds in {:.2} s; baseline grid of {} gaits in {:.2} s; diagnosis in {:.2} s; total {:.2} s",
             cfg.seed,
-            single_time.as_secs_f64(),
             single.distinct_moves,
             seeds.len(),
             seeds_time.as_secs_f64(),
@@ -744,10 +745,15 @@ pub fn waves_best(waves: &[WaveResult], continuous: bool) -> Option<WaveResult> 
 /// (dotted) and the response (solid), degrees.
 pub fn fig9(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
     let tr = &r.trace;
-    let panels: Vec<Panel> = (0..tr.actual.len())
+    // One panel per joint, also when the behaviour has no move (a greedy rollout penalised
+    // at once): its panels are then empty.
+    let n_joints = cfg.robot.n_links.saturating_sub(1);
+    let empty = Vec::new();
+    let joint = |v: &'_ Vec<Vec<f64>>, j: usize| v.get(j).unwrap_or(&empty).clone();
+    let panels: Vec<Panel> = (0..n_joints)
         .map(|j| {
             // Every 10th sample (10 ms apart) is plenty for the eye and keeps the SVG small.
-            let pts = |v: &Vec<f64>| {
+            let pts = |v: Vec<f64>| {
                 tr.t.iter()
                     .zip(v)
                     .step_by(10)
@@ -772,12 +778,12 @@ pub fn fig9(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
                     },
                     Series {
                         name: "reference (lower agent)".into(),
-                        points: pts(&tr.reference[j]),
+                        points: pts(joint(&tr.reference, j)),
                         style: Style::Dotted,
                     },
                     Series {
                         name: "response".into(),
-                        points: pts(&tr.actual[j]),
+                        points: pts(joint(&tr.actual, j)),
                         style: Style::Line,
                     },
                 ],
