@@ -522,13 +522,14 @@ struct CycleRow {
     continuous_realised: Option<usize>,
 }
 
-/// The best realised progress among the wave results, rest-to-rest and continuous.
+/// The best realised progress among the wave results, rest-to-rest and continuous (NaN
+/// when none is realised).
 pub fn best_waves(waves: &[WaveResult]) -> (f64, f64) {
-    let best = |f: &dyn Fn(&WaveResult) -> Option<f64>| waves.iter().filter_map(f).fold(f64::NAN, f64::max);
-    (
-        best(&|w| (!w.rest.penalised).then_some(w.rest.progress)),
-        best(&|w| w.continuous.as_ref().filter(|c| !c.penalised).map(|c| c.progress)),
-    )
+    let rest = waves_best(waves, false).map_or(f64::NAN, |w| w.rest.progress);
+    let cont = waves_best(waves, true)
+        .and_then(|w| w.continuous)
+        .map_or(f64::NAN, |c| c.progress);
+    (rest, cont)
 }
 
 /// Runs the reproduction; returns its claims.
