@@ -376,6 +376,9 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         }
         self.state.population = next;
         self.state.generation += 1;
+        if self.params.learning.q_init == QInit::Inherit {
+            self.state.carried = Some((space.clone(), q.clone()));
+        }
         self.state.records.push(record.clone());
         self.state.behaviour = Some(behaviour.clone());
         GenerationOutcome {
@@ -520,6 +523,19 @@ mod tests {
             let a = choose(&[0.0, 2.0, 1.0], Exploration::Boltzmann { temperature: 1e-3 }, &mut rng);
             assert_eq!(a, 1);
         }
+    }
+
+    #[test]
+    fn inherit_q_copies_shared_entries() {
+        // ENG.R11: previous space from {[0], [1]} (initial [0]): states [0], [1]; actions
+        // [0], [1]; Q = [[0.1, 0.2], [0.3, 0.4]]. New space from {[1], [2]}: states [0],
+        // [1], [2]; actions [1], [2]. Shared (state, action) pairs keep their values:
+        // ([0], [1]) = 0.2 and ([1], [1]) = 0.4; everything involving [2] starts at 0.
+        let prev_space = Space::new(&[0], &[vec![0], vec![1]]);
+        let prev = QTable::from_rows(&[vec![0.1, 0.2], vec![0.3, 0.4]]).unwrap();
+        let space = Space::new(&[0], &[vec![1], vec![2]]);
+        let q = inherit_q(&prev_space, &prev, &space);
+        assert_eq!(q.rows(), vec![vec![0.2, 0.0], vec![0.4, 0.0], vec![0.0, 0.0]]);
     }
 
     /// One joint, three levels; every move is realised; reaching level 2 is the goal.

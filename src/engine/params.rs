@@ -27,6 +27,19 @@ pub enum Exploration {
     },
 }
 
+/// How each generation's Q-table starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum QInit {
+    /// All zeros: knowledge passes between generations only through the population (our
+    /// reading of Fig. 3). Default.
+    #[default]
+    Fresh,
+    /// Every entry (s, a) whose state and action (as level vectors) were both in the previous
+    /// generation's table starts from the value learned there; the others from zero. A
+    /// departure from the fresh table, not from eqs. (1)–(6).
+    Inherit,
+}
+
 /// Q-learning and fitness parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -54,18 +67,6 @@ pub struct LearningParams {
     pub q_init: QInit,
 }
 
-/// How each generation's Q-table starts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum QInit {
-    /// All zeros: knowledge passes between generations only through the population (our
-    /// reading of Fig. 3). Default.
-    #[default]
-    Fresh,
-    /// Every entry (s, a) whose state and action (as level vectors) were both in the previous
-    /// generation's table starts from the value learned there; the others from zero. A
-    /// departure from the fresh table, not from eqs. (1)–(6).
-    Inherit,
-}
 
 impl Default for LearningParams {
     fn default() -> Self {

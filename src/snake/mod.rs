@@ -1,7 +1,9 @@
 //! The snake robot (paper §7).
 
 pub mod body;
+pub mod diagnosis;
 pub mod dynamics;
 pub mod gait;
 pub mod lower;
 pub mod repro;
+pub mod study;
