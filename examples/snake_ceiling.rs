@@ -1,0 +1,42 @@
+//! The best wave cycle of a snake config's action set (`diagnosis::wave_search`), executed
+//! rest-to-rest and continuously, without running the learner:
+//!
+//! ```text
+//! cargo run --release --example snake_ceiling -- CONFIG.ron...
+//! ```
+
+use qdsega::snake::body::{Execution, Locomotion};
+use qdsega::snake::diagnosis::wave_search;
+use qdsega::snake::repro::{best_waves, make_body, waves_best, SnakeConfig};
+
+fn main() -> anyhow::Result<()> {
+    for path in std::env::args().skip(1) {
+        let cfg: SnakeConfig = qdsega::config::load(std::path::Path::new(&path))?;
+        let task = Locomotion::new(&cfg.goal);
+        let horizon = cfg.qdsega.learning.max_steps;
+        let mut rest = make_body(&cfg, Execution::RestToRest)?;
+        let cont = make_body(&cfg, Execution::Continuous)?;
+        let waves = wave_search(&mut rest, &cont, &task, &cfg.diagnosis, horizon);
+        let (r, c) = best_waves(&waves);
+        let t = horizon as f64 * cfg.lower.step_time;
+        let describe = |w: Option<qdsega::snake::diagnosis::WaveResult>| {
+            w.map_or("none".to_owned(), |w| {
+                format!(
+                    "K {} A {}° δ {:.0}° s {}",
+                    w.cycle.period,
+                    f64::from(w.cycle.amplitude) * cfg.levels.step_deg,
+                    w.cycle.phase_deg,
+                    w.cycle.direction
+                )
+            })
+        };
+        println!(
+            "{path}: best wave rest-to-rest {r:.3} m ({:.4} m/s; {}), continuous {c:.3} m ({:.4} m/s; {})",
+            r / t,
+            describe(waves_best(&waves, false)),
+            c / t,
+            describe(waves_best(&waves, true)),
+        );
+    }
+    Ok(())
+}
