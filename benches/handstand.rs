@@ -1,5 +1,7 @@
-//! Criterion: the handstand's kernels — one stepping-motor move check of the 10-link arm and
+//! Criterion: the handstand's kernels — stepping-motor move checks of the 10-link arm and
 //! one whole QDSEGA generation (population 100, 200 episodes) from a fresh run.
+
+use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use qdsega::engine::Qdsega;
@@ -13,7 +15,17 @@ fn bench(c: &mut Criterion) {
     to[2] = 18;
     let mut g = c.benchmark_group("handstand");
     g.bench_function("check_move/10_links/90deg", |b| {
-        b.iter(|| body.arm.check_move(&from, &to, limit, 1.0))
+        b.iter(|| body.arm.check_move(black_box(&from), black_box(&to), limit, 1.0))
+    });
+    // Joint 1 up to 0 deg while joint 2 goes to -90 deg: link 1 swings to the horizontal,
+    // links 2-10 keep hanging (peak tau_1 = 9.5 < 25.5), so all 91 samples are checked.
+    let mut realised = body.arm.hanging();
+    realised[0] = 9;
+    realised[1] = 0;
+    assert_eq!(body.arm.move_sample_count(&from, &realised, 1.0), 91);
+    assert!(body.arm.check_move(&from, &realised, limit, 1.0).is_realised());
+    g.bench_function("check_move/10_links/91_samples_realised", |b| {
+        b.iter(|| body.arm.check_move(black_box(&from), black_box(&realised), limit, 1.0))
     });
     g.sample_size(10);
     g.bench_function("generation/pop100_episodes200", |b| {
