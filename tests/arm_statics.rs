@@ -9,7 +9,7 @@
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 use qdsega::config::Validate;
-use qdsega::handstand::arm::{Arm, ArmParams, MoveCheck, ReferencePose};
+use qdsega::handstand::arm::{Arm, ArmParams, MoveCheck, ReferencePose, LIMIT_REL_TOL};
 
 /// Strategies and domain ranges for every property in this file.
 mod arm_strategies;
@@ -17,6 +17,26 @@ use arm_strategies as strategies;
 
 fn arm(n: usize) -> Arm {
     Arm::new(&ArmParams::with_links(n))
+}
+
+/// `check_move` against the samples' own torques: Realised iff every sample holds, else the
+/// first bad sample, its lowest bad joint and that joint's exact torque.
+fn agrees_with_samples(a: &Arm, from: &[u8], to: &[u8], h: f64, limit: f64) -> Result<(), TestCaseError> {
+    let samples = a.move_samples(from, to, h);
+    let first_bad = samples.iter().position(|q| !a.holds(q, limit));
+    match (a.check_move(from, to, limit, h), first_bad) {
+        (MoveCheck::Realised, None) => {}
+        (MoveCheck::Blocked { sample, joint, torque }, Some(bad)) => {
+            prop_assert_eq!(sample, bad);
+            let tau = a.static_torques(&samples[sample]);
+            prop_assert_eq!(tau[joint].to_bits(), torque.to_bits());
+            let bound = limit * (1.0 + LIMIT_REL_TOL);
+            prop_assert!(tau[joint].abs() > bound);
+            prop_assert!(tau[..joint].iter().all(|t| t.abs() <= bound));
+        }
+        (got, want) => prop_assert!(false, "check_move {got:?} but first bad sample {want:?}"),
+    }
+    Ok(())
 }
 
 /// Potential energy $U = \sum_j m g\, y_{c_j}$ from the joint positions (independent of the
@@ -147,21 +167,32 @@ proptest! {
         h in strategies::max_step_deg(),
         limit in strategies::limit(),
     ) {
+        agrees_with_samples(&arm(n), &from, &to, h, limit)?;
+    }
+
+    // ARM.P14: the same at limits that put a sample's largest torque exactly at the limit,
+    // at the tolerance's edge, or just past it: where the fast check's table screen cannot
+    // decide and the exact formulas must (a screen that passed or blocked on its own
+    // rounded torques would disagree here).
+    #[test]
+    fn check_move_agrees_with_its_samples_at_the_limit(
+        (n, from, to) in strategies::arm_and_move(),
+        h in strategies::max_step_deg(),
+        at in 0.0f64..1.0,
+        edge in 0usize..4,
+    ) {
         let a = arm(n);
         let samples = a.move_samples(&from, &to, h);
-        let first_bad = samples.iter().position(|q| !a.holds(q, limit));
-        match (a.check_move(&from, &to, limit, h), first_bad) {
-            (MoveCheck::Realised, None) => {}
-            (MoveCheck::Blocked { sample, joint, torque }, Some(bad)) => {
-                prop_assert_eq!(sample, bad);
-                let tau = a.static_torques(&samples[sample]);
-                prop_assert_eq!(tau[joint], torque);
-                let bound = limit * (1.0 + qdsega::handstand::arm::LIMIT_REL_TOL);
-                prop_assert!(tau[joint].abs() > bound);
-                prop_assert!(tau[..joint].iter().all(|t| t.abs() <= bound));
-            }
-            (got, want) => prop_assert!(false, "check_move {got:?} but first bad sample {want:?}"),
-        }
+        let pick = ((at * samples.len() as f64) as usize).min(samples.len() - 1);
+        let peak = a.max_abs_torque(&samples[pick]);
+        let tol = 1.0 + LIMIT_REL_TOL;
+        let limit = match edge {
+            0 => peak,
+            1 => peak / tol,
+            2 => f64::from_bits((peak / tol).to_bits().saturating_sub(1)),
+            _ => f64::from_bits((peak / tol).to_bits() + 1),
+        };
+        agrees_with_samples(&a, &from, &to, h, limit)?;
     }
 
     // ARM.P3: the closed-form torque limit of the first-k reference is k (n - k/2) mgl.

@@ -48,6 +48,28 @@
 //! (the reference pose itself, and poses tied with it) is accepted whatever the rounding of
 //! the two sums.
 //!
+//! # Fast move check (same verdict, bit for bit)
+//!
+//! Most of a move check's time went into one `cos` per link per sample. The exact samples
+//! sum the joint angles in radians, so their absolute angles are rounded sums that no table
+//! can reproduce bit for bit. Instead, every sample is first screened with a table: in
+//! exact arithmetic link $k$'s absolute angle is $(k+1)\,\text{min} + A\,\delta/M$ degrees
+//! for an integer $A \in [0, (k+1) M (L-1)]$ (each joint sits $M \cdot \text{level} \pm r$
+//! substeps up the grid), so its cosine is a table entry, and consecutive samples change
+//! $A$ by a fixed integer between joint stops. The screened torques differ from the exact
+//! ones by at most a bound $E$ (derived where the table is built: the rounding of both
+//! angle sums, of both cosines and of both suffix sums, times 4). A sample whose screened
+//! torques are all within the limit by more than $E$ is within it exactly; any other
+//! sample is recomputed with the exact formulas, which alone decide and report a blocked
+//! sample. So [`Arm::check_move`] and [`Arm::check_step`] return exactly what the formulas
+//! of [`Arm::move_samples`] and [`Arm::static_torques`] give. On the default arm
+//! $E \approx 4.9 \cdot 10^{-11}\,mgl$, 500 times inside the tie tolerance
+//! ($2.6 \cdot 10^{-8}$ at 25.5), so ties are decided by the table too. The table (9 910
+//! entries for 10 links, 19 levels, $M = 10$) is built once per arm for the first $M$ asked
+//! (see [`Arm::prepare`]); other $M$, levels outside the grid, more than
+//! [`MAX_FAST_LINKS`] links or tables above [`MAX_TABLE_ENTRIES`] use the exact formulas
+//! throughout.
+//!
 //! # Non-finite and out-of-range input
 //!
 //! Nothing here panics. Angle slices shorter than $n$ are padded with $0$ (a straight
@@ -57,6 +79,8 @@
 //! [`Arm::max_abs_torque`] then returns NaN, and every limit test fails on NaN (a NaN torque
 //! or a NaN limit blocks the move). [`Arm::new`] does not validate: call
 //! [`Validate::validate`] on the parameters first.
+
+use std::sync::{Arc, OnceLock};
 
 use crate::config::{at_least, positive, require, RangeError, Validate};
 
@@ -71,6 +95,15 @@ pub const MAX_SUBSTEPS: usize = 1000;
 
 /// Resolution used when the requested one is NaN or not positive (degrees).
 pub const DEFAULT_MAX_STEP_DEG: f64 = 1.0;
+
+/// Largest cosine table of the fast move check (entries of 8 bytes; module docs).
+pub const MAX_TABLE_ENTRIES: usize = 1 << 21;
+
+/// Most links the fast move check handles (its buffers live on the stack).
+pub const MAX_FAST_LINKS: usize = 32;
+
+/// Samples the fast check screens at once.
+const BATCH: usize = 4;
 
 /// Geometry, mass and discretisation of the handstand arm.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -227,13 +260,146 @@ impl MoveCheck {
 }
 
 /// The handstand arm: parameters plus precomputed per-link weights.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct Arm {
     params: ArmParams,
     /// $m g l$.
     mgl: f64,
     /// $w_k = m g l (n - k - \tfrac12)$ for 0-based link $k$.
     weights: Vec<f64>,
+    /// The fast check's table, built on first use; shared by clones (a pure function of
+    /// the parameters, which never change after construction).
+    table: Arc<OnceLock<Option<CosTable>>>,
+}
+
+impl PartialEq for Arm {
+    /// Arms are equal iff their parameters are (the rest is derived from them).
+    fn eq(&self, other: &Self) -> bool {
+        self.params == other.params
+    }
+}
+
+impl std::fmt::Debug for Arm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Arm")
+            .field("params", &self.params)
+            .field("mgl", &self.mgl)
+            .field("weights", &self.weights)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Cosines of every absolute link angle a sample can have, for one subdivision count $M$
+/// (module docs: fast move check).
+struct CosTable {
+    /// $M$.
+    m: usize,
+    /// Where link $k$'s entries start in `cos`.
+    offset: Vec<usize>,
+    /// Link $k$, index $A$: $\cos$ of $(k+1)\,\text{min} + A\,\delta/M$ degrees.
+    cos: Vec<f64>,
+    /// $E$: bound on |screened torque − exact torque| (see [`CosTable::new`]).
+    err: f64,
+}
+
+impl CosTable {
+    /// The table of `arm` for `m` subdivisions; `None` if larger than [`MAX_TABLE_ENTRIES`].
+    fn new(arm: &Arm, m: usize) -> Option<Self> {
+        let p = &arm.params;
+        let n = p.n_links;
+        let span = m.checked_mul(p.levels.checked_sub(1)?)?;
+        let mut offset = Vec::with_capacity(n);
+        let mut total = 0usize;
+        for k in 0..n {
+            offset.push(total);
+            total = total.checked_add((k + 1).checked_mul(span)?.checked_add(1)?)?;
+            if total > MAX_TABLE_ENTRIES {
+                return None;
+            }
+        }
+        let u = p.step_deg / m as f64;
+        let mut cos = Vec::with_capacity(total);
+        for k in 0..n {
+            let base = (k + 1) as f64 * p.min_deg;
+            cos.extend((0..=(k + 1) * span).map(|a| (base + u * a as f64).to_radians().cos()));
+        }
+        // Rounding, with eps = 2^-52 and R = (|min| + step L) pi/180 bounding every joint
+        // angle in radians: an exact joint angle is off by <= 6 eps R (5 roundings of
+        // min + step (level + dir r/M), to_radians), their running sum adds <= eps (k+1) R
+        // per addition, so theta_k is off by <= n (n + 6) eps R; the table's angle
+        // ((k+1) min + u A, to_radians) by <= 6 n eps R. Each cos adds <= 1 ulp <= eps, each
+        // suffix sum <= (n + 1) eps W with W = sum |w_k|. So
+        // |screened - exact| <= eps W (n (n + 12) R + 2 n + 4); E takes 4 times that.
+        let eps = f64::EPSILON;
+        let w: f64 = arm.weights.iter().map(|w| w.abs()).sum();
+        let r = (p.min_deg.abs() + p.step_deg * p.levels as f64).to_radians();
+        let nf = n as f64;
+        let err = 4.0 * eps * w * (nf * (nf + 12.0) * r + 2.0 * nf + 4.0);
+        Some(Self { m, offset, cos, err })
+    }
+
+    /// Screens [`BATCH`] consecutive samples at once (independent sums, so they overlap in
+    /// the pipeline): sample $j$ has link $k$ at table index `idx[k] + j step[k]`. Bit $j$
+    /// of the result is set if some screened torque of sample $j$ is not within
+    /// `fast_bound` ($\le$ the limit minus $E$), or is NaN: that sample needs the exact
+    /// formulas. Indices past the table read as NaN.
+    #[inline]
+    fn screen_batch(&self, weights: &[f64], idx: &[usize], step: &[isize], fast_bound: f64) -> u32 {
+        let mut s = [0.0f64; BATCH];
+        let mut ok = [true; BATCH];
+        for ((w, &i), &d) in weights.iter().zip(idx).zip(step).rev() {
+            for (j, (s, ok)) in s.iter_mut().zip(&mut ok).enumerate() {
+                let at = i.wrapping_add_signed(d.wrapping_mul(j as isize));
+                *s += w * self.cos.get(at).copied().unwrap_or(f64::NAN);
+                *ok &= s.abs() <= fast_bound;
+            }
+        }
+        ok.iter()
+            .enumerate()
+            .fold(0, |mask, (j, &ok)| mask | (u32::from(!ok) << j))
+    }
+
+    /// Screens the samples `r` in `range` of one stretch along which link $k$'s index
+    /// advances by `step[k]` per sample (`idx` holds the indices of the first and is left
+    /// past the last). Every sample the screen cannot pass goes, in order, to `exact`; the
+    /// first `Some` it returns is returned.
+    #[inline]
+    fn screen<T>(
+        &self,
+        weights: &[f64],
+        idx: &mut [usize],
+        step: &[isize],
+        range: std::ops::Range<usize>,
+        fast_bound: f64,
+        mut exact: impl FnMut(usize) -> Option<T>,
+    ) -> Option<T> {
+        let mut r = range.start;
+        while r < range.end {
+            let count = (range.end - r).min(BATCH);
+            let fail = self.screen_batch(weights, idx, step, fast_bound) & ((1u32 << count) - 1);
+            let advance = if fail == 0 {
+                count
+            } else {
+                let j = fail.trailing_zeros() as usize;
+                if let Some(t) = exact(r + j) {
+                    return Some(t);
+                }
+                j + 1
+            };
+            for (i, d) in idx.iter_mut().zip(step) {
+                *i = i.wrapping_add_signed(d.wrapping_mul(advance as isize));
+            }
+            r += advance;
+        }
+        None
+    }
+
+    /// The screened-test bound for the exact bound `bound`: `bound - E`, less the
+    /// subtraction's own rounding. NaN (every sample then goes to the exact formulas) if
+    /// either is NaN or `bound` is infinite.
+    fn fast_bound(&self, bound: f64) -> f64 {
+        bound - self.err - 2.0 * f64::EPSILON * bound.abs()
+    }
 }
 
 /// How one move is traversed: per joint its start level, direction and distance (levels).
@@ -257,7 +423,23 @@ impl Arm {
             params: params.clone(),
             mgl,
             weights,
+            table: Arc::new(OnceLock::new()),
         }
+    }
+
+    /// Builds the fast check's table for resolution `max_step_deg` now rather than on the
+    /// first move check (module docs). Only the first resolution asked of an arm (or of any
+    /// of its clones) gets a table; results never depend on it, only speed does.
+    pub fn prepare(&self, max_step_deg: f64) {
+        let _ = self.table_for(self.substeps(max_step_deg));
+    }
+
+    /// The table for `m` subdivisions, if this arm has one.
+    fn table_for(&self, m: usize) -> Option<&CosTable> {
+        self.table
+            .get_or_init(|| CosTable::new(self, m))
+            .as_ref()
+            .filter(|t| t.m == m)
     }
 
     /// The parameters the arm was built from.
@@ -504,12 +686,13 @@ impl Arm {
         let n = self.n_links();
         let m = self.substeps(max_step_deg);
         let bound = limit * (1.0 + LIMIT_REL_TOL);
-        let mut cos = vec![0.0; n];
-        let dir_at = |i: usize| f64::from(dir.get(i).copied().unwrap_or(0).signum());
-        for r in 1..m {
+        let mut cos = Vec::new();
+        let dir_at = |i: usize| dir.get(i).copied().unwrap_or(0).signum();
+        let exact = |r: usize| {
+            cos.resize(n, 0.0);
             self.fill_cos(&mut cos, |i| {
                 let level = f64::from(self.level_at(grid, i));
-                let d = dir_at(i);
+                let d = f64::from(dir_at(i));
                 if d == 0.0 {
                     self.deg_at(level, 0.0, 0, m).to_radians()
                 } else {
@@ -517,11 +700,34 @@ impl Arm {
                 }
             });
             self.torques_in_place(&mut cos);
-            if let Some(joint) = cos.iter().position(|&t| !within(t, bound)) {
-                return Some((r, joint, cos[joint]));
-            }
+            cos.iter()
+                .position(|&t| !within(t, bound))
+                .map(|joint| (r, joint, cos[joint]))
+        };
+        // The fast screen (module docs) covers steps whose every joint stays on the grid.
+        let levels = self.levels() as i32;
+        let on_grid = n <= MAX_FAST_LINKS
+            && m > 1
+            && (0..n).all(|i| {
+                let l = i32::from(self.level_at(grid, i));
+                l < levels && (0..levels).contains(&(l + i32::from(dir_at(i))))
+            });
+        let table = if on_grid { self.table_for(m) } else { None };
+        let Some(table) = table else {
+            return (1..m).find_map(exact);
+        };
+        // Sample r: link k at index offset_k + sum_{j<=k} (M grid_j + r dir_j).
+        let mut idx = [0usize; MAX_FAST_LINKS];
+        let mut step = [0isize; MAX_FAST_LINKS];
+        let (mut a, mut d) = (0usize, 0isize);
+        for k in 0..n {
+            a += m * usize::from(self.level_at(grid, k));
+            d += isize::from(dir_at(k));
+            step[k] = d;
+            idx[k] = (table.offset[k] + a).wrapping_add_signed(d);
         }
-        None
+        let fast_bound = table.fast_bound(bound);
+        table.screen(&self.weights, &mut idx[..n], &step[..n], 1..m, fast_bound, exact)
     }
 
     /// Calls `f(sample_index, angles_rad)` for every sample of the move, in path order,
@@ -568,26 +774,75 @@ impl Arm {
 
     /// Checks the torque of every sample of the move against `limit` (module docs).
     ///
-    /// One allocation per call, none per sample; $O(n)$ per sample; stops at the first
-    /// sample over the limit. NaN poses or a NaN limit give `Blocked`.
+    /// $O(n)$ per sample, a table screen with the exact formulas only near the limit
+    /// (module docs); stops at the first sample over the limit. No allocation on the fast
+    /// path (up to [`MAX_FAST_LINKS`] links); otherwise, or when a sample needs the exact
+    /// formulas, a few per call, none per sample. NaN poses or a NaN limit give `Blocked`.
     pub fn check_move(&self, from: &[u8], to: &[u8], limit: f64, max_step_deg: f64) -> MoveCheck {
         let n = self.n_links();
+        let m = self.substeps(max_step_deg);
         let bound = limit * (1.0 + LIMIT_REL_TOL);
-        let plan = self.plan(from, to, max_step_deg);
-        let m = plan.m;
-        let mut cos = vec![0.0; n];
-        for k in 0..=plan.k_max {
-            let subs = if k == plan.k_max { 1 } else { m };
-            for r in 0..subs {
-                self.fill_cos(&mut cos, |i| self.sample_deg(&plan, i, k, r).to_radians());
-                self.torques_in_place(&mut cos);
-                if let Some(joint) = cos.iter().position(|&t| !within(t, bound)) {
-                    return MoveCheck::Blocked {
-                        sample: k * m + r,
-                        joint,
-                        torque: cos[joint],
-                    };
+        // The exact formulas of one sample (k, r), with buffers made on first use.
+        let mut state: Option<(Plan, Vec<f64>)> = None;
+        let mut exact = |k: usize, r: usize| {
+            let (plan, cos) = state.get_or_insert_with(|| (self.plan(from, to, max_step_deg), vec![0.0; n]));
+            self.fill_cos(cos, |i| self.sample_deg(plan, i, k, r).to_radians());
+            self.torques_in_place(cos);
+            cos.iter()
+                .position(|&t| !within(t, bound))
+                .map(|joint| MoveCheck::Blocked {
+                    sample: k * m + r,
+                    joint,
+                    torque: cos[joint],
+                })
+        };
+        // Start level, signed distance and the fast screen's coverage (module docs).
+        let mut a = [0u8; MAX_FAST_LINKS];
+        let mut delta = [0i16; MAX_FAST_LINKS];
+        let mut k_max = 0usize;
+        let mut in_range = n <= MAX_FAST_LINKS;
+        for i in 0..n.min(MAX_FAST_LINKS) {
+            let (x, y) = (self.level_at(from, i), self.level_at(to, i));
+            in_range &= usize::from(x.max(y)) < self.levels();
+            a[i] = x;
+            delta[i] = i16::from(y) - i16::from(x);
+            k_max = k_max.max(usize::from(delta[i].unsigned_abs()));
+        }
+        let table = if in_range { self.table_for(m) } else { None };
+        let Some(table) = table else {
+            let k_max = self.plan(from, to, max_step_deg).k_max;
+            for k in 0..=k_max {
+                let subs = if k == k_max { 1 } else { m };
+                if let Some(blocked) = (0..subs).find_map(|r| exact(k, r)) {
+                    return blocked;
                 }
+            }
+            return MoveCheck::Realised;
+        };
+        // Link k starts at index offset_k + M sum_{j<=k} a_j; within level step s each
+        // sample adds sum_{j<=k} sgn(delta_j) over the joints still moving (|delta_j| > s).
+        let mut idx = [0usize; MAX_FAST_LINKS];
+        let mut step = [0isize; MAX_FAST_LINKS];
+        let mut acc = 0usize;
+        for k in 0..n {
+            acc += m * usize::from(a[k]);
+            idx[k] = table.offset[k] + acc;
+        }
+        let fast_bound = table.fast_bound(bound);
+        for k in 0..=k_max {
+            let mut d = 0isize;
+            for (s, &dl) in step[..n].iter_mut().zip(&delta[..n]) {
+                if usize::from(dl.unsigned_abs()) > k {
+                    d += isize::from(dl.signum());
+                }
+                *s = d;
+            }
+            let subs = if k == k_max { 1 } else { m };
+            let found = table.screen(&self.weights, &mut idx[..n], &step[..n], 0..subs, fast_bound, |r| {
+                exact(k, r)
+            });
+            if let Some(blocked) = found {
+                return blocked;
             }
         }
         MoveCheck::Realised
@@ -707,5 +962,71 @@ mod tests {
         assert_eq!(a.substeps(f64::INFINITY), 1);
         assert_eq!(a.substeps(1e-12), MAX_SUBSTEPS);
         assert_eq!(a.substeps(3.0), 4);
+    }
+
+    /// Screened torques of sample `j` of the move `from → to` (table, each index computed
+    /// directly from the joints' positions, not incrementally as in `check_move`).
+    fn screened(a: &Arm, t: &CosTable, from: &[u8], to: &[u8], j: usize) -> Vec<f64> {
+        let m = t.m as i64;
+        let mut acc = 0i64;
+        let cos: Vec<f64> = (0..a.n_links())
+            .map(|k| {
+                let (x, y) = (i64::from(from[k]), i64::from(to[k]));
+                // Joint k in substeps: M x plus the substeps moved so far, at most M |y - x|.
+                acc += m * x + (y - x).signum() * (j as i64).min(m * (y - x).abs());
+                t.cos[t.offset[k] + usize::try_from(acc).expect("index >= 0")]
+            })
+            .collect();
+        let mut tau = cos;
+        a.torques_in_place(&mut tau);
+        tau
+    }
+
+    // ARM.P13: the fast screen's bound E holds. For every sample of random moves on several
+    // grids and resolutions, the screened torques differ from the exact ones
+    // (`move_samples`, `static_torques`) by at most E / 4 (E has a factor 4 of safety over
+    // its derivation; a missed rounding term or a wrong table angle would break this). On
+    // the default arm E is also far inside the tie tolerance, so ties need no recomputation.
+    #[test]
+    fn screened_torques_are_within_the_bound() {
+        let fine = ArmParams {
+            levels: 37,
+            step_deg: 5.0,
+            ..ArmParams::default()
+        };
+        let cases = [
+            (ArmParams::default(), 1.0),
+            (ArmParams::default(), 3.0),
+            (ArmParams::with_links(3), 0.3),
+            (ArmParams::with_links(1), 1.0),
+            (fine, 0.7),
+        ];
+        let mut rng = crate::rng::stream(13, 0);
+        let mut worst = 0.0f64;
+        for (params, h) in cases {
+            assert!(params.validate().is_ok());
+            let a = Arm::new(&params);
+            let t = CosTable::new(&a, a.substeps(h)).expect("small table");
+            for _ in 0..100 {
+                let mut draw = || -> Vec<u8> {
+                    (0..a.n_links())
+                        .map(|_| rand::Rng::random_range(&mut rng, 0..a.levels() as u8))
+                        .collect()
+                };
+                let (from, to) = (draw(), draw());
+                for (j, q) in a.move_samples(&from, &to, h).iter().enumerate() {
+                    let exact = a.static_torques(q);
+                    for (x, y) in screened(&a, &t, &from, &to, j).iter().zip(&exact) {
+                        worst = worst.max((x - y).abs() / t.err);
+                    }
+                }
+            }
+        }
+        assert!(worst <= 0.25, "screened torques off by {worst} E");
+        let a = Arm::new(&ArmParams::default());
+        let t = CosTable::new(&a, 10).expect("small table");
+        let tie_margin = 25.5 * LIMIT_REL_TOL;
+        assert!(t.err < tie_margin / 100.0, "E = {} vs tie margin {tie_margin}", t.err);
+        assert_eq!(t.cos.len(), 9910);
     }
 }
