@@ -5,22 +5,109 @@
 //! realised iff the static torque of every joint stays within the limit along the whole
 //! path ([`Arm::check_move`]); otherwise the upper agent is penalised. The arm is
 //! quasi-static, so the physical state is the configuration itself and a move's outcome
-//! depends only on (from, to): outcomes are memoised in an ordered map.
+//! depends only on (from, to): outcomes are memoised. The memo is a hash map keyed by the
+//! two configurations packed into one integer; it is only ever looked up, never iterated,
+//! and [`ArmBody::visited`] lists its moves in lexicographic order.
 //!
 //! **Task.** Reach the handstand: the goal is any configuration whose tip height is at least
 //! `goal_height` times the arm's length. The task reward is `goal_reward` on reaching it,
 //! 0 otherwise; the learner also receives the potential-based shaping
 //! $F = k_\Phi\,(\gamma\,\Phi(s') - \Phi(s))$ with $\Phi = (y_\mathrm{tip} + L)/(2L) \in [0, 1]$
 //! (Ng, Harada & Russell 1999: it leaves the optimal policy unchanged), which the gain does
-//! not count.
+//! not count. Tip heights are memoised per configuration (the same formula, computed once).
 
-use std::collections::BTreeMap;
+use std::cell::RefCell;
+use std::collections::{BTreeMap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
 
 use serde::{Deserialize, Serialize};
 
 use super::arm::{Arm, MoveCheck};
 use crate::config::{non_negative, positive, require, RangeError, Validate};
 use crate::engine::{Body, Levels, MoveResult, Reward, Task};
+
+/// Packs a configuration of `n` levels into a `u64`, `bits` per level, joint 1 most
+/// significant (so for one length, integer order is lexicographic order).
+#[derive(Debug, Clone, Copy)]
+struct Packer {
+    n: usize,
+    bits: u32,
+}
+
+impl Packer {
+    /// A packer for `n` joints of `levels` levels, if `n` of them fit in 64 bits.
+    fn new(n: usize, levels: usize) -> Option<Self> {
+        // Levels are u8, so 8 bits always suffice.
+        let bits = (usize::BITS - levels.saturating_sub(1).leading_zeros()).clamp(1, 8);
+        (n.checked_mul(bits as usize)? <= 64).then_some(Self { n, bits })
+    }
+
+    /// The key of `c`; `None` if it has another length or a level needs more bits.
+    #[inline]
+    fn pack(self, c: &[u8]) -> Option<u64> {
+        if c.len() != self.n {
+            return None;
+        }
+        let mut key = 0u64;
+        for &l in c {
+            if u32::from(l) >> self.bits != 0 {
+                return None;
+            }
+            // n * bits <= 64, so no bit is shifted out.
+            key = (key << self.bits) | u64::from(l);
+        }
+        Some(key)
+    }
+
+    /// The configuration of `key` (inverse of [`Packer::pack`]).
+    fn unpack(self, mut key: u64) -> Levels {
+        let mask = u64::MAX >> (64 - self.bits);
+        let mut c = vec![0u8; self.n];
+        for l in c.iter_mut().rev() {
+            // mask < 2^8 since levels <= 256.
+            *l = u8::try_from(key & mask).unwrap_or(u8::MAX);
+            key >>= self.bits;
+        }
+        c
+    }
+}
+
+/// A fixed, seedless hasher for integer keys (folded 64×64 → 128-bit multiply). The memos
+/// are only looked up, so the hash never reaches a result; it is fixed so that nothing
+/// depends on the OS either.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct IntHasher(u64);
+
+impl IntHasher {
+    #[inline]
+    fn mix(&mut self, x: u64) {
+        let p = u128::from(self.0 ^ x ^ 0x243f_6a88_85a3_08d3) * 0x9e37_79b9_7f4a_7c15;
+        self.0 = (p as u64) ^ ((p >> 64) as u64);
+    }
+}
+
+impl Hasher for IntHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut b = [0u8; 8];
+            b[..chunk.len()].copy_from_slice(chunk);
+            self.mix(u64::from_le_bytes(b));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.mix(x);
+    }
+    fn write_u128(&mut self, x: u128) {
+        self.mix(x as u64);
+        self.mix((x >> 64) as u64);
+    }
+}
+
+/// A hash map with [`IntHasher`], for lookups only.
+type IntMap<K, V> = HashMap<K, V, BuildHasherDefault<IntHasher>>;
 
 /// The quasi-static arm driven by stepping motors.
 #[derive(Debug, Clone)]
@@ -31,7 +118,11 @@ pub struct ArmBody {
     pub limit: f64,
     /// Largest angle between two checked samples of a move, degrees.
     pub max_step_deg: f64,
-    memo: BTreeMap<(Levels, Levels), MoveCheck>,
+    packer: Option<Packer>,
+    /// Memo of moves whose configurations pack: key `from << 64 | to`.
+    memo: IntMap<u128, MoveCheck>,
+    /// Memo of the other moves (arms too large to pack, odd-length configurations).
+    memo_other: BTreeMap<(Levels, Levels), MoveCheck>,
     /// Move checks asked for (including memo hits).
     pub asked: u64,
 }
@@ -39,11 +130,14 @@ pub struct ArmBody {
 impl ArmBody {
     /// A body for `arm` with torque limit `limit` (m g l) and path resolution `max_step_deg`.
     pub fn new(arm: Arm, limit: f64, max_step_deg: f64) -> Self {
+        arm.prepare(max_step_deg);
         Self {
+            packer: Packer::new(arm.n_links(), arm.levels()),
             arm,
             limit,
             max_step_deg,
-            memo: BTreeMap::new(),
+            memo: IntMap::default(),
+            memo_other: BTreeMap::new(),
             asked: 0,
         }
     }
@@ -51,23 +145,80 @@ impl ArmBody {
     /// The outcome of the move `from` → `to`, memoised.
     pub fn check(&mut self, from: &[u8], to: &[u8]) -> MoveCheck {
         self.asked += 1;
-        let key = (from.to_vec(), to.to_vec());
-        if let Some(c) = self.memo.get(&key) {
-            return *c;
+        let (arm, limit, h) = (&self.arm, self.limit, self.max_step_deg);
+        if let Some(p) = self.packer {
+            if let (Some(a), Some(b)) = (p.pack(from), p.pack(to)) {
+                let key = (u128::from(a) << 64) | u128::from(b);
+                return *self
+                    .memo
+                    .entry(key)
+                    .or_insert_with(|| arm.check_move(from, to, limit, h));
+            }
         }
-        let c = self.arm.check_move(from, to, self.limit, self.max_step_deg);
-        self.memo.insert(key, c);
-        c
+        *self
+            .memo_other
+            .entry((from.to_vec(), to.to_vec()))
+            .or_insert_with(|| arm.check_move(from, to, limit, h))
     }
 
-    /// Every distinct move checked so far with its outcome, in lexicographic order.
-    pub fn visited(&self) -> &BTreeMap<(Levels, Levels), MoveCheck> {
-        &self.memo
+    /// Number of distinct moves checked so far.
+    pub fn distinct_moves(&self) -> usize {
+        self.memo.len() + self.memo_other.len()
+    }
+
+    /// Every distinct move checked so far with its outcome, in lexicographic order (built
+    /// on each call).
+    pub fn visited(&self) -> BTreeMap<(Levels, Levels), MoveCheck> {
+        let mut out = self.memo_other.clone();
+        if let Some(p) = self.packer {
+            out.extend(
+                self.memo
+                    .iter()
+                    .map(|(&key, &c)| ((p.unpack((key >> 64) as u64), p.unpack(key as u64)), c)),
+            );
+        }
+        out
+    }
+}
+
+/// Joints a [`Pose`] holds without allocating.
+const INLINE_JOINTS: usize = 32;
+
+/// The arm's physical state: its configuration, held inline for up to 32 joints so that a
+/// realised move allocates nothing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Pose(PoseRepr);
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum PoseRepr {
+    Inline { len: u8, levels: [u8; INLINE_JOINTS] },
+    Heap(Vec<u8>),
+}
+
+impl Pose {
+    /// The pose of configuration `levels`.
+    pub fn new(levels: &[u8]) -> Self {
+        match u8::try_from(levels.len()) {
+            Ok(len) if levels.len() <= INLINE_JOINTS => {
+                let mut inline = [0u8; INLINE_JOINTS];
+                inline[..levels.len()].copy_from_slice(levels);
+                Pose(PoseRepr::Inline { len, levels: inline })
+            }
+            _ => Pose(PoseRepr::Heap(levels.to_vec())),
+        }
+    }
+
+    /// Its configuration.
+    pub fn levels(&self) -> &[u8] {
+        match &self.0 {
+            PoseRepr::Inline { len, levels } => &levels[..usize::from(*len)],
+            PoseRepr::Heap(v) => v,
+        }
     }
 }
 
 impl Body for ArmBody {
-    type Physical = Levels;
+    type Physical = Pose;
 
     fn n_joints(&self) -> usize {
         self.arm.n_links()
@@ -77,14 +228,15 @@ impl Body for ArmBody {
         self.arm.levels()
     }
 
-    fn initial(&self) -> (Levels, Levels) {
+    fn initial(&self) -> (Levels, Pose) {
         let h = self.arm.hanging();
-        (h.clone(), h)
+        let pose = Pose::new(&h);
+        (h, pose)
     }
 
-    fn try_move(&mut self, current: &[u8], _physical: &Levels, desired: &[u8]) -> MoveResult<Levels> {
+    fn try_move(&mut self, current: &[u8], _physical: &Pose, desired: &[u8]) -> MoveResult<Pose> {
         match self.check(current, desired) {
-            MoveCheck::Realised => MoveResult::Realised(desired.to_vec()),
+            MoveCheck::Realised => MoveResult::Realised(Pose::new(desired)),
             MoveCheck::Blocked { .. } => MoveResult::Penalty,
         }
     }
@@ -137,6 +289,9 @@ pub struct Handstand {
     params: TaskParams,
     gamma: f64,
     length: f64,
+    packer: Option<Packer>,
+    /// Tip heights of packed configurations, computed once each.
+    tips: RefCell<IntMap<u64, f64>>,
 }
 
 impl Handstand {
@@ -144,16 +299,28 @@ impl Handstand {
     pub fn new(arm: Arm, params: TaskParams, gamma: f64) -> Self {
         let length = arm.n_links() as f64 * arm.params().link_length;
         Self {
+            packer: Packer::new(arm.n_links(), arm.levels()),
             arm,
             params,
             gamma,
             length,
+            tips: RefCell::default(),
         }
     }
 
     /// Tip height of a configuration, in link lengths.
     pub fn tip_height(&self, levels: &[u8]) -> f64 {
-        self.arm.tip(&self.arm.angles(levels))[1]
+        let compute = || self.arm.tip(&self.arm.angles(levels))[1];
+        match self.packer.and_then(|p| p.pack(levels)) {
+            Some(key) => *self.tips.borrow_mut().entry(key).or_insert_with(compute),
+            None => compute(),
+        }
+    }
+
+    /// The smallest tip height that counts as the goal. A small slack so that exactly
+    /// 0.95·L is not lost to rounding of sin/cos sums.
+    fn goal_tip(&self) -> f64 {
+        self.params.goal_height * self.length - 1e-9
     }
 
     /// The shaping potential Φ ∈ [0, 1] (0 hanging, 1 straight up).
@@ -163,8 +330,9 @@ impl Handstand {
 }
 
 impl Task<ArmBody> for Handstand {
-    fn reward(&self, from: &Levels, to: &Levels, _to_levels: &[u8]) -> Reward {
-        let task = if self.is_goal(to, to) {
+    fn reward(&self, from: &Pose, to: &Pose, _to_levels: &[u8]) -> Reward {
+        let (from, to) = (from.levels(), to.levels());
+        let task = if self.tip_height(to) >= self.goal_tip() {
             self.params.goal_reward
         } else {
             0.0
@@ -173,9 +341,8 @@ impl Task<ArmBody> for Handstand {
         Reward { task, shaping }
     }
 
-    fn is_goal(&self, levels: &[u8], _physical: &Levels) -> bool {
-        // A small slack so that exactly 0.95·L is not lost to rounding of sin/cos sums.
-        self.tip_height(levels) >= self.params.goal_height * self.length - 1e-9
+    fn is_goal(&self, levels: &[u8], _physical: &Pose) -> bool {
+        self.tip_height(levels) >= self.goal_tip()
     }
 }
 
@@ -203,16 +370,16 @@ mod tests {
         assert!(t.potential(&hang).abs() < 1e-12 && (t.potential(&up) - 1.0).abs() < 1e-12);
         let mut c = up.clone();
         c[0] -= 1;
-        assert!(t.is_goal(&c, &c));
+        assert!(t.is_goal(&c, &Pose::new(&c)));
         c[0] -= 1;
-        assert!(!t.is_goal(&c, &c));
+        assert!(!t.is_goal(&c, &Pose::new(&c)));
     }
 
     #[test]
     fn reward_splits_task_and_shaping() {
         // HS.R2: hanging → handstand earns task reward 1 and shaping 20·(0.9·1 − 0) = 18.
         let (body, t) = task();
-        let r = t.reward(&body.arm.hanging(), &body.arm.handstand(), &[]);
+        let r = t.reward(&Pose::new(&body.arm.hanging()), &Pose::new(&body.arm.handstand()), &[]);
         assert_eq!(r.task, 1.0);
         assert!((r.shaping - 18.0).abs() < 1e-9, "{r:?}");
     }
@@ -223,8 +390,69 @@ mod tests {
         // outcome is memoised (one distinct move however often it is asked).
         let (mut body, _) = task();
         let (h, u) = (body.arm.hanging(), body.arm.handstand());
-        assert_eq!(body.try_move(&h, &h, &u), MoveResult::Penalty);
-        assert_eq!(body.try_move(&h, &h, &u), MoveResult::Penalty);
-        assert_eq!((body.visited().len(), body.asked), (1, 2));
+        let pose = Pose::new(&h);
+        assert_eq!(body.try_move(&h, &pose, &u), MoveResult::Penalty);
+        assert_eq!(body.try_move(&h, &pose, &u), MoveResult::Penalty);
+        assert_eq!((body.visited().len(), body.distinct_moves(), body.asked), (1, 1, 2));
+    }
+
+    #[test]
+    fn memo_is_exact_and_visited_is_ordered() {
+        // HS.R10: the packed memo gives check_move's outcomes; `visited` lists every distinct
+        // move once, in lexicographic order; moves that do not pack (a 30-link arm: 150 bits,
+        // or a short configuration) go to the ordered memo with the same outcomes; tip
+        // heights from the memo equal the direct formula.
+        let (mut body, t) = task();
+        let mut rng = crate::rng::stream(3, 0);
+        let mut draw = || -> Levels { (0..10).map(|_| rand::Rng::random_range(&mut rng, 0..19u8)).collect() };
+        let mut moves: Vec<(Levels, Levels)> = (0..300).map(|_| (draw(), draw())).collect();
+        moves.extend(moves.clone().into_iter().take(50));
+        moves.push((vec![9], vec![0, 9]));
+        for (a, b) in &moves {
+            assert_eq!(body.check(a, b), body.arm.check_move(a, b, body.limit, 1.0));
+        }
+        let visited = body.visited();
+        let mut want: Vec<(Levels, Levels)> = moves.clone();
+        want.sort();
+        want.dedup();
+        assert_eq!(visited.keys().cloned().collect::<Vec<_>>(), want);
+        assert_eq!((body.distinct_moves(), body.asked), (want.len(), moves.len() as u64));
+        for ((a, b), c) in &visited {
+            assert_eq!(*c, body.arm.check_move(a, b, body.limit, 1.0));
+        }
+        for (a, _) in moves.iter().take(20) {
+            let direct = body.arm.tip(&body.arm.angles(a))[1];
+            assert_eq!((t.tip_height(a), t.tip_height(a)), (direct, direct));
+        }
+        let long = Arm::new(&ArmParams::with_links(30));
+        let limit = long.torque_limit(&ReferencePose::FirstKHorizontal { k: 9 });
+        let mut body = ArmBody::new(long.clone(), limit, 1.0);
+        let (h, u) = (long.hanging(), long.handstand());
+        assert_eq!(body.check(&h, &u), long.check_move(&h, &u, limit, 1.0));
+        assert_eq!(body.check(&h, &u), long.check_move(&h, &u, limit, 1.0));
+        assert_eq!(body.visited().keys().collect::<Vec<_>>(), [&(h, u)]);
+    }
+
+    #[test]
+    fn packing_and_poses_round_trip() {
+        // HS.R11: a configuration packs into ⌈log2 levels⌉ bits a joint, joint 1 most
+        // significant (integer order = lexicographic order), and unpacks to itself; it does
+        // not pack when it has another length or too many bits; poses hold any length.
+        let p = Packer::new(10, 19).expect("50 bits");
+        assert_eq!(p.bits, 5);
+        let c = [18u8, 0, 9, 9, 1, 2, 3, 17, 18, 0];
+        let key = p.pack(&c).expect("packs");
+        assert_eq!(p.unpack(key), c);
+        assert!(p.pack(&[18, 0, 9, 9, 1, 2, 3, 17, 18, 1]).expect("packs") > key);
+        assert!(p.pack(&[18, 0, 9, 9, 1, 2, 3, 17, 17, 31]).expect("packs") < key);
+        assert_eq!(p.pack(&c[..9]), None);
+        assert_eq!(p.pack(&[32, 0, 0, 0, 0, 0, 0, 0, 0, 0]), None);
+        assert_eq!(Packer::new(13, 19).map(|p| p.bits), None);
+        assert_eq!(Packer::new(8, 256).map(|p| p.bits), Some(8));
+        assert_eq!(Packer::new(64, 2).map(|p| p.bits), Some(1));
+        for len in [0usize, 3, 32, 33, 40] {
+            let levels: Levels = (0..len).map(|i| (i % 19) as u8).collect();
+            assert_eq!(Pose::new(&levels).levels(), levels.as_slice());
+        }
     }
 }

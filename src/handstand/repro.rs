@@ -218,7 +218,7 @@ pub fn run_seed(
         }
     };
     let claims = judge(cfg, &records, &behaviour, &mut q.body);
-    let distinct_moves = q.body.visited().len();
+    let distinct_moves = q.body.distinct_moves();
     Ok((
         SeedResult {
             seed,
