@@ -249,6 +249,9 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
     }
 
     /// Runs one generation and moves to the next population.
+    ///
+    /// The episode loop itself allocates nothing (only the body and the task may, e.g. the
+    /// arm's memos as they grow), so its cost is the lower agents' and the equations'.
     pub fn generation(&mut self) -> GenerationOutcome {
         let lp = &self.params.learning;
         let (initial, initial_physical) = self.body.initial();
@@ -378,7 +381,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
     }
 }
 
-/// The exploring choice of an action from a state's row of Q.
+/// The exploring choice of an action from a state's row of Q. Allocates nothing.
 pub fn choose(row: &[f64], exploration: Exploration, rng: &mut Rng) -> usize {
     match exploration {
         Exploration::EpsilonGreedy { epsilon } => {
@@ -386,10 +389,23 @@ pub fn choose(row: &[f64], exploration: Exploration, rng: &mut Rng) -> usize {
                 rng.random_range(0..row.len())
             } else {
                 // Greedy, ties broken uniformly at random (index order would favour the
-                // lexicographically first actions).
-                let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                let ties = row.iter().filter(|&&v| v == best).count();
+                // lexicographically first actions). One pass finds the maximum (NaN
+                // ignored, as by `f64::max`), its first index and how many tie with it.
+                let (mut best, mut ties, mut first) = (f64::NEG_INFINITY, 0usize, 0usize);
+                for (i, &v) in row.iter().enumerate() {
+                    if v > best {
+                        (best, ties, first) = (v, 1, i);
+                    } else if v == best {
+                        if ties == 0 {
+                            first = i;
+                        }
+                        ties += 1;
+                    }
+                }
                 let k = if ties > 1 { rng.random_range(0..ties) } else { 0 };
+                if k == 0 {
+                    return first;
+                }
                 row.iter()
                     .enumerate()
                     .filter(|(_, &v)| v == best)
@@ -399,11 +415,13 @@ pub fn choose(row: &[f64], exploration: Exploration, rng: &mut Rng) -> usize {
         }
         Exploration::Boltzmann { temperature } => {
             let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let weights: Vec<f64> = row.iter().map(|v| ((v - best) / temperature).exp()).collect();
-            let total: f64 = weights.iter().sum();
+            // The weights are recomputed rather than stored: `exp` is deterministic, so
+            // both passes see the same values.
+            let weight = |v: f64| ((v - best) / temperature).exp();
+            let total: f64 = row.iter().map(|&v| weight(v)).sum();
             let mut x = rng.random_range(0.0..total);
-            for (i, w) in weights.iter().enumerate() {
-                x -= w;
+            for (i, &v) in row.iter().enumerate() {
+                x -= weight(v);
                 if x < 0.0 {
                     return i;
                 }
@@ -451,6 +469,73 @@ mod tests {
         for _ in 0..50 {
             let a = choose(&[0.0, 2.0, 1.0], Exploration::Boltzmann { temperature: 1e-3 }, &mut rng);
             assert_eq!(a, 1);
+        }
+    }
+
+    /// The exploring choice as first written: three passes for ε-greedy, stored weights
+    /// for Boltzmann.
+    fn choose_as_written(row: &[f64], exploration: Exploration, rng: &mut Rng) -> usize {
+        match exploration {
+            Exploration::EpsilonGreedy { epsilon } => {
+                if rng.random_bool(epsilon) {
+                    rng.random_range(0..row.len())
+                } else {
+                    let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    let ties = row.iter().filter(|&&v| v == best).count();
+                    let k = if ties > 1 { rng.random_range(0..ties) } else { 0 };
+                    row.iter()
+                        .enumerate()
+                        .filter(|(_, &v)| v == best)
+                        .nth(k)
+                        .map_or(0, |(i, _)| i)
+                }
+            }
+            Exploration::Boltzmann { temperature } => {
+                let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let weights: Vec<f64> = row.iter().map(|v| ((v - best) / temperature).exp()).collect();
+                let total: f64 = weights.iter().sum();
+                let mut x = rng.random_range(0.0..total);
+                for (i, w) in weights.iter().enumerate() {
+                    x -= w;
+                    if x < 0.0 {
+                        return i;
+                    }
+                }
+                row.len() - 1
+            }
+        }
+    }
+
+    #[test]
+    fn choose_draws_as_written() {
+        // ENG.R11: the one-pass, allocation-free `choose` picks the same action and leaves
+        // the learning stream in the same state as the rule written out (three passes,
+        // stored weights), on rows full of ties (small integers, −∞) and of one length to
+        // 100, for ε-greedy and Boltzmann.
+        let mut draws = rng::stream(5, 0);
+        let mut a = rng::stream(6, 0);
+        let mut b = a.clone();
+        for case in 0..3000 {
+            let len = draws.random_range(1..=100);
+            let row: Vec<f64> = (0..len)
+                .map(|_| match draws.random_range(0..8) {
+                    0 => f64::NEG_INFINITY,
+                    k => f64::from(k % 3),
+                })
+                .collect();
+            let exploration = match case % 3 {
+                0 => Exploration::EpsilonGreedy { epsilon: 0.0 },
+                1 => Exploration::EpsilonGreedy { epsilon: 0.2 },
+                _ => Exploration::Boltzmann { temperature: 0.5 },
+            };
+            if matches!(exploration, Exploration::Boltzmann { .. }) && row.iter().all(|v| v.is_infinite()) {
+                continue;
+            }
+            assert_eq!(
+                choose(&row, exploration, &mut a),
+                choose_as_written(&row, exploration, &mut b)
+            );
+            assert_eq!(a, b, "streams diverged at case {case}");
         }
     }
 
