@@ -32,6 +32,23 @@ fn column(t: &QTable, a: usize) -> Vec<f64> {
     (0..t.n_states()).map(|s| t.get(s, a)).collect()
 }
 
+/// Eq. (4) as written: each column fully sorted high → low (stable sort, `total_cmp`), the
+/// top-j sums added in that order and every term j added, zero weights included.
+fn fit_q_as_written(q: &QTable, w: &[f64]) -> Vec<f64> {
+    (0..q.n_actions())
+        .map(|a| {
+            let mut col = column(q, a);
+            col.sort_by(|x, y| y.total_cmp(x));
+            let (mut top_sum, mut fit) = (0.0, 0.0);
+            for (j, (&v, &w_j)) in col.iter().zip(w).enumerate() {
+                top_sum += v;
+                fit += w_j * (top_sum / (j + 1) as f64);
+            }
+            fit
+        })
+        .collect()
+}
+
 // ---------------------------------------------------------------- Q-table
 
 proptest! {
@@ -360,6 +377,25 @@ proptest! {
         for a in 0..q.n_actions() {
             assert_abs_diff_eq!(blend[a], special * sp[a] + (1.0 - special) * ge[a], epsilon = EPS);
         }
+    }
+
+    /// EQ4.P9: fit_Q equals eq. (4) evaluated as written — a full stable sort of every
+    /// column and every term j summed in order — bit for bit, for regulated and raw tables
+    /// under every scheme and arbitrary weights (zeros among and after them: the partial
+    /// sort and the skipped terms).
+    #[test]
+    fn eq4_equals_the_formula_as_written(
+        (q, w) in prop_oneof![st::normalised_table(), st::q_table()].prop_flat_map(|q| {
+            let n = q.n_states();
+            let w = prop_oneof![
+                st::weights(n),
+                st::weight_scheme().prop_map(move |scheme| weights(scheme, n)),
+            ];
+            (Just(q), w)
+        }),
+    ) {
+        let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        prop_assert_eq!(bits(fit_q(&q, &w)), bits(fit_q_as_written(&q, &w)));
     }
 
     /// EQ4.P8: fit_Q(a) depends on column a only: swapping two actions swaps their fit_Q.

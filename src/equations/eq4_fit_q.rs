@@ -17,9 +17,18 @@
 //! top-$j$ means, so it lies between its worst and best $Q'$, in $[0, 1]$, and never falls
 //! when one $Q'$ rises.
 //!
-//! **Sorting** uses the total order [`f64::total_cmp`] (a stable sort, descending). Equal
-//! values are interchangeable, so how ties are ordered cannot change $Q'_s$ or the result
+//! **Sorting** uses the total order [`f64::total_cmp`], descending. Values equal in that
+//! order have the same bits, so how ties are ordered cannot change $Q'_s$ or the result
 //! (EQ4.R1).
+//!
+//! **Evaluation.** The sum runs over $j$ in order, as written, with the running top-$j$ sum
+//! added up in sorted order; terms with $w_j = 0$ are skipped. That changes no bit: such a
+//! term is $\pm 0$ (when every mean is finite, which holds when $N_s \max|Q'|$ cannot
+//! overflow; otherwise the terms are all evaluated), and a sum that starts at $+0$ never
+//! becomes $-0$, so adding $\pm 0$ leaves it unchanged. Only the $J$ largest values are
+//! needed, $J$ the last $j$ with $w_j \neq 0$: the column is partially sorted (select the
+//! top $J$, sort those) when $J < N_s$, fully sorted otherwise. The default blend has
+//! $J = N_s$; `Special` needs only the maximum.
 
 use serde::{Deserialize, Serialize};
 
@@ -102,25 +111,80 @@ pub fn weights(scheme: WeightScheme, n_states: usize) -> Vec<f64> {
 ///
 /// If `w.len()` differs from `q_norm.n_states()`.
 pub fn fit_q(q_norm: &QTable, w: &[f64]) -> Vec<f64> {
-    let n_states = q_norm.n_states();
+    let (n_states, n_actions) = (q_norm.n_states(), q_norm.n_actions());
     assert_eq!(w.len(), n_states, "eq. (4) needs one weight per state");
-    let mut column = Vec::with_capacity(n_states);
-    (0..q_norm.n_actions())
-        .map(|a| {
-            column.clear();
-            column.extend((0..n_states).map(|s| q_norm.get(s, a)));
-            // Q'_s(·, a): high → low.
-            column.sort_by(|x: &f64, y: &f64| y.total_cmp(x));
-            let mut top_sum = 0.0;
-            let mut fit = 0.0;
-            for (j, (&q, &w_j)) in column.iter().zip(w).enumerate() {
-                top_sum += q;
-                // j is 0-based here: the mean of the (j + 1) best states.
-                fit += w_j * (top_sum / (j + 1) as f64);
+    // Columns as integers in f64::total_cmp's order (its own bit map), column-major;
+    // transposed in blocks of 8 actions so that reads and writes both stay local.
+    let mut keys = vec![0i64; n_states * n_actions];
+    let mut max_abs = 0.0f64;
+    for a0 in (0..n_actions).step_by(8) {
+        let a1 = (a0 + 8).min(n_actions);
+        for s in 0..n_states {
+            for (a, &v) in (a0..a1).zip(&q_norm.row(s)[a0..a1]) {
+                keys[a * n_states + s] = total_order_key(v);
+                // NaN (not a valid Q' value) makes this NaN, so nothing is skipped.
+                max_abs = if v.abs() > max_abs || v.is_nan() {
+                    v.abs()
+                } else {
+                    max_abs
+                };
             }
-            fit
-        })
-        .collect()
+        }
+    }
+    // Skipping zero weights is exact while no top-j sum can overflow (module docs).
+    let skip_zeros = max_abs * n_states as f64 <= f64::MAX / 2.0;
+    let terms: Vec<(usize, f64)> = w
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|&(_, w_j)| !skip_zeros || w_j != 0.0)
+        .collect();
+    let top = terms.last().map_or(0, |&(j, _)| j + 1);
+    // The `top` largest of each column, ascending, at its end.
+    let rest = n_states - top;
+    for column in keys.chunks_mut(n_states) {
+        if top > 0 && rest > 0 {
+            column.select_nth_unstable(rest);
+            column[rest..].sort_unstable();
+        } else {
+            column.sort_unstable();
+        }
+    }
+    // Q'_s(i, a) = the i-th largest (0-based) of column a.
+    let q_s = |a: usize, i: usize| from_total_order_key(keys[a * n_states + n_states - 1 - i]);
+    let mut fit = vec![0.0; n_actions];
+    // Four columns at a time: four independent running sums, each in its column's order.
+    for a0 in (0..n_actions).step_by(4) {
+        let cols = a0..(a0 + 4).min(n_actions);
+        let mut top_sum = [0.0f64; 4];
+        let mut j_done = 0;
+        for &(j, w_j) in &terms {
+            for i in j_done..=j {
+                for (t, a) in top_sum.iter_mut().zip(cols.clone()) {
+                    *t += q_s(a, i);
+                }
+            }
+            j_done = j + 1;
+            for (t, a) in top_sum.iter().zip(cols.clone()) {
+                // j is 0-based here: the mean of the (j + 1) best states.
+                fit[a] += w_j * (t / (j + 1) as f64);
+            }
+        }
+    }
+    fit
+}
+
+/// The integer whose order is [`f64::total_cmp`]'s (the same bit map it uses).
+#[inline]
+fn total_order_key(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ ((((bits >> 63) as u64) >> 1) as i64)
+}
+
+/// Inverse of [`total_order_key`] (the map is an involution).
+#[inline]
+fn from_total_order_key(k: i64) -> f64 {
+    f64::from_bits((k ^ ((((k >> 63) as u64) >> 1) as i64)) as u64)
 }
 
 #[cfg(test)]
@@ -204,6 +268,19 @@ mod tests {
         ] {
             assert_eq!(ok.validate(), Ok(()));
         }
+    }
+
+    /// EQ4.R6: zero weights are skipped only when no top-j sum can overflow. Column
+    /// [1e308, 1e308] with w = e_1: the top-2 sum is +∞ and its zero-weight term 0·∞/2 is
+    /// NaN, so eq. (4) as written gives NaN, not the 1e308 of the first term alone.
+    #[test]
+    fn zero_weights_count_when_a_sum_overflows() {
+        let t = QTable::from_rows(&[vec![1e308, 0.5], vec![1e308, 0.25]]).expect("finite");
+        let fit = fit_q(&t, &weights(WeightScheme::Special, 2));
+        assert!(fit[0].is_nan(), "{fit:?}");
+        assert_eq!(fit[1], 0.5);
+        let small = QTable::from_rows(&[vec![1e300, 0.5], vec![1e300, 0.25]]).expect("finite");
+        assert_eq!(fit_q(&small, &weights(WeightScheme::Special, 2)), vec![1e300, 0.5]);
     }
 
     /// EQ4.R4: one weight per state, or a panic (a mismatch is a bug, not data).
