@@ -45,6 +45,10 @@ pub enum Command {
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
+        /// Threads for the parallel runs (seeds, sweeps, enumerations), at least 1. Default:
+        /// all cores. Results do not depend on it.
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
+        jobs: Option<usize>,
     },
     /// Print every reproduction's claims; exit non-zero if any fails or is missing.
     Verify {
@@ -55,6 +59,15 @@ pub enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+}
+
+/// `--jobs`: a thread count of at least 1.
+pub fn parse_jobs(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("must be at least 1 (the number of threads)".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("not a thread count: {e}")),
+    }
 }
 
 /// Runs the reproduction `name` (not `all`).
@@ -81,7 +94,15 @@ pub fn main_with(cli: Cli) -> ExitCode {
             out,
             resume,
             quiet,
+            jobs,
         } => {
+            // Built once, before anything runs: every parallel loop uses the global pool.
+            if let Some(n) = jobs {
+                if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+                    eprintln!("error: --jobs {n}: {e}");
+                    return ExitCode::from(2);
+                }
+            }
             let names: Vec<&str> = if name == "all" {
                 NAMES.to_vec()
             } else {
@@ -151,5 +172,29 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 ExitCode::SUCCESS
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // CLI.R1: `--jobs` takes a thread count of at least 1; 0 and non-numbers are rejected
+    // with a message naming the option; leaving it out keeps rayon's default (all cores).
+    #[test]
+    fn jobs_must_be_at_least_one() {
+        assert_eq!(parse_jobs("1"), Ok(1));
+        assert_eq!(parse_jobs("8"), Ok(8));
+        assert!(parse_jobs("0").unwrap_err().contains("at least 1"));
+        assert!(parse_jobs("-2").is_err() && parse_jobs("two").is_err());
+        let jobs = |args: &[&str]| match Cli::try_parse_from(args).map(|c| c.command) {
+            Ok(Command::Reproduce { jobs, .. }) => Ok(jobs),
+            Ok(other) => panic!("parsed as {other:?}"),
+            Err(e) => Err(e.to_string()),
+        };
+        assert_eq!(jobs(&["qdsega", "reproduce", "handstand", "--jobs", "2"]), Ok(Some(2)));
+        assert_eq!(jobs(&["qdsega", "reproduce", "handstand"]), Ok(None));
+        let err = jobs(&["qdsega", "reproduce", "handstand", "--jobs", "0"]).unwrap_err();
+        assert!(err.contains("--jobs") && err.contains("at least 1"), "{err}");
     }
 }
