@@ -58,8 +58,10 @@
 //! substeps up the grid), so its cosine is a table entry, and consecutive samples change
 //! $A$ by a fixed integer between joint stops. The screened torques differ from the exact
 //! ones by at most a bound $E$ (derived where the table is built: the rounding of both
-//! angle sums, of both cosines and of both suffix sums, times 4). A sample whose screened
-//! torques are all within the limit by more than $E$ is within it exactly; any other
+//! angle sums, of both cosines and of both suffix sums, times 4). A whole level step holds
+//! when its two ends' screened torques plus the bow its curvature allows
+//! ([`Arm::check_move`]'s whole-step test) are within the limit by more than $E$; a sample
+//! whose screened torques are all within the limit by more than $E$ holds; any other
 //! sample is recomputed with the exact formulas, which alone decide and report a blocked
 //! sample. So [`Arm::check_move`] and [`Arm::check_step`] return exactly what the formulas
 //! of [`Arm::move_samples`] and [`Arm::static_torques`] give. On the default arm
@@ -300,6 +302,9 @@ struct CosTable {
     cos: Vec<f64>,
     /// $E$: bound on |screened torque − exact torque| (see [`CosTable::new`]).
     err: f64,
+    /// $\delta^2 / 8$ ($\delta$ the level step in radians), rounded up: the curvature
+    /// factor of [`CosTable::stretch_holds`].
+    curvature: f64,
 }
 
 impl CosTable {
@@ -335,7 +340,15 @@ impl CosTable {
         let r = (p.min_deg.abs() + p.step_deg * p.levels as f64).to_radians();
         let nf = n as f64;
         let err = 4.0 * eps * w * (nf * (nf + 12.0) * r + 2.0 * nf + 4.0);
-        Some(Self { m, offset, cos, err })
+        // 1e-9 covers the rounding of this product and of the sums it multiplies.
+        let curvature = p.step_deg.to_radians().powi(2) / 8.0 * (1.0 + 1e-9);
+        Some(Self {
+            m,
+            offset,
+            cos,
+            err,
+            curvature,
+        })
     }
 
     /// Screens [`BATCH`] consecutive samples at once (independent sums, so they overlap in
@@ -392,6 +405,40 @@ impl CosTable {
             r += advance;
         }
         None
+    }
+
+    /// Screened torques of the sample at table indices `idx`, into `tau`.
+    #[inline]
+    fn torques(&self, weights: &[f64], idx: &[usize], tau: &mut [f64]) {
+        let mut s = 0.0;
+        for ((w, &i), t) in weights.iter().zip(idx).zip(tau.iter_mut()).rev() {
+            s += w * self.cos.get(i).copied().unwrap_or(f64::NAN);
+            *t = s;
+        }
+    }
+
+    /// Whether every sample of a whole level step holds, from the screened torques `start`
+    /// and `end` at its two grid configurations and the per-sample index steps `step`.
+    ///
+    /// Along the step, link $k$'s exact angle is linear in the path parameter
+    /// $\sigma \in [0, 1]$ with slope $D_k \delta$ ($D_k$ = `step[k]`, $\delta$ the level
+    /// step), so $|\tau_i''(\sigma)| \le C_i = \sum_{k \ge i} w_k D_k^2 \delta^2$ and $\tau_i$
+    /// stays within $C_i / 8$ of the chord between its ends. If
+    /// $\max(|\tilde\tau_i(0)|, |\tilde\tau_i(1)|) + C_i/8 \le$ `fast_bound` for every joint,
+    /// every exact sample in between is within the limit (the screened ends are within $E$
+    /// of the exact torques, as are the exact samples, which is what `fast_bound` leaves
+    /// room for). `false` on NaN.
+    #[inline]
+    fn stretch_holds(&self, weights: &[f64], start: &[f64], end: &[f64], step: &[isize], fast_bound: f64) -> bool {
+        let mut c = 0.0;
+        let mut ok = true;
+        for (((w, &d), a), b) in weights.iter().zip(step).zip(start).zip(end).rev() {
+            let d = d as f64;
+            c += w * d * d;
+            let bow = c * self.curvature;
+            ok &= a.abs() + bow <= fast_bound && b.abs() + bow <= fast_bound;
+        }
+        ok
     }
 
     /// The screened-test bound for the exact bound `bound`: `bound - E`, less the
@@ -727,6 +774,19 @@ impl Arm {
             idx[k] = (table.offset[k] + a).wrapping_add_signed(d);
         }
         let fast_bound = table.fast_bound(bound);
+        // The whole step at once when its ends leave room for the bow between them.
+        let mut ends = [[0.0f64; MAX_FAST_LINKS]; 2];
+        let mut at = [0usize; MAX_FAST_LINKS];
+        for (end, r) in ends.iter_mut().zip([0, m]) {
+            for ((a, &i), &d) in at[..n].iter_mut().zip(&idx[..n]).zip(&step[..n]) {
+                // idx is at r = 1.
+                *a = i.wrapping_add_signed(d.wrapping_mul(r as isize - 1));
+            }
+            table.torques(&self.weights, &at[..n], &mut end[..n]);
+        }
+        if table.stretch_holds(&self.weights, &ends[0][..n], &ends[1][..n], &step[..n], fast_bound) {
+            return None;
+        }
         table.screen(&self.weights, &mut idx[..n], &step[..n], 1..m, fast_bound, exact)
     }
 
@@ -829,6 +889,12 @@ impl Arm {
             idx[k] = table.offset[k] + acc;
         }
         let fast_bound = table.fast_bound(bound);
+        // Screened torques at the start and the end of the current level step.
+        let (mut start, mut end) = ([0.0f64; MAX_FAST_LINKS], [0.0f64; MAX_FAST_LINKS]);
+        let mut end_idx = [0usize; MAX_FAST_LINKS];
+        table.torques(&self.weights, &idx[..n], &mut start[..n]);
+        // Whether the sample at the current grid configuration is known to hold.
+        let mut known = false;
         for k in 0..=k_max {
             let mut d = 0isize;
             for (s, &dl) in step[..n].iter_mut().zip(&delta[..n]) {
@@ -837,13 +903,33 @@ impl Arm {
                 }
                 *s = d;
             }
-            let subs = if k == k_max { 1 } else { m };
-            let found = table.screen(&self.weights, &mut idx[..n], &step[..n], 0..subs, fast_bound, |r| {
-                exact(k, r)
-            });
-            if let Some(blocked) = found {
-                return blocked;
+            if k == k_max {
+                if known {
+                    break;
+                }
+                let found = table.screen(&self.weights, &mut idx[..n], &step[..n], 0..1, fast_bound, |r| {
+                    exact(k, r)
+                });
+                return found.unwrap_or(MoveCheck::Realised);
             }
+            for ((e, &i), &s) in end_idx[..n].iter_mut().zip(&idx[..n]).zip(&step[..n]) {
+                *e = i.wrapping_add_signed(s.wrapping_mul(m as isize));
+            }
+            table.torques(&self.weights, &end_idx[..n], &mut end[..n]);
+            // The whole level step at once (both ends included) when its ends leave room
+            // for the bow between them; sample by sample otherwise.
+            known = table.stretch_holds(&self.weights, &start[..n], &end[..n], &step[..n], fast_bound);
+            if known {
+                idx = end_idx;
+            } else {
+                let found = table.screen(&self.weights, &mut idx[..n], &step[..n], 0..m, fast_bound, |r| {
+                    exact(k, r)
+                });
+                if let Some(blocked) = found {
+                    return blocked;
+                }
+            }
+            std::mem::swap(&mut start, &mut end);
         }
         MoveCheck::Realised
     }
@@ -1028,5 +1114,35 @@ mod tests {
         let tie_margin = 25.5 * LIMIT_REL_TOL;
         assert!(t.err < tie_margin / 100.0, "E = {} vs tie margin {tie_margin}", t.err);
         assert_eq!(t.cos.len(), 9910);
+    }
+
+    // ARM.P15: the bow inside a level step counts. On 2 links, [5, 2] → [14, 6] at 1° has
+    // samples inside level steps whose torque exceeds both ends of their step. With the
+    // limit halfway between the ends' torque and such a sample's, the move is blocked
+    // although both ends of that step hold (a whole-step test that compared only the ends
+    // with the limit, without the bow C/8, would pass it).
+    #[test]
+    fn bow_inside_a_level_step_blocks() {
+        let a = arm(2);
+        let (from, to) = ([5u8, 2], [14u8, 6]);
+        let s = a.move_samples(&from, &to, 1.0);
+        let m = a.substeps(1.0);
+        let peak = |j: usize| a.max_abs_torque(&s[j]);
+        let (j, ends, excess) = (1..s.len() - 1)
+            .filter(|j| j % m != 0)
+            .map(|j| {
+                let ends = peak(j / m * m).max(peak((j / m + 1) * m));
+                (j, ends, peak(j) - ends)
+            })
+            .max_by(|x, y| x.2.total_cmp(&y.2))
+            .expect("interior samples");
+        assert!(excess > 1e-6, "no bow: {excess}");
+        let limit = (ends + excess / 2.0) / (1.0 + LIMIT_REL_TOL);
+        let first_bad = s.iter().position(|q| !a.holds(q, limit)).expect("sample j is over");
+        assert!(first_bad <= j);
+        match a.check_move(&from, &to, limit, 1.0) {
+            MoveCheck::Blocked { sample, .. } => assert_eq!(sample, first_bad),
+            MoveCheck::Realised => panic!("realised over the limit at sample {first_bad}"),
+        }
     }
 }
