@@ -406,6 +406,10 @@ pub fn choose(row: &[f64], exploration: Exploration, rng: &mut Rng) -> usize {
                 if k == 0 {
                     return first;
                 }
+                if ties == row.len() {
+                    // Every action ties (a fresh row): the k-th tie is action k.
+                    return k;
+                }
                 row.iter()
                     .enumerate()
                     .filter(|(_, &v)| v == best)
@@ -510,15 +514,17 @@ mod tests {
     fn choose_draws_as_written() {
         // ENG.R11: the one-pass, allocation-free `choose` picks the same action and leaves
         // the learning stream in the same state as the rule written out (three passes,
-        // stored weights), on rows full of ties (small integers, −∞) and of one length to
-        // 100, for ε-greedy and Boltzmann.
+        // stored weights), on rows full of ties (small integers, −∞, all equal) and of one
+        // length to 100, for ε-greedy and Boltzmann.
         let mut draws = rng::stream(5, 0);
         let mut a = rng::stream(6, 0);
         let mut b = a.clone();
         for case in 0..3000 {
             let len = draws.random_range(1..=100);
+            // Every fifth row a fresh one (all zeros: every action ties).
             let row: Vec<f64> = (0..len)
                 .map(|_| match draws.random_range(0..8) {
+                    _ if case % 5 == 0 => 0.0,
                     0 => f64::NEG_INFINITY,
                     k => f64::from(k % 3),
                 })
