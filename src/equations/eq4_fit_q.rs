@@ -116,23 +116,20 @@ pub fn fit_q(q_norm: &QTable, w: &[f64]) -> Vec<f64> {
     // Columns as integers in f64::total_cmp's order (its own bit map), column-major;
     // transposed in blocks of 8 actions so that reads and writes both stay local.
     let mut keys = vec![0i64; n_states * n_actions];
-    let mut max_abs = 0.0f64;
+    // The largest |Q'| as bits: for non-negative floats integer order is numeric order,
+    // and a NaN (not a valid Q' value) lies above every number, so nothing is skipped.
+    let mut max_abs_bits = 0u64;
     for a0 in (0..n_actions).step_by(8) {
         let a1 = (a0 + 8).min(n_actions);
         for s in 0..n_states {
             for (a, &v) in (a0..a1).zip(&q_norm.row(s)[a0..a1]) {
                 keys[a * n_states + s] = total_order_key(v);
-                // NaN (not a valid Q' value) makes this NaN, so nothing is skipped.
-                max_abs = if v.abs() > max_abs || v.is_nan() {
-                    v.abs()
-                } else {
-                    max_abs
-                };
+                max_abs_bits = max_abs_bits.max(v.abs().to_bits());
             }
         }
     }
     // Skipping zero weights is exact while no top-j sum can overflow (module docs).
-    let skip_zeros = max_abs * n_states as f64 <= f64::MAX / 2.0;
+    let skip_zeros = f64::from_bits(max_abs_bits) * n_states as f64 <= f64::MAX / 2.0;
     let terms: Vec<(usize, f64)> = w
         .iter()
         .copied()
@@ -150,25 +147,42 @@ pub fn fit_q(q_norm: &QTable, w: &[f64]) -> Vec<f64> {
             column.sort_unstable();
         }
     }
-    // Q'_s(i, a) = the i-th largest (0-based) of column a.
-    let q_s = |a: usize, i: usize| from_total_order_key(keys[a * n_states + n_states - 1 - i]);
+    // Q'_s(·, a) high → low is column a read backwards. Four columns at a time, so that
+    // four independent running sums (each in its own column's order) share the pipeline.
     let mut fit = vec![0.0; n_actions];
-    // Four columns at a time: four independent running sums, each in its column's order.
-    for a0 in (0..n_actions).step_by(4) {
-        let cols = a0..(a0 + 4).min(n_actions);
-        let mut top_sum = [0.0f64; 4];
-        let mut j_done = 0;
+    let mut groups = keys.chunks_exact(4 * n_states);
+    for (group, out) in (&mut groups).zip(fit.chunks_exact_mut(4)) {
+        let (c0, rest) = group.split_at(n_states);
+        let (c1, rest) = rest.split_at(n_states);
+        let (c2, c3) = rest.split_at(n_states);
+        let (mut t, mut f) = ([0.0f64; 4], [0.0f64; 4]);
+        let mut i = 0;
         for &(j, w_j) in &terms {
-            for i in j_done..=j {
-                for (t, a) in top_sum.iter_mut().zip(cols.clone()) {
-                    *t += q_s(a, i);
-                }
+            while i <= j {
+                let at = n_states - 1 - i;
+                t[0] += from_total_order_key(c0[at]);
+                t[1] += from_total_order_key(c1[at]);
+                t[2] += from_total_order_key(c2[at]);
+                t[3] += from_total_order_key(c3[at]);
+                i += 1;
             }
-            j_done = j + 1;
-            for (t, a) in top_sum.iter().zip(cols.clone()) {
-                // j is 0-based here: the mean of the (j + 1) best states.
-                fit[a] += w_j * (t / (j + 1) as f64);
+            // j is 0-based here: the mean of the (j + 1) best states.
+            let d = (j + 1) as f64;
+            for (f, t) in f.iter_mut().zip(&t) {
+                *f += w_j * (t / d);
             }
+        }
+        out.copy_from_slice(&f);
+    }
+    let done = n_actions - n_actions % 4;
+    for (column, out) in groups.remainder().chunks_exact(n_states).zip(&mut fit[done..]) {
+        let (mut t, mut i) = (0.0, 0);
+        for &(j, w_j) in &terms {
+            while i <= j {
+                t += from_total_order_key(column[n_states - 1 - i]);
+                i += 1;
+            }
+            *out += w_j * (t / (j + 1) as f64);
         }
     }
     fit
