@@ -17,9 +17,18 @@
 //! top-$j$ means, so it lies between its worst and best $Q'$, in $[0, 1]$, and never falls
 //! when one $Q'$ rises.
 //!
-//! **Sorting** uses the total order [`f64::total_cmp`] (a stable sort, descending). Equal
-//! values are interchangeable, so how ties are ordered cannot change $Q'_s$ or the result
+//! **Sorting** uses the total order [`f64::total_cmp`], descending. Values equal in that
+//! order have the same bits, so how ties are ordered cannot change $Q'_s$ or the result
 //! (EQ4.R1).
+//!
+//! **Evaluation.** The sum runs over $j$ in order, as written, with the running top-$j$ sum
+//! added up in sorted order; terms with $w_j = 0$ are skipped. That changes no bit: such a
+//! term is $\pm 0$ (when every mean is finite, which holds when $N_s \max|Q'|$ cannot
+//! overflow; otherwise the terms are all evaluated), and a sum that starts at $+0$ never
+//! becomes $-0$, so adding $\pm 0$ leaves it unchanged. Only the $J$ largest values are
+//! needed, $J$ the last $j$ with $w_j \neq 0$: the column is partially sorted (select the
+//! top $J$, sort those) when $J < N_s$, fully sorted otherwise. The default blend has
+//! $J = N_s$; `Special` needs only the maximum.
 
 use serde::{Deserialize, Serialize};
 
@@ -102,25 +111,94 @@ pub fn weights(scheme: WeightScheme, n_states: usize) -> Vec<f64> {
 ///
 /// If `w.len()` differs from `q_norm.n_states()`.
 pub fn fit_q(q_norm: &QTable, w: &[f64]) -> Vec<f64> {
-    let n_states = q_norm.n_states();
+    let (n_states, n_actions) = (q_norm.n_states(), q_norm.n_actions());
     assert_eq!(w.len(), n_states, "eq. (4) needs one weight per state");
-    let mut column = Vec::with_capacity(n_states);
-    (0..q_norm.n_actions())
-        .map(|a| {
-            column.clear();
-            column.extend((0..n_states).map(|s| q_norm.get(s, a)));
-            // Q'_s(·, a): high → low.
-            column.sort_by(|x: &f64, y: &f64| y.total_cmp(x));
-            let mut top_sum = 0.0;
-            let mut fit = 0.0;
-            for (j, (&q, &w_j)) in column.iter().zip(w).enumerate() {
-                top_sum += q;
-                // j is 0-based here: the mean of the (j + 1) best states.
-                fit += w_j * (top_sum / (j + 1) as f64);
+    // Columns as integers in f64::total_cmp's order (its own bit map), column-major;
+    // transposed in blocks of 8 actions so that reads and writes both stay local.
+    let mut keys = vec![0i64; n_states * n_actions];
+    // The largest |Q'| as bits: for non-negative floats integer order is numeric order,
+    // and a NaN (not a valid Q' value) lies above every number, so nothing is skipped.
+    let mut max_abs_bits = 0u64;
+    for a0 in (0..n_actions).step_by(8) {
+        let a1 = (a0 + 8).min(n_actions);
+        for s in 0..n_states {
+            for (a, &v) in (a0..a1).zip(&q_norm.row(s)[a0..a1]) {
+                keys[a * n_states + s] = total_order_key(v);
+                max_abs_bits = max_abs_bits.max(v.abs().to_bits());
             }
-            fit
-        })
-        .collect()
+        }
+    }
+    // Skipping zero weights is exact while no top-j sum can overflow (module docs).
+    let skip_zeros = f64::from_bits(max_abs_bits) * n_states as f64 <= f64::MAX / 2.0;
+    let terms: Vec<(usize, f64)> = w
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|&(_, w_j)| !skip_zeros || w_j != 0.0)
+        .collect();
+    let top = terms.last().map_or(0, |&(j, _)| j + 1);
+    // The `top` largest of each column, ascending, at its end.
+    let rest = n_states - top;
+    for column in keys.chunks_mut(n_states) {
+        if top > 0 && rest > 0 {
+            column.select_nth_unstable(rest);
+            column[rest..].sort_unstable();
+        } else {
+            column.sort_unstable();
+        }
+    }
+    // Q'_s(·, a) high → low is column a read backwards. Four columns at a time, so that
+    // four independent running sums (each in its own column's order) share the pipeline.
+    let mut fit = vec![0.0; n_actions];
+    let mut groups = keys.chunks_exact(4 * n_states);
+    for (group, out) in (&mut groups).zip(fit.chunks_exact_mut(4)) {
+        let (c0, rest) = group.split_at(n_states);
+        let (c1, rest) = rest.split_at(n_states);
+        let (c2, c3) = rest.split_at(n_states);
+        let (mut t, mut f) = ([0.0f64; 4], [0.0f64; 4]);
+        let mut i = 0;
+        for &(j, w_j) in &terms {
+            while i <= j {
+                let at = n_states - 1 - i;
+                t[0] += from_total_order_key(c0[at]);
+                t[1] += from_total_order_key(c1[at]);
+                t[2] += from_total_order_key(c2[at]);
+                t[3] += from_total_order_key(c3[at]);
+                i += 1;
+            }
+            // j is 0-based here: the mean of the (j + 1) best states.
+            let d = (j + 1) as f64;
+            for (f, t) in f.iter_mut().zip(&t) {
+                *f += w_j * (t / d);
+            }
+        }
+        out.copy_from_slice(&f);
+    }
+    let done = n_actions - n_actions % 4;
+    for (column, out) in groups.remainder().chunks_exact(n_states).zip(&mut fit[done..]) {
+        let (mut t, mut i) = (0.0, 0);
+        for &(j, w_j) in &terms {
+            while i <= j {
+                t += from_total_order_key(column[n_states - 1 - i]);
+                i += 1;
+            }
+            *out += w_j * (t / (j + 1) as f64);
+        }
+    }
+    fit
+}
+
+/// The integer whose order is [`f64::total_cmp`]'s (the same bit map it uses).
+#[inline]
+fn total_order_key(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ ((((bits >> 63) as u64) >> 1) as i64)
+}
+
+/// Inverse of [`total_order_key`] (the map is an involution).
+#[inline]
+fn from_total_order_key(k: i64) -> f64 {
+    f64::from_bits((k ^ ((((k >> 63) as u64) >> 1) as i64)) as u64)
 }
 
 #[cfg(test)]
@@ -204,6 +282,19 @@ mod tests {
         ] {
             assert_eq!(ok.validate(), Ok(()));
         }
+    }
+
+    /// EQ4.R6: zero weights are skipped only when no top-j sum can overflow. Column
+    /// [1e308, 1e308] with w = e_1: the top-2 sum is +∞ and its zero-weight term 0·∞/2 is
+    /// NaN, so eq. (4) as written gives NaN, not the 1e308 of the first term alone.
+    #[test]
+    fn zero_weights_count_when_a_sum_overflows() {
+        let t = QTable::from_rows(&[vec![1e308, 0.5], vec![1e308, 0.25]]).expect("finite");
+        let fit = fit_q(&t, &weights(WeightScheme::Special, 2));
+        assert!(fit[0].is_nan(), "{fit:?}");
+        assert_eq!(fit[1], 0.5);
+        let small = QTable::from_rows(&[vec![1e300, 0.5], vec![1e300, 0.25]]).expect("finite");
+        assert_eq!(fit_q(&small, &weights(WeightScheme::Special, 2)), vec![1e300, 0.5]);
     }
 
     /// EQ4.R4: one weight per state, or a panic (a mismatch is a bug, not data).
