@@ -263,6 +263,8 @@ pub enum StudySpec {
     },
     /// The planner's fewest moves at the paper-literal limit.
     Witness,
+    /// Bounds on the critical limit (for the curve's figure).
+    Bounds,
     /// The reduced arm's BFS optimum.
     ReducedOptimum,
     /// The reduced arm under the reduced study's arm, with `seed`.
@@ -281,6 +283,8 @@ pub enum StudyRecord {
     Witness(Option<usize>),
     /// The reduced arm's BFS optimum.
     Optimum(Option<usize>),
+    /// The proven lower bound and the planner's upper bound on the critical limit, m g l.
+    Bounds(f64, Option<f64>),
     /// A reduced-arm QDSEGA run.
     Reduced(ReducedSeed),
 }
@@ -486,6 +490,7 @@ impl Plan for StudyPlan {
             );
         }
         v.push(StudySpec::Witness);
+        v.push(StudySpec::Bounds);
         v.push(StudySpec::ReducedOptimum);
         v.extend(
             self.cfg
@@ -517,6 +522,7 @@ impl Plan for StudyPlan {
             StudySpec::Curve { limit, seed } => format!("curve at {} seed {seed}", self.cfg.curve.limits[*limit]),
             StudySpec::CurveWitness { limit } => format!("witness at {}", self.cfg.curve.limits[*limit]),
             StudySpec::Witness => "witness at the handstand's limit".into(),
+            StudySpec::Bounds => "bounds on the critical limit".into(),
             StudySpec::ReducedOptimum => "reduced-arm BFS".into(),
             StudySpec::Reduced { seed } => format!("reduced arm seed {seed}"),
         }
@@ -567,6 +573,20 @@ impl Plan for StudyPlan {
                 let floor = lower_bound(&arm, l, 1e-3);
                 let (w, _) = find_witness(&arm, l, cfg.max_step_deg, &self.cfg.witness, floor);
                 Ok(StudyRecord::Witness(w.map(|w| w.moves.len() - 1)))
+            }
+            StudySpec::Bounds => {
+                let cfg = &self.arms[self.arm_index(&self.cfg.literal)];
+                let arm = Arm::new(&cfg.arm);
+                let l = arm.torque_limit(&cfg.reference);
+                let lower = lower_bound(&arm, l, 1e-3);
+                let b = crate::reachable::repro::critical_upper_bound(
+                    &arm,
+                    l,
+                    lower,
+                    cfg.max_step_deg,
+                    &crate::reachable::repro::Bisect::default(),
+                );
+                Ok(StudyRecord::Bounds(lower, b.upper_bound))
             }
             StudySpec::ReducedOptimum => {
                 let r = &self.cfg.reduced;
@@ -626,6 +646,7 @@ impl Plan for StudyPlan {
         let mut optimum = None;
         let mut reduced = Vec::new();
         let mut curve_witness = vec![None; self.cfg.curve.limits.len()];
+        let mut bounds = (0.0, None);
         for (i, (spec, rec)) in specs.iter().zip(records).enumerate() {
             match (spec, rec) {
                 (StudySpec::Arm { .. }, StudyRecord::Run(r)) => rows.push(RunRow {
@@ -639,6 +660,7 @@ impl Plan for StudyPlan {
                 }),
                 (StudySpec::CurveWitness { limit }, StudyRecord::Witness(w)) => curve_witness[*limit] = Some(*w),
                 (StudySpec::Witness, StudyRecord::Witness(w)) => fewest = *w,
+                (StudySpec::Bounds, StudyRecord::Bounds(lo, hi)) => bounds = (*lo, *hi),
                 (StudySpec::ReducedOptimum, StudyRecord::Optimum(o)) => optimum = *o,
                 (StudySpec::Reduced { .. }, StudyRecord::Reduced(r)) => reduced.push(r.clone()),
                 _ => return Err(ReproError::Other(format!("run {i}: record of the wrong kind"))),
@@ -768,7 +790,10 @@ impl Plan for StudyPlan {
             })
             .collect();
         write_csv(&dir.join("curve.csv"), &curve_rows)?;
-        write_text(&dir.join("curve.svg"), &curve_figure(&self.cfg.curve.arm, &curve_rows)?)?;
+        write_text(
+            &dir.join("curve.svg"),
+            &curve_figure(&self.cfg.curve.arm, &curve_rows, bounds)?,
+        )?;
 
         let r = &self.cfg.reduced;
         let arm = Arm::new(&ArmParams::with_links(r.n_links));
@@ -816,7 +841,20 @@ struct ArmFewest {
     planner_fewest: Option<usize>,
 }
 
-fn curve_figure(arm: &str, rows: &[CurveRow]) -> Result<String, ReproError> {
+fn curve_figure(arm: &str, rows: &[CurveRow], bounds: (f64, Option<f64>)) -> Result<String, ReproError> {
+    let vertical = |x: f64| vec![[x, 0.0], [x, 1.05]];
+    let mut extra = vec![Series::new(
+        format!("proven lower bound on the critical limit ({:.2})", bounds.0),
+        vertical(bounds.0),
+        Style::Dotted,
+    )];
+    if let Some(u) = bounds.1 {
+        extra.push(Series::new(
+            format!("planner's upper bound on the critical limit ({u:.2})"),
+            vertical(u),
+            Style::Dashed,
+        ));
+    }
     let band = plot::Band {
         name: "95% Wilson interval".into(),
         x: rows.iter().map(|r| r.torque_limit).collect(),
@@ -840,7 +878,10 @@ fn curve_figure(arm: &str, rows: &[CurveRow]) -> Result<String, ReproError> {
                     .collect(),
                 Style::Circles,
             ),
-        ],
+        ]
+        .into_iter()
+        .chain(extra)
+        .collect::<Vec<_>>(),
         &[band],
     )?)
 }

@@ -14,19 +14,22 @@ fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
 
 #[test]
 fn the_embedded_default_is_valid_and_equals_default() {
-    // CFG.R1: the shipped config parses, validates, and says what `Default` says, so a file
-    // that gives only what it changes means "the shipped setting, changed there".
+    // CFG.R1: the shipped config parses and validates, and merging an empty file onto it
+    // changes nothing; `HandstandConfig::default()` is the paper-literal variant.
     let cfg: HandstandConfig = config::parse("config.ron", DEFAULT_CONFIG).unwrap();
-    assert_eq!(cfg, HandstandConfig::default());
+    let merged: HandstandConfig = config::parse_onto("empty.ron", "()", DEFAULT_CONFIG).unwrap();
+    assert_eq!(cfg, merged);
+    let literal: HandstandConfig = config::parse("paper_literal.ron", qdsega::study::PAPER_LITERAL).unwrap();
+    assert_eq!(literal, HandstandConfig::default());
 }
 
 #[test]
 fn a_partial_file_changes_only_what_it_gives() {
-    // CFG.R2: `#[serde(default)]` at every level.
+    // CFG.R2: a file merged onto the shipped preset changes only what it gives, at any depth.
     let dir = tempfile::tempdir().unwrap();
     let p = write(dir.path(), "partial.ron", "(qdsega: (learning: (alpha: 0.25)))");
-    let cfg: HandstandConfig = config::load(&p).unwrap();
-    let mut expected = HandstandConfig::default();
+    let cfg: HandstandConfig = config::load_onto(&p, DEFAULT_CONFIG).unwrap();
+    let mut expected: HandstandConfig = config::parse("config.ron", DEFAULT_CONFIG).unwrap();
     expected.qdsega.learning.alpha = 0.25;
     assert_eq!(cfg, expected);
 }
@@ -114,8 +117,11 @@ fn a_missing_file_names_its_path() {
 
 #[test]
 fn the_embedded_reachable_config_is_valid_and_equals_default() {
-    // CFG.R8: the same for the reachable reproduction.
+    // CFG.R8: the shipped reachable config parses and validates, and its reduced-arm
+    // learner is the shipped handstand config's (the study's best arm).
     use qdsega::reachable::repro::{ReachableConfig, DEFAULT_CONFIG as REACHABLE};
     let cfg: ReachableConfig = config::parse("config.ron", REACHABLE).unwrap();
-    assert_eq!(cfg, ReachableConfig::default());
+    let hs: HandstandConfig = config::parse("config.ron", DEFAULT_CONFIG).unwrap();
+    assert_eq!(cfg.qdsega, hs.qdsega);
+    assert_eq!(cfg.task.shaping, hs.task.shaping);
 }

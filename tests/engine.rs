@@ -173,3 +173,62 @@ fn the_toy_task_is_learned() {
         .count();
     assert!(solved >= 7, "solved {solved} of 10");
 }
+
+/// Reports, for the lens test, whether a grid move would be realised (the body's own rule),
+/// counting nothing the learner sees.
+struct GridOracle;
+
+impl qdsega::engine::MoveOracle for GridOracle {
+    fn realised(&mut self, from: &[u8], to: &[u8]) -> bool {
+        let d: i32 = from
+            .iter()
+            .zip(to)
+            .map(|(a, b)| (i32::from(*a) - i32::from(*b)).abs())
+            .sum();
+        d <= 2
+    }
+    fn is_goal(&self, levels: &[u8]) -> bool {
+        levels == [4, 4]
+    }
+    fn progress(&self, levels: &[u8]) -> f64 {
+        f64::from(levels[0] + levels[1])
+    }
+}
+
+struct GridLens;
+
+impl qdsega::engine::Lens for GridLens {
+    fn diagnose(
+        &mut self,
+        space: &qdsega::engine::Space,
+        _b: &qdsega::engine::Behaviour,
+    ) -> qdsega::engine::SubsetDiagnosis {
+        qdsega::engine::lens::closed_subset(space, &mut GridOracle)
+    }
+}
+
+#[test]
+fn the_lens_changes_no_learning_result() {
+    // ENG.R13: a run watched by the lens equals the same run without it in every record
+    // (but the lens's columns), every population and both random streams.
+    let mut plain = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(8), 21);
+    plain.run(&mut []).unwrap();
+    let mut watched = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(8), 21).with_lens(Box::new(GridLens));
+    watched.run(&mut []).unwrap();
+    let (a, b) = (plain.state(), watched.state());
+    assert!(b.records.iter().all(|r| r.subset.is_some()));
+    let stripped: Vec<_> = b
+        .records
+        .iter()
+        .cloned()
+        .map(|mut r| {
+            r.subset = None;
+            r
+        })
+        .collect();
+    assert_eq!(a.records, stripped);
+    assert_eq!(
+        (&a.population, &a.rng_ga, &a.rng_learning),
+        (&b.population, &b.rng_ga, &b.rng_learning)
+    );
+}

@@ -62,6 +62,10 @@ fn arms_are_the_paper_literal_config_with_their_changes() {
     assert_eq!(arm_config(&best.changes).unwrap(), shipped);
     let lit = study.arms.iter().find(|a| a.name == study.literal).unwrap();
     assert_eq!(arm_config(&lit.changes).unwrap(), literal);
+    // Run with --config (merged onto the shipped best config), the variant is still the
+    // paper-literal config: it gives every field.
+    let via_cli: HandstandConfig = config::parse_onto("paper_literal.ron", PAPER_LITERAL, SHIPPED).unwrap();
+    assert_eq!(via_cli, literal);
 }
 
 fn row(role: &str, reached: bool, moves: usize) -> RunRow {

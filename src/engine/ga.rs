@@ -222,6 +222,52 @@ mod tests {
     }
 
     #[test]
+    fn immigrants_are_drawn_as_the_first_population() {
+        // GA.R6: with `immigrants` u, the last round(u · P) individuals of the next population
+        // are a fresh first population (here: copies of the initial state, gene rate 0); with
+        // u = 0 none are.
+        let params = GaParams {
+            population: 10,
+            elite: 1,
+            immigrants: 0.3,
+            initial: InitialPopulation::AroundInitial { gene_rate: 0.0 },
+            mutation_rate: 1.0,
+            ..Default::default()
+        };
+        let pop = vec![vec![1u8, 1]; 4];
+        let next = next_population(&params, &pop, &[1.0; 4], 3, &[], &[0, 0], &mut stream(8, 0));
+        assert_eq!(next.len(), 10);
+        assert!(next[7..].iter().all(|g| g == &vec![0u8, 0]), "{next:?}");
+        // Without immigrants the initial state plays no part: two different ones give the
+        // same next population.
+        let no = GaParams {
+            immigrants: 0.0,
+            ..params.clone()
+        };
+        let a = next_population(&no, &pop, &[1.0; 4], 3, &[], &[0, 0], &mut stream(8, 0));
+        let b = next_population(&no, &pop, &[1.0; 4], 3, &[], &[2, 2], &mut stream(8, 0));
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn a_mixed_first_population_splits_by_share() {
+        // GA.R7: `Mixed { uniform: u, gene_rate }` draws P − round(u · P) individuals around the
+        // initial state, then round(u · P) uniformly.
+        let params = GaParams {
+            population: 10,
+            initial: InitialPopulation::Mixed {
+                uniform: 0.3,
+                gene_rate: 0.0,
+            },
+            ..Default::default()
+        };
+        let pop = initial_population(&params, &[5, 5, 5, 5, 5, 5, 5, 5], 19, &mut stream(2, 0));
+        assert_eq!(pop.len(), 10);
+        assert!(pop[..7].iter().all(|g| g == &vec![5u8; 8]));
+        assert!(pop[7..].iter().all(|g| g != &vec![5u8; 8]), "{pop:?}");
+    }
+
+    #[test]
     fn tournament_prefers_the_fitter() {
         // GA.R3: a tournament of size 4 over fitness [0, 1] picks index 1 with probability
         // 1 − (1/2)^4 = 15/16.

@@ -851,7 +851,7 @@ mod tests {
 
     #[test]
     fn the_plan_lists_figure_seeds_witnesses_and_sweep() {
-        // HS.R10: run-set order: figure, the seeds of the rates, then per sweep limit its
+        // HS.R12: run-set order: figure, the seeds of the rates, then per sweep limit its
         // witness and its seeds.
         let cfg: HandstandConfig = crate::config::parse(
             "t",

@@ -74,7 +74,7 @@ pub fn run_one(
 
 /// A rough cost of one run of `cfg` on one core ([`crate::runset::Plan::cost`]): the
 /// Q-learning steps and the fitness and lens work on an N_s × N_a table per generation,
-/// calibrated on the shipped config (about 0.5–1.5 s per run on this machine), and the
+/// calibrated on the study (1 112 runs of the paper-literal and best configs in about 250 CPU-seconds on this machine), and the
 /// memory of the table, the learner's memo and the lens's memo.
 pub fn cost(cfg: &HandstandConfig) -> crate::runset::RunCost {
     let ga = &cfg.qdsega.ga;
@@ -83,7 +83,7 @@ pub fn cost(cfg: &HandstandConfig) -> crate::runset::RunCost {
     let steps = g * lp.episodes as f64 * lp.max_steps as f64;
     let n = cfg.arm.n_links as f64;
     crate::runset::RunCost {
-        seconds: steps * 1.5e-6 * n / 10.0 + g * p * p * 6e-7,
+        seconds: steps * 0.5e-6 * n / 10.0 + g * p * p * 2e-7,
         bytes: 8.0 * (p + 1.0) * p * 3.0 + 80.0 * steps.min(1e9) + 40.0 * g * p * p,
     }
 }

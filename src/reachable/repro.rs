@@ -571,46 +571,8 @@ impl ReachablePlan {
 
     fn bisect(&self) -> BisectRecord {
         let (arm, limit) = self.handstand_arm();
-        let h = self.cfg.max_step_deg;
-        let b = &self.cfg.bisect;
-        let found = |at: f64| {
-            b.joints.iter().find_map(|&joints| {
-                let p = witness::plan(
-                    &arm,
-                    at,
-                    h,
-                    &PlannerParams {
-                        max_joints: joints,
-                        ..b.planner
-                    },
-                );
-                p.path.map(|path| witness::merge(&arm, &path, at, h).len() - 1)
-            })
-        };
-        let mut calls = Vec::new();
-        let mut lo = lower_bound(&arm, limit, self.cfg.lower_bound_tolerance);
-        let mut hi = limit;
-        let mut best = found(hi).map(|m| (hi, m));
-        calls.push((hi, best.is_some()));
-        if best.is_some() {
-            while hi - lo > b.tolerance {
-                let mid = 0.5 * (lo + hi);
-                let f = found(mid);
-                calls.push((mid, f.is_some()));
-                match f {
-                    Some(m) => {
-                        hi = mid;
-                        best = Some((mid, m));
-                    }
-                    None => lo = mid,
-                }
-            }
-        }
-        BisectRecord {
-            calls,
-            upper_bound: best.map(|b| b.0),
-            upper_bound_moves: best.map(|b| b.1),
-        }
+        let lower = lower_bound(&arm, limit, self.cfg.lower_bound_tolerance);
+        critical_upper_bound(&arm, limit, lower, self.cfg.max_step_deg, &self.cfg.bisect)
     }
 
     /// The summary of all records, in run-set order.
@@ -916,6 +878,51 @@ impl Plan for ReachablePlan {
         let s: Summary = ron::from_str(&text)
             .map_err(|e| ReproError::Other(format!("{}: unreadable: {e}", dir.join("summary.ron").display())))?;
         Ok(self.judge(&s))
+    }
+}
+
+/// Bisects from `limit` down to `lower` (a proven lower bound) for the smallest limit at
+/// which the planner finds a handstand: an upper bound on the critical limit. The planner
+/// is a heuristic (not monotone in the limit), so every call is recorded and the bound is
+/// the smallest limit found.
+pub fn critical_upper_bound(arm: &Arm, limit: f64, lower: f64, max_step_deg: f64, b: &Bisect) -> BisectRecord {
+    let found = |at: f64| {
+        b.joints.iter().find_map(|&joints| {
+            let p = witness::plan(
+                arm,
+                at,
+                max_step_deg,
+                &PlannerParams {
+                    max_joints: joints,
+                    ..b.planner
+                },
+            );
+            p.path
+                .map(|path| witness::merge(arm, &path, at, max_step_deg).len() - 1)
+        })
+    };
+    let mut calls = Vec::new();
+    let (mut lo, mut hi) = (lower, limit);
+    let mut best = found(hi).map(|m| (hi, m));
+    calls.push((hi, best.is_some()));
+    if best.is_some() {
+        while hi - lo > b.tolerance {
+            let mid = 0.5 * (lo + hi);
+            let f = found(mid);
+            calls.push((mid, f.is_some()));
+            match f {
+                Some(m) => {
+                    hi = mid;
+                    best = Some((mid, m));
+                }
+                None => lo = mid,
+            }
+        }
+    }
+    BisectRecord {
+        calls,
+        upper_bound: best.map(|b| b.0),
+        upper_bound_moves: best.map(|b| b.1),
     }
 }
 

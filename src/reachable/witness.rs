@@ -442,33 +442,6 @@ pub fn peak_torque(arm: &Arm, moves: &[Vec<u8>], max_step_deg: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Bisects the limit in `[lo, hi]` for the smallest at which [`plan`] finds a path, to
-/// absolute width `tol`. Returns `(failed, found, plan at found)`; `None` if the planner
-/// finds no path even at `hi`.
-pub fn bisect_limit(
-    arm: &Arm,
-    max_step_deg: f64,
-    params: &PlannerParams,
-    lo: f64,
-    hi: f64,
-    tol: f64,
-) -> Option<(f64, f64, Plan)> {
-    let mut best = plan(arm, hi, max_step_deg, params);
-    best.path.as_ref()?;
-    let (mut lo, mut hi) = (lo, hi);
-    while hi - lo > tol {
-        let mid = 0.5 * (lo + hi);
-        let p = plan(arm, mid, max_step_deg, params);
-        if p.path.is_some() {
-            hi = mid;
-            best = p;
-        } else {
-            lo = mid;
-        }
-    }
-    Some((lo, hi, best))
-}
-
 /// Whether some grid configuration with $q_1 = 0°$ might be held under `limit`: `false`
 /// proves that none is (module docs). Needs a level step that divides 360° (absolute angles
 /// are then tracked modulo a turn); otherwise it answers `true` (no proof).
@@ -559,6 +532,7 @@ mod tests {
     use super::*;
     use crate::handstand::arm::ArmParams;
 
+    // WIT.R8: packing and the enumeration of unit-step directions.
     #[test]
     fn pack_round_trips() {
         let c = vec![0u8, 18, 9, 3, 17, 1, 2, 5, 9, 12];
