@@ -798,6 +798,7 @@ pub fn verify_dir<P: Plan>(dir: &Path, plan_of: impl Fn(&str) -> Result<P, Repro
 mod tests {
     use super::*;
 
+    // RUN.R5: K/N with 1 ≤ K ≤ N.
     #[test]
     fn shards_parse() {
         assert_eq!(parse_shard("3/8"), Ok((3, 8)));
@@ -808,19 +809,18 @@ mod tests {
 
     #[test]
     fn a_live_lock_refuses_and_a_dead_one_is_taken_over() {
+        // RUN.R6: a second writer is refused, also from this process; pid 1 is always alive;
+        // a pid that cannot exist is stale and its lock is taken over.
         let dir = tempfile::tempdir().unwrap();
         let a = DirLock::acquire(dir.path()).unwrap();
-        // Our own pid holds it; pretend another live process does (pid 1 is always alive).
+        let locked = |r: Result<DirLock, ReproError>| matches!(r, Err(ReproError::Run(RunError::Locked { .. })));
+        assert!(locked(DirLock::acquire(dir.path())));
         std::fs::write(dir.path().join(LOCK), "1").unwrap();
-        assert!(matches!(
-            DirLock::acquire(dir.path()),
-            Err(ReproError::Run(RunError::Locked { .. }))
-        ));
-        // A pid that cannot exist is stale.
+        assert!(locked(DirLock::acquire(dir.path())));
         std::fs::write(dir.path().join(LOCK), "4000000000").unwrap();
         let b = DirLock::acquire(dir.path()).unwrap();
-        drop(a);
         drop(b);
         assert!(!dir.path().join(LOCK).exists());
+        drop(a);
     }
 }

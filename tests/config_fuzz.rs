@@ -114,6 +114,7 @@ fn check<T: DeserializeOwned + Validate>(
 proptest! {
     #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
 
+    // BAD.R4
     #[test]
     fn the_handstand_config(e in edits()) {
         check::<qdsega::handstand::repro::HandstandConfig>(qdsega::handstand::repro::DEFAULT_CONFIG, &e, |cfg| {
@@ -125,16 +126,19 @@ proptest! {
         })?;
     }
 
+    // BAD.R4
     #[test]
     fn the_reachable_config(e in edits()) {
         check::<qdsega::reachable::repro::ReachableConfig>(qdsega::reachable::repro::DEFAULT_CONFIG, &e, |_| {})?;
     }
 
+    // BAD.R4
     #[test]
     fn the_snake_config(e in edits()) {
         check::<qdsega::snake::repro::SnakeConfig>(qdsega::snake::repro::DEFAULT_CONFIG, &e, |_| {})?;
     }
 
+    // BAD.R4
     #[test]
     fn the_study_config(e in edits()) {
         check::<qdsega::study::StudyConfig>(qdsega::study::DEFAULT_CONFIG, &e, |cfg| {

@@ -233,26 +233,46 @@ fn merging_incomplete_or_mismatched_shards_is_refused() {
     assert!(!out.join("handstand/run.ron").exists());
 }
 
+const LONGER: &str = "(
+    qdsega: (learning: (episodes: 40), ga: (population: 30, generations: 30)),
+    seeds: (first: 1, count: 6),
+    sweep: (references: [FirstKHorizontal(k: 3)], seeds: 2),
+    witness: (planner: (max_expansions: 200), joints: [2], margins: [1.0]),
+)";
+
 #[test]
 fn an_interrupted_run_resumes_to_the_uninterrupted_result() {
-    // RUN.R3: half the runs finished (as a killed run leaves them) and the figure run
-    // checkpointed after generation 2: `--resume` finishes the rest and writes exactly what
-    // an uninterrupted run writes; it removes the work directory and the checkpoint.
+    // RUN.R3: a run killed (SIGKILL) while its figure run is part-way, resumed, writes exactly
+    // what an uninterrupted run writes; it removes the work directory and the checkpoint;
+    // resuming a finished run is a no-op that says so.
     let root = tempfile::tempdir().unwrap();
-    run(Name::Handstand, SMALL_HANDSTAND, &root.path().join("whole"));
+    run(Name::Handstand, LONGER, &root.path().join("whole"));
     let part = root.path().join("part");
-    let mut opts = options(SMALL_HANDSTAND, &part);
-    opts.shard = Some((2, 2));
-    qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap();
-    std::fs::remove_file(part.join("handstand/shard.ron")).unwrap();
-    // The figure run (index 0) of shard 1 was "killed" after generation 2.
-    let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
-    let mut two = cfg.clone();
-    two.qdsega.ga.generations = 2;
+    let opts = options(LONGER, &part);
+    let cfg_file = opts.config.clone().unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_qdsega"))
+        .args(["reproduce", "handstand", "-q", "--jobs", "1", "--out"])
+        .arg(&part)
+        .arg("--config")
+        .arg(&cfg_file)
+        .spawn()
+        .unwrap();
     let cp = qdsega::runset::checkpoint_path(&part.join("handstand"), 0);
-    run_one(&two, &cfg.reference, cfg.seed, Some(&cp)).unwrap();
-    assert!(cp.exists());
-    let mut opts = options(SMALL_HANDSTAND, &part);
+    let t = std::time::Instant::now();
+    while !cp.exists() && t.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+    assert!(
+        cp.exists() || part.join("handstand/work/runs/00000.ron").exists(),
+        "killed before the figure run began"
+    );
+    assert!(
+        !part.join("handstand/run.ron").exists(),
+        "the run finished before it was killed"
+    );
+    let mut opts = options(LONGER, &part);
     opts.resume = true;
     assert!(matches!(
         qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap(),
@@ -262,11 +282,29 @@ fn an_interrupted_run_resumes_to_the_uninterrupted_result() {
         files(&part.join("handstand")),
         files(&root.path().join("whole/handstand"))
     );
-    // Resuming a finished run is a no-op that says so.
+    assert!(!cp.exists() && !part.join("handstand/work").exists());
     assert!(matches!(
         qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap(),
         Outcome::AlreadyFinished(_)
     ));
+}
+
+#[test]
+fn a_checkpoint_of_another_config_or_seed_is_refused() {
+    // RUN.R11: a checkpoint records the config and seed it belongs to; resuming it under
+    // another is refused with a clear error.
+    let dir = tempfile::tempdir().unwrap();
+    let cp = dir.path().join("cp.ron");
+    let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
+    run_one(&cfg, &cfg.reference, 3, Some(&cp)).unwrap();
+    let e = run_one(&cfg, &cfg.reference, 4, Some(&cp)).unwrap_err().to_string();
+    assert!(e.contains("another config or seed"), "{e}");
+    let mut other = cfg.clone();
+    other.qdsega.ga.population = 21;
+    let e = run_one(&other, &cfg.reference, 3, Some(&cp)).unwrap_err().to_string();
+    assert!(e.contains("another config or seed"), "{e}");
+    // The same config and seed resume (here: a finished run, nothing left to do).
+    assert!(run_one(&cfg, &cfg.reference, 3, Some(&cp)).is_ok());
 }
 
 #[test]

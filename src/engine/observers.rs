@@ -74,3 +74,33 @@ impl Observer for Checkpoint {
         write_atomic(&self.path, text.as_bytes()).map_err(|e| ObserverError(Box::new(e)))
     }
 }
+
+/// A saved run with the tag of what it belongs to (a digest of the config and the seed).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Tagged {
+    /// What the run belongs to.
+    pub tag: String,
+    /// The state after the last generation run.
+    pub state: RunState,
+}
+
+/// Saves the resumable [`RunState`] after every generation, atomically, with `tag` (what it
+/// belongs to), so that a resume can refuse a state of another config or seed.
+pub struct TaggedCheckpoint {
+    /// Where the state is written.
+    pub path: PathBuf,
+    /// What the run belongs to.
+    pub tag: String,
+}
+
+impl Observer for TaggedCheckpoint {
+    fn observe(&mut self, _outcome: &GenerationOutcome, state: &RunState) -> Result<(), ObserverError> {
+        let saved = Tagged {
+            tag: self.tag.clone(),
+            state: state.clone(),
+        };
+        let text = ron::ser::to_string_pretty(&saved, ron::ser::PrettyConfig::default())
+            .map_err(|e| ObserverError(Box::new(e)))?;
+        write_atomic(&self.path, text.as_bytes()).map_err(|e| ObserverError(Box::new(e)))
+    }
+}

@@ -84,13 +84,16 @@
 
 use std::sync::{Arc, OnceLock};
 
-use crate::config::{at_least, positive, require, RangeError, Validate};
+use crate::config::{positive, require, RangeError, Validate};
 
 /// Relative tolerance of the torque-limit test: $|\tau| \le \tau_{\max}(1 + 10^{-9})$ passes.
 ///
 /// Chosen far above the rounding error of the torque sums ($\sim 10^{-15}$ relative) and far
 /// below any physically meaningful margin, so exact ties with the limit count as holdable.
 pub const LIMIT_REL_TOL: f64 = 1e-9;
+
+/// Most links an arm may have (the paper's has 10; the limit keeps every table small).
+pub const MAX_LINKS: usize = 64;
 
 /// Most interior samples per level step, whatever resolution is asked for.
 pub const MAX_SUBSTEPS: usize = 1000;
@@ -169,7 +172,12 @@ fn level_of(min_deg: f64, step_deg: f64, levels: usize, deg: f64) -> Option<u8> 
 
 impl Validate for ArmParams {
     fn validate(&self) -> Result<(), RangeError> {
-        at_least("n_links", self.n_links, 1)?;
+        require(
+            (1..=MAX_LINKS).contains(&self.n_links),
+            "n_links",
+            self.n_links,
+            &format!("in 1..={MAX_LINKS}"),
+        )?;
         positive("link_length", self.link_length)?;
         positive("link_mass", self.link_mass)?;
         positive("gravity", self.gravity)?;

@@ -11,7 +11,7 @@ use super::body::ArmBody;
 use super::lens::ArmLens;
 use super::repro::{setup, ClaimThresholds, HandstandConfig};
 use crate::claims::Claim;
-use crate::engine::observers::Checkpoint;
+use crate::engine::observers::{Tagged, TaggedCheckpoint};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, RunDiagnosis};
 use crate::repro::ReproError;
 
@@ -36,8 +36,22 @@ pub fn run_one(
 ) -> Result<(RunRecord, ArmBody), ReproError> {
     let (body, task, limit) = setup(cfg, reference);
     let lens = ArmLens::new(body.arm.clone(), limit, cfg.max_step_deg, task.clone());
+    // What a checkpoint belongs to: the config, the limit's reference and the seed.
+    let tag =
+        crate::runset::sha256_hex(format!("{}\n{reference:?}\nseed {seed}", crate::repro::config_text(cfg)).as_bytes());
     let resume = match checkpoint {
-        Some(p) if p.exists() => Some(crate::repro::read_checkpoint(p)?),
+        Some(p) if p.exists() => {
+            let text = crate::io::read_text(p)?;
+            let saved: Tagged =
+                ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", p.display())))?;
+            if saved.tag != tag {
+                return Err(ReproError::Other(format!(
+                    "{}: the checkpoint belongs to another config or seed; run without --resume to start over",
+                    p.display()
+                )));
+            }
+            Some(saved.state)
+        }
         _ => None,
     };
     let q = match resume {
@@ -45,7 +59,10 @@ pub fn run_one(
         None => Qdsega::new(body, task, cfg.qdsega.clone(), seed),
     };
     let mut q = q.with_lens(Box::new(lens));
-    let mut saver = checkpoint.map(|p| Checkpoint { path: p.to_path_buf() });
+    let mut saver = checkpoint.map(|p| TaggedCheckpoint {
+        path: p.to_path_buf(),
+        tag: tag.clone(),
+    });
     let mut observers: Vec<&mut dyn Observer> = Vec::new();
     if let Some(s) = saver.as_mut() {
         observers.push(s);

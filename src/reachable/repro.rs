@@ -94,6 +94,8 @@ pub struct ReachableConfig {
     pub bisect: Bisect,
     /// Absolute width to which the lower bound on the critical limit is bisected, m g l.
     pub lower_bound_tolerance: f64,
+    /// Random configurations of the one-move measurement ([`OneMove`]).
+    pub one_move_samples: usize,
 }
 
 /// Bisection of the smallest limit at which the planner still finds a handstand.
@@ -144,6 +146,7 @@ impl Default for ReachableConfig {
             witness: WitnessParams::default(),
             bisect: Bisect::default(),
             lower_bound_tolerance: 1e-3,
+            one_move_samples: 100_000,
         }
     }
 }
@@ -182,7 +185,13 @@ impl Validate for ReachableConfig {
             "a non-empty list of values in 1..=3",
         )?;
         crate::config::positive("bisect.tolerance", self.bisect.tolerance)?;
-        crate::config::positive("lower_bound_tolerance", self.lower_bound_tolerance)
+        crate::config::positive("lower_bound_tolerance", self.lower_bound_tolerance)?;
+        crate::config::require(
+            (1..=10_000_000).contains(&self.one_move_samples),
+            "one_move_samples",
+            self.one_move_samples,
+            "in 1..=10000000",
+        )
     }
 }
 
@@ -209,6 +218,8 @@ pub enum ReachableSpec {
     Bisect,
     /// The proven lower bound on the critical limit.
     LowerBound,
+    /// How common one-move stepping stones are among random configurations.
+    OneMove,
 }
 
 /// A reduced arm's BFS and LP results.
@@ -305,6 +316,30 @@ pub enum ReachableRecord {
     Bisect(BisectRecord),
     /// [`ReachableSpec::LowerBound`]: the bound, m g l.
     LowerBound(f64),
+    /// [`ReachableSpec::OneMove`].
+    OneMove(OneMove),
+}
+
+/// Random 10-link configurations as stepping stones at the handstand's limit: how many are
+/// held, reached from hanging in one move, lead to the handstand in one move, or both (a
+/// two-move handstand through them); and how often a random action is a goal action.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OneMove {
+    /// Uniform random configurations drawn.
+    pub samples: usize,
+    /// Of them, held under the limit.
+    pub holdable: usize,
+    /// Reached from hanging in one realised move.
+    pub from_hanging: usize,
+    /// From which the straight-up handstand is reached in one realised move.
+    pub to_handstand: usize,
+    /// Both: a two-move handstand hanging → c → handstand.
+    pub both: usize,
+    /// Uniform configurations in the goal region (tip ≥ `goal_height` × length).
+    pub goal_uniform: usize,
+    /// Draws around the hanging pose (every gene mutated with probability 0.1, uniformly to
+    /// another level, as `AroundInitial { gene_rate: 0.1 }`) in the goal region.
+    pub goal_around_hanging: usize,
 }
 
 /// One reduced arm's results (a row of `reduced.csv`).
@@ -404,6 +439,8 @@ pub struct Summary {
     pub witness: WitnessSummary,
     /// Bounds on the critical limit.
     pub critical_limit: CriticalLimit,
+    /// Random configurations as one-move stepping stones.
+    pub one_move: OneMove,
 }
 
 /// The reachable reproduction as a run set.
@@ -569,6 +606,52 @@ impl ReachablePlan {
         }
     }
 
+    fn one_move(&self) -> OneMove {
+        let (arm, limit) = self.handstand_arm();
+        let h = self.cfg.max_step_deg;
+        let (hang, up) = (arm.hanging(), arm.handstand());
+        let task = Handstand::new(
+            arm.clone(),
+            self.handstand.task.clone(),
+            self.handstand.qdsega.learning.gamma,
+        );
+        let mut rng = rng::stream(self.cfg.sample_seed, 1);
+        let n = arm.n_links();
+        let levels = arm.levels();
+        let mut o = OneMove {
+            samples: self.cfg.one_move_samples,
+            holdable: 0,
+            from_hanging: 0,
+            to_handstand: 0,
+            both: 0,
+            goal_uniform: 0,
+            goal_around_hanging: 0,
+        };
+        let ok = |a: &[u8], b: &[u8]| arm.check_move(a, b, limit, h) == MoveCheck::Realised;
+        for _ in 0..self.cfg.one_move_samples {
+            let c: Vec<u8> = (0..n).map(|_| rng.random_range(0..levels as u8)).collect();
+            o.goal_uniform += usize::from(task.reached(&c));
+            if !arm.holds(&arm.angles(&c), limit) {
+                continue;
+            }
+            o.holdable += 1;
+            let (a, b) = (ok(&hang, &c), ok(&c, &up));
+            o.from_hanging += usize::from(a);
+            o.to_handstand += usize::from(b);
+            o.both += usize::from(a && b);
+        }
+        let around = crate::engine::GaParams {
+            population: self.cfg.one_move_samples,
+            initial: crate::engine::InitialPopulation::AroundInitial { gene_rate: 0.1 },
+            ..Default::default()
+        };
+        o.goal_around_hanging = crate::engine::ga::initial_population(&around, &hang, levels, &mut rng)
+            .iter()
+            .filter(|c| task.reached(c))
+            .count();
+        o
+    }
+
     fn bisect(&self) -> BisectRecord {
         let (arm, limit) = self.handstand_arm();
         let lower = lower_bound(&arm, limit, self.cfg.lower_bound_tolerance);
@@ -580,7 +663,7 @@ impl ReachablePlan {
         let missing = |what: &str| ReproError::Other(format!("the run set has no {what} run"));
         let mut reduced_arms = Vec::new();
         let mut seeds = Vec::new();
-        let (mut check, mut wit, mut bis, mut lb) = (None, None, None, None);
+        let (mut check, mut wit, mut bis, mut lb, mut one) = (None, None, None, None, None);
         for (_, r) in specs.iter().zip(records) {
             match r {
                 ReachableRecord::Reduced(a) => reduced_arms.push(a.clone()),
@@ -589,12 +672,14 @@ impl ReachablePlan {
                 ReachableRecord::Witness(w) => wit = Some(w.as_ref().clone()),
                 ReachableRecord::Bisect(b) => bis = Some(b.clone()),
                 ReachableRecord::LowerBound(l) => lb = Some(*l),
+                ReachableRecord::OneMove(o) => one = Some(o.clone()),
             }
         }
         let check = check.ok_or_else(|| missing("handstand cross-check"))?;
         let wit = wit.ok_or_else(|| missing("witness"))?;
         let bis = bis.ok_or_else(|| missing("bisection"))?;
         let lb = lb.ok_or_else(|| missing("lower-bound"))?;
+        let one = one.ok_or_else(|| missing("one-move"))?;
         let rows = reduced_arms
             .iter()
             .map(|a| {
@@ -655,6 +740,7 @@ impl ReachablePlan {
                 upper_bound_moves: bis.upper_bound_moves,
                 bisection: bis.calls,
             },
+            one_move: one,
         })
     }
 
@@ -790,6 +876,7 @@ impl Plan for ReachablePlan {
             ReachableSpec::Witness,
             ReachableSpec::Bisect,
             ReachableSpec::LowerBound,
+            ReachableSpec::OneMove,
         ]);
         v
     }
@@ -820,6 +907,7 @@ impl Plan for ReachablePlan {
                 let (arm, limit) = self.handstand_arm();
                 ReachableRecord::LowerBound(lower_bound(&arm, limit, self.cfg.lower_bound_tolerance))
             }
+            ReachableSpec::OneMove => ReachableRecord::OneMove(self.one_move()),
         })
     }
 
