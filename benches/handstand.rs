@@ -38,6 +38,22 @@ fn bench(c: &mut Criterion) {
             BatchSize::LargeInput,
         )
     });
+    // The lens's cost: the shipped config's figure-seed run (60 generations) with and
+    // without the per-generation diagnosis of the closed subset.
+    let shipped: HandstandConfig =
+        qdsega::config::parse("config.ron", qdsega::handstand::repro::DEFAULT_CONFIG).expect("the shipped config");
+    g.bench_function("run/shipped_60_generations/without_lens", |b| {
+        b.iter(|| {
+            let (body, task, _) = setup(&shipped, &shipped.reference);
+            let mut q = Qdsega::new(body, task, shipped.qdsega.clone(), shipped.seed);
+            q.run(&mut []).map(|o| o.map(|o| o.record.q_size))
+        })
+    });
+    g.bench_function("run/shipped_60_generations/with_lens", |b| {
+        b.iter(|| {
+            qdsega::handstand::run::run_one(&shipped, &shipped.reference, shipped.seed, None).map(|r| r.0.records.len())
+        })
+    });
     g.finish();
 }
 

@@ -107,7 +107,7 @@ impl Hasher for IntHasher {
 }
 
 /// A hash map with [`IntHasher`], for lookups only.
-type IntMap<K, V> = HashMap<K, V, BuildHasherDefault<IntHasher>>;
+pub(crate) type IntMap<K, V> = HashMap<K, V, BuildHasherDefault<IntHasher>>;
 
 /// The quasi-static arm driven by stepping motors.
 #[derive(Debug, Clone)]

@@ -1,22 +1,24 @@
 //! The handstand's lens: the closed subset of each generation checked with the arm's own
 //! move test, on a memo of its own (engine::lens explains the diagnosis).
 
-use std::collections::HashMap;
-
 use super::arm::{Arm, MoveCheck};
-use super::body::Handstand;
+use super::body::{Handstand, IntMap};
 use crate::engine::lens::{closed_subset, Lens, MoveOracle, SubsetDiagnosis};
 use crate::engine::{Behaviour, Space};
 use crate::reachable::witness::pack;
 
-/// Diagnoses every generation of a handstand run. Its memo persists across generations (the
-/// subsets of consecutive generations share most states) and is used only for lookups.
+/// Diagnoses every generation of a handstand run. Its memos persist across generations (the
+/// subsets of consecutive generations share most states) and are used only for lookups. A
+/// move into a configuration that cannot be held is blocked at its last sample, so the
+/// target's holdability (O(n), memoised per configuration) settles it before the path is
+/// walked; the verdict is the same as `check_move`'s.
 pub struct ArmLens {
     arm: Arm,
     limit: f64,
     max_step_deg: f64,
     task: Handstand,
-    memo: HashMap<u128, bool>,
+    memo: IntMap<u128, bool>,
+    holds: IntMap<u64, bool>,
 }
 
 impl ArmLens {
@@ -28,18 +30,22 @@ impl ArmLens {
             limit,
             max_step_deg,
             task,
-            memo: HashMap::new(),
+            memo: IntMap::default(),
+            holds: IntMap::default(),
         }
     }
 }
 
 impl MoveOracle for ArmLens {
     fn realised(&mut self, from: &[u8], to: &[u8]) -> bool {
-        let key = (u128::from(pack(from)) << 64) | u128::from(pack(to));
+        let (a, b) = (pack(from), pack(to));
+        let key = (u128::from(a) << 64) | u128::from(b);
         if let Some(&ok) = self.memo.get(&key) {
             return ok;
         }
-        let ok = self.arm.check_move(from, to, self.limit, self.max_step_deg) == MoveCheck::Realised;
+        let (arm, limit) = (&self.arm, self.limit);
+        let held = *self.holds.entry(b).or_insert_with(|| arm.holds(&arm.angles(to), limit));
+        let ok = held && arm.check_move(from, to, limit, self.max_step_deg) == MoveCheck::Realised;
         self.memo.insert(key, ok);
         ok
     }
