@@ -123,6 +123,9 @@ fn rehash(dir: &Path, file: &str) {
     std::fs::write(dir.join("run.ron"), ron::to_string(&m).unwrap()).unwrap();
 }
 
+/// An edit of a file's text.
+type Edit = Box<dyn Fn(String) -> String>;
+
 #[test]
 fn verify_rejudges_instead_of_trusting_claims_csv() {
     // VER.R1 (failure 5): a `fail` edited to `pass`, a failing row deleted, or a made-up row
@@ -136,7 +139,7 @@ fn verify_rejudges_instead_of_trusting_claims_csv() {
         Verified::Broken(w) => assert!(w.contains(why), "{w}"),
         Verified::Claims(_) => panic!("tampered results verified"),
     };
-    let edits: [(&str, Box<dyn Fn(String) -> String>); 3] = [
+    let edits: [(&str, Edit); 3] = [
         ("fail→pass", Box::new(|t: String| t.replace(",fail", ",pass"))),
         (
             "row deleted",
