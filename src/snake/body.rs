@@ -177,6 +177,37 @@ impl SnakeBody {
     pub fn distinct_moves(&self) -> usize {
         self.simulated
     }
+
+    /// The memo of rest-to-rest moves and the count of simulated moves: what a checkpoint
+    /// keeps of the body, so that a resumed run simulates (and counts) exactly the moves an
+    /// uninterrupted one does.
+    pub fn memo(&self) -> BodyMemo {
+        BodyMemo {
+            moves: self
+                .memo
+                .iter()
+                .map(|((from, to), r)| (from.clone(), to.clone(), r.clone()))
+                .collect(),
+            simulated: self.simulated,
+        }
+    }
+
+    /// The body with the memo `m` (of a body of the same config) restored.
+    pub fn with_memo(mut self, m: BodyMemo) -> Self {
+        self.memo = m.moves.into_iter().map(|(from, to, r)| ((from, to), r)).collect();
+        self.simulated = m.simulated;
+        self
+    }
+}
+
+/// The saved memo of a [`SnakeBody`] ([`SnakeBody::memo`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BodyMemo {
+    /// Every memoised move: from levels, to levels, the canonical end state (`None`: a
+    /// penalty), in key order.
+    pub moves: Vec<(Levels, Levels, Option<SnakeState>)>,
+    /// Moves simulated so far.
+    pub simulated: usize,
 }
 
 /// `s` moved by the rigid motion: rotation by `psi` about the origin, then translation by

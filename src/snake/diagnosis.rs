@@ -83,7 +83,7 @@ impl Validate for DiagnosisParams {
 }
 
 /// A sequence executed from the initial state.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Rollout {
     /// Decrease of the distance to the goal over the realised moves, m.
     pub progress: f64,
@@ -121,7 +121,7 @@ pub fn rollout(body: &mut SnakeBody, task: &Locomotion, seq: &[Levels]) -> Rollo
 }
 
 /// A travelling-wave cycle in the action set (module docs).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WaveCycle {
     /// Moves per period K.
     pub period: usize,
@@ -192,7 +192,7 @@ pub fn repeat(cycle: &[Levels], horizon: usize) -> Vec<Levels> {
 }
 
 /// One wave cycle's progress over the horizon.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WaveResult {
     /// The cycle.
     pub cycle: WaveCycle,
@@ -251,7 +251,7 @@ pub fn wave_search(
 }
 
 /// The best sequence a beam search found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BeamResult {
     /// The sequence (desired states after the initial one).
     pub sequence: Vec<Levels>,

@@ -262,19 +262,19 @@ pub struct GridAxis {
 impl GridAxis {
     /// The axis' values, `min` first.
     pub fn values(&self) -> Vec<f64> {
+        (0..self.points.max(1)).map(|k| self.value(k)).collect()
+    }
+
+    /// The `k`-th value (`k` < `points`): `min`, `max` last, equally spaced between.
+    pub fn value(&self, k: usize) -> f64 {
         if self.points <= 1 {
-            return vec![self.min];
+            return self.min;
         }
-        let step = (self.max - self.min) / (self.points - 1) as f64;
-        (0..self.points)
-            .map(|k| {
-                if k + 1 == self.points {
-                    self.max
-                } else {
-                    self.min + k as f64 * step
-                }
-            })
-            .collect()
+        if k + 1 == self.points {
+            self.max
+        } else {
+            self.min + k as f64 * ((self.max - self.min) / (self.points - 1) as f64)
+        }
     }
 
     fn validate_as(&self, field: &str) -> Result<(), RangeError> {
@@ -345,6 +345,33 @@ impl Validate for GaitGrid {
 }
 
 impl GaitGrid {
+    /// The number of gaits of the grid (saturating).
+    pub fn len(&self) -> usize {
+        self.amplitude
+            .points
+            .max(1)
+            .saturating_mul(self.phase_offset.points.max(1))
+            .saturating_mul(self.frequency.points.max(1))
+    }
+
+    /// Whether the grid has no gait (never: every axis has at least one value).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The `k`-th gait of [`GaitGrid::gaits`], computed alone; `None` past the end.
+    pub fn gait(&self, k: usize) -> Option<Undulation> {
+        if k >= self.len() {
+            return None;
+        }
+        let (nd, nw) = (self.phase_offset.points.max(1), self.frequency.points.max(1));
+        Some(Undulation {
+            amplitude: self.amplitude.value(k / (nd * nw)),
+            frequency: self.frequency.value(k % nw),
+            phase_offset: self.phase_offset.value((k / nw) % nd),
+        })
+    }
+
     /// Every gait of the grid in evaluation order: α outermost, then δ, ω innermost.
     pub fn gaits(&self) -> Vec<Undulation> {
         let (aa, dd, ww) = (
@@ -515,5 +542,29 @@ mod tests {
         let mut g = GaitGrid::default();
         g.frequency.points = 0;
         assert!(g.validate().is_err());
+    }
+
+    #[test]
+    fn a_gait_alone_equals_its_place_in_the_grid() {
+        // SNT.R11: `gait(k)` (one baseline run's gait) is the k-th of `gaits()` for every k,
+        // on a grid of unequal axes and on the default one; `None` past the end.
+        let axis = |min: f64, max: f64, points: usize| GridAxis { min, max, points };
+        let grids = [
+            GaitGrid {
+                amplitude: axis(0.1, 0.3, 3),
+                phase_offset: axis(1.0, 2.0, 2),
+                frequency: axis(3.0, 5.0, 4),
+                parallel: false,
+            },
+            GaitGrid::default(),
+        ];
+        for grid in grids {
+            let all = grid.gaits();
+            assert_eq!(grid.len(), all.len());
+            for (k, g) in all.iter().enumerate() {
+                assert_eq!(grid.gait(k).as_ref(), Some(g), "gait {k}");
+            }
+            assert_eq!(grid.gait(all.len()), None);
+        }
     }
 }
