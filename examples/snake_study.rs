@@ -69,7 +69,8 @@ fn main() -> anyhow::Result<()> {
         let mut fractions = Vec::new();
         let mut s2 = 0;
         for r in &results {
-            let pass = |i: usize| r.claims[i].verdict == Verdict::Pass;
+            let claims = r.claims(&cfg.claims);
+            let pass = |i: usize| claims[i].verdict == Verdict::Pass;
             fractions.push(r.speed() / best);
             s2 += usize::from(pass(1));
             w.serialize(Row {

@@ -117,7 +117,7 @@ pub fn reproduce_one(name: Name, opts: &RunOptions) -> Result<Outcome, ReproErro
     match name {
         Name::Handstand => crate::handstand::repro::reproduce(opts),
         Name::Reachable => crate::reachable::repro::reproduce(opts),
-        Name::Snake => crate::snake::repro::reproduce(opts).map(Outcome::Finished),
+        Name::Snake => crate::snake::repro::reproduce(opts),
         Name::Study => crate::study::reproduce(opts),
         Name::All => Err(ReproError::Other("`all` is not one reproduction".into())),
     }
@@ -129,12 +129,9 @@ pub fn verify_one(name: Name, root: &Path) -> Verified {
     match name {
         Name::Handstand => runset::verify_dir(&dir, crate::handstand::repro::plan_of),
         Name::Reachable => runset::verify_dir(&dir, crate::reachable::repro::plan_of),
+        Name::Snake => runset::verify_dir(&dir, crate::snake::repro::plan_of),
         Name::Study => runset::verify_dir(&dir, crate::study::plan_of),
-        // Not yet a run set: its claims as written.
-        Name::Snake | Name::All => match claims::read(&dir.join("claims.csv")) {
-            Ok(c) => Verified::Claims(c),
-            Err(e) => Verified::Broken(e.to_string()),
-        },
+        Name::All => Verified::Broken("`all` is not one reproduction".into()),
     }
 }
 
@@ -345,9 +342,10 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
         let claims = match n {
             Name::Handstand => runset::merge(&crate::handstand::repro::plan_of(&config)?, &found, out)?,
             Name::Reachable => runset::merge(&crate::reachable::repro::plan_of(&config)?, &found, out)?,
+            Name::Snake => runset::merge(&crate::snake::repro::plan_of(&config)?, &found, out)?,
             Name::Study => runset::merge(&crate::study::plan_of(&config)?, &found, out)?,
-            _ => {
-                return Err(runset::RunError::Merge(format!("{} cannot be sharded yet", n.dir())).into());
+            Name::All => {
+                return Err(runset::RunError::Merge("`all` is not one reproduction".into()).into());
             }
         };
         let (pass, fail) = tally(&claims);

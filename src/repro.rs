@@ -162,14 +162,6 @@ pub fn read_checkpoint(path: &Path) -> Result<crate::engine::RunState, ReproErro
     ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", path.display())))
 }
 
-/// The saved run state at `path` when `resume` is asked and the file is there.
-pub fn load_checkpoint(path: &Path, resume: bool) -> Result<Option<crate::engine::RunState>, ReproError> {
-    if !(resume && path.exists()) {
-        return Ok(None);
-    }
-    read_checkpoint(path).map(Some)
-}
-
 /// The canonical RON text of an effective config (what the manifest records and hashes).
 pub fn config_text<T: Serialize>(cfg: &T) -> String {
     ron::ser::to_string_pretty(cfg, ron::ser::PrettyConfig::default())

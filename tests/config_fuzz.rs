@@ -132,7 +132,13 @@ proptest! {
 
     #[test]
     fn the_snake_config(e in edits()) {
-        check::<qdsega::snake::repro::SnakeConfig>(qdsega::snake::repro::DEFAULT_CONFIG, &e, |_| {})?;
+        check::<qdsega::snake::repro::SnakeConfig>(qdsega::snake::repro::DEFAULT_CONFIG, &e, |cfg| {
+            let plan = qdsega::snake::repro::SnakePlan { cfg: cfg.clone() };
+            let specs = plan.specs();
+            for s in specs.iter().take(3).chain(specs.last()) {
+                let _ = (plan.cost(s), plan.label(s));
+            }
+        })?;
     }
 
     #[test]

@@ -8,9 +8,9 @@ use qdsega::repro::RunOptions;
 #[ignore = "a full snake reproduction (about a minute in release)"]
 fn committed_snake_results_regenerate_identically() {
     // SNT.R6: `reproductions/snake/` holds exactly what `qdsega reproduce snake` writes with
-    // the built-in config (every file but the checkpoint). If this fails after a deliberate
-    // change, rerun `cargo run --release -- reproduce snake`, commit the results and say
-    // why in REPORT.md.
+    // the built-in config (every file but the manifest, which records times). If this fails
+    // after a deliberate change, rerun `cargo run --release -- reproduce snake`, commit the
+    // results and say why in REPORT.md.
     let out = tempfile::tempdir().unwrap();
     let opts = RunOptions {
         out: out.path().to_path_buf(),
@@ -22,7 +22,7 @@ fn committed_snake_results_regenerate_identically() {
     let mut names: Vec<String> = std::fs::read_dir(out.path().join("snake"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n != "checkpoint.ron")
+        .filter(|n| n != "run.ron")
         .collect();
     names.sort();
     assert!(names.len() >= 10, "{names:?}");
