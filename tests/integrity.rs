@@ -169,6 +169,51 @@ fn verify_rejudges_instead_of_trusting_claims_csv() {
     ));
 }
 
+const SMALL_SNAKE: &str = "(
+    qdsega: (learning: (episodes: 4, max_steps: 4), ga: (population: 5, generations: 2)),
+    seeds: (first: 1, count: 2),
+    baseline: (amplitude: (min: 0.5, max: 0.5, points: 1), phase_offset: (min: 1.0, max: 1.0, points: 1),
+               frequency: (min: 3.0, max: 3.0, points: 1)),
+    baseline_duration: 2.0,
+    baseline_transient: 1.0,
+)";
+
+#[test]
+fn verify_rejudges_the_snake_claims() {
+    // SNT.R10: an edited snake `claims.csv` is caught by its hash and, with the manifest
+    // forged too, by re-judging S1–S4 from `runs.csv`, `baseline.csv` and `diagnosis.csv`;
+    // an edited `runs.csv` (the figure run made penalised) is caught the same way.
+    let root = tempfile::tempdir().unwrap();
+    qdsega::cli::reproduce_one(Name::Snake, &options(SMALL_SNAKE, root.path())).unwrap();
+    let dir = root.path().join("snake");
+    let verdict = || qdsega::cli::verify_one(Name::Snake, root.path());
+    let broken = |why: &str| match verdict() {
+        Verified::Broken(w) => assert!(w.contains(why), "{w}"),
+        Verified::Claims(_) => panic!("tampered snake results verified"),
+    };
+    assert!(matches!(verdict(), Verified::Claims(_)));
+    let claims = std::fs::read_to_string(dir.join("claims.csv")).unwrap();
+    assert!(claims.contains(",fail"), "the small run should fail some claims");
+    rewrite(&dir.join("claims.csv"), |t| t.replace(",fail", ",pass"));
+    broken("changed after the run");
+    rehash(&dir, "claims.csv");
+    broken("does not follow from the records");
+    std::fs::write(dir.join("claims.csv"), &claims).unwrap();
+    rehash(&dir, "claims.csv");
+    assert!(matches!(verdict(), Verified::Claims(_)));
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let figure = runs.lines().nth(1).unwrap();
+    assert!(
+        figure.starts_with("0,figure,") && figure.ends_with(",false"),
+        "{figure}"
+    );
+    let forged = runs.replacen(figure, &format!("{},true", &figure[..figure.len() - ",false".len()]), 1);
+    std::fs::write(dir.join("runs.csv"), forged).unwrap();
+    broken("changed after the run");
+    rehash(&dir, "runs.csv");
+    broken("does not follow from the records");
+}
+
 #[test]
 fn verify_exit_codes_and_report_refusal() {
     // VER.R2 (failure 6): `verify EMPTYDIR --report R` exits 3 and leaves R untouched; a

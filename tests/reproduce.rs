@@ -1,6 +1,6 @@
 //! Reproductions end to end on small configs: determinism, parallel = serial, regeneration
 //! of the committed handstand results, shards and merge, resume (spec/config.md, DET.R*,
-//! RUN.R*).
+//! RUN.R*; the snake run set: spec/snake-task.md, SNT.R*).
 
 use std::path::{Path, PathBuf};
 
@@ -25,6 +25,20 @@ const SMALL_SNAKE: &str = "(
                frequency: (min: 3.0, max: 3.0, points: 1)),
     baseline_duration: 2.0,
     baseline_transient: 1.0,
+)";
+
+/// A small snake run set with every kind of run: the figure seed among the rated seeds, two
+/// other seeds, the wave cycles, the beam over every wave shape and two baseline gaits.
+const SMALL_SNAKE_SET: &str = "(
+    seed: 2,
+    qdsega: (learning: (episodes: 4, max_steps: 4), ga: (population: 5, generations: 3)),
+    seeds: (first: 1, count: 3),
+    baseline: (amplitude: (min: 0.5, max: 0.5, points: 1), phase_offset: (min: 1.0, max: 1.0, points: 1),
+               frequency: (min: 2.0, max: 3.0, points: 2)),
+    baseline_duration: 2.0,
+    baseline_transient: 1.0,
+    diagnosis: (max_period: 3, phase_steps: 3, continuous_top: 2, population_beam: 3,
+                population_beam_continuous: 2, pool_beam_continuous: 1),
 )";
 
 fn options(config: &str, out: &Path) -> RunOptions {
@@ -65,6 +79,21 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v
 }
 
+/// `files(a) == files(b)`, naming the first file that differs.
+fn assert_same_files(a: &Path, b: &Path) {
+    let (fa, fb) = (files(a), files(b));
+    let names = |f: &[(String, Vec<u8>)]| f.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&fa), names(&fb), "different files");
+    for ((name, x), (_, y)) in fa.iter().zip(&fb) {
+        assert!(
+            x == y,
+            "{name} differs:\n{}\n---\n{}",
+            String::from_utf8_lossy(x),
+            String::from_utf8_lossy(y)
+        );
+    }
+}
+
 #[test]
 fn handstand_outputs_are_byte_identical() {
     // DET.R2, HS.R7: two runs with the same seed and config write the same bytes, SVGs
@@ -103,10 +132,24 @@ fn snake_outputs_are_byte_identical() {
     run(Name::Snake, SMALL_SNAKE, b.path());
     let (fa, fb) = (files(&a.path().join("snake")), files(&b.path().join("snake")));
     let names: Vec<&str> = fa.iter().map(|f| f.0.as_str()).collect();
-    for expected in ["claims.csv", "fig9.svg", "fig10.svg", "generations.csv", "baseline.csv"] {
+    for expected in [
+        "claims.csv",
+        "fig9.svg",
+        "fig10.svg",
+        "generations.csv",
+        "baseline.csv",
+        "runs.csv",
+        "seeds.csv",
+        "diagnosis.csv",
+    ] {
         assert!(names.contains(&expected), "{expected} missing: {names:?}");
     }
+    assert!(
+        !names.iter().any(|n| n.starts_with("work")),
+        "work directory left: {names:?}"
+    );
     assert_eq!(fa, fb);
+    assert!(a.path().join("snake/run.ron").exists());
 }
 
 #[test]
@@ -171,12 +214,16 @@ fn short_handstand_run_records_snapshot() {
 }
 
 fn shard_dirs(root: &Path, n: usize, config: &str) -> Vec<PathBuf> {
+    shards_of(Name::Handstand, root, n, config)
+}
+
+fn shards_of(name: Name, root: &Path, n: usize, config: &str) -> Vec<PathBuf> {
     (1..=n)
         .map(|k| {
             let d = root.join(format!("shard{k}"));
             let mut opts = options(config, &d);
             opts.shard = Some((k, n));
-            match qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap() {
+            match qdsega::cli::reproduce_one(name, &opts).unwrap() {
                 Outcome::Shard { .. } => {}
                 other => panic!("expected a shard, got {other:?}"),
             }
@@ -290,4 +337,53 @@ fn resume_refuses_another_config_or_seed() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("another config"), "{e}");
+}
+
+#[test]
+fn merged_snake_shards_equal_the_unsharded_run() {
+    // SNT.R8: the snake run set (figure seed among the rated seeds, other seeds, wave
+    // cycles, the beam over the wave shapes, baseline gaits) in three shards, merged, writes
+    // exactly the files of one unsharded run, and the merge verifies.
+    let root = tempfile::tempdir().unwrap();
+    let whole = root.path().join("whole");
+    run(Name::Snake, SMALL_SNAKE_SET, &whole);
+    let shards = shards_of(Name::Snake, root.path(), 3, SMALL_SNAKE_SET);
+    let merged = root.path().join("merged");
+    qdsega::cli::merge(&merged, &shards).unwrap();
+    assert_same_files(&merged.join("snake"), &whole.join("snake"));
+    assert!(merged.join("snake/run.ron").exists());
+    assert!(matches!(
+        qdsega::cli::verify_one(Name::Snake, &merged),
+        qdsega::runset::Verified::Claims(_)
+    ));
+}
+
+#[test]
+fn an_interrupted_snake_run_resumes_to_the_uninterrupted_result() {
+    // SNT.R9: half the snake runs finished and the figure run checkpointed after its first
+    // generation (run state and the learner's memo): `--resume` writes exactly what an
+    // uninterrupted run writes — moves simulated included — and leaves no work behind.
+    let root = tempfile::tempdir().unwrap();
+    run(Name::Snake, SMALL_SNAKE_SET, &root.path().join("whole"));
+    let part = root.path().join("part");
+    let mut opts = options(SMALL_SNAKE_SET, &part);
+    opts.shard = Some((2, 2));
+    qdsega::cli::reproduce_one(Name::Snake, &opts).unwrap();
+    std::fs::remove_file(part.join("snake/shard.ron")).unwrap();
+    // The figure run (index 0) was "killed" after generation 1 of 3.
+    // The effective config: the small file merged onto the shipped preset, as the run has it.
+    let cfg = qdsega::snake::repro::config(&options(SMALL_SNAKE_SET, &part)).unwrap();
+    let mut two = cfg.clone();
+    two.qdsega.ga.generations = 2;
+    let cp = qdsega::runset::checkpoint_path(&part.join("snake"), 0);
+    qdsega::snake::repro::run_seed(&two, cfg.seed, Some(&cp)).unwrap();
+    assert!(cp.exists());
+    let mut opts = options(SMALL_SNAKE_SET, &part);
+    opts.resume = true;
+    assert!(matches!(
+        qdsega::cli::reproduce_one(Name::Snake, &opts).unwrap(),
+        Outcome::Finished(_)
+    ));
+    assert_same_files(&part.join("snake"), &root.path().join("whole/snake"));
+    assert!(!part.join("snake/work").exists());
 }
