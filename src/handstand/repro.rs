@@ -862,7 +862,7 @@ mod tests {
         assert_eq!(
             plan.specs(),
             vec![
-                HandstandSpec::Figure { seed: 1 },
+                HandstandSpec::Figure { seed: 1000 },
                 HandstandSpec::Seed { seed: 5 },
                 HandstandSpec::Seed { seed: 6 },
                 HandstandSpec::Witness { reference: 0 },
