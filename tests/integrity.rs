@@ -345,3 +345,42 @@ fn reproduce_all_prints_a_summary() {
         "{lines:?}"
     );
 }
+
+#[test]
+fn the_slurm_script_maps_array_tasks_onto_shards() {
+    // RUN.R12: scripts/slurm-shards.sbatch parses, and array task K of N runs
+    // `qdsega reproduce NAME --shard K/N --out shards/NAME/K` (checked with a stand-in
+    // `qdsega` that prints its arguments); an array that does not start at 1 is refused.
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm-shards.sbatch");
+    let ok = Command::new("bash").arg("-n").arg(&script).status().unwrap();
+    assert!(ok.success(), "the script does not parse");
+    let bin = tempfile::tempdir().unwrap();
+    let fake = bin.path().join("qdsega");
+    std::fs::write(&fake, "#!/usr/bin/env bash\necho \"$@\"\n").unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let path = format!("{}:{}", bin.path().display(), std::env::var("PATH").unwrap_or_default());
+    let run = |k: &str, n: &str, min: &str| {
+        Command::new("bash")
+            .arg(&script)
+            .arg("study")
+            .env("PATH", &path)
+            .env("SLURM_ARRAY_TASK_ID", k)
+            .env("SLURM_ARRAY_TASK_COUNT", n)
+            .env("SLURM_ARRAY_TASK_MIN", min)
+            .env("SLURM_CPUS_PER_TASK", "2")
+            .output()
+            .unwrap()
+    };
+    for k in 1..=8 {
+        let out = run(&k.to_string(), "8", "1");
+        assert!(out.status.success());
+        assert_eq!(
+            String::from_utf8_lossy(&out.stdout).trim(),
+            format!("reproduce study --shard {k}/8 --out shards/study/{k} --jobs 2 --quiet")
+        );
+        // The shard argument the script builds is one the command line accepts.
+        assert_eq!(qdsega::runset::parse_shard(&format!("{k}/8")), Ok((k, 8)));
+    }
+    assert!(!run("1", "8", "0").status.success());
+}
