@@ -539,9 +539,23 @@ pub fn execute<P: Plan>(plan: &P, out: &Path, exec: &Execution) -> Result<Outcom
     let progress = bar(todo.len(), plan.name(), exec.quiet);
     todo.par_iter().try_for_each(|&i| -> Result<(), ReproError> {
         let cp = checkpoint_path(&dir, i);
+        let t = Instant::now();
         let record = plan
             .run(&specs[i], &cp)
             .map_err(|e| ReproError::Other(format!("run {i} ({}): {e}", plan.label(&specs[i]))))?;
+        // The figure run's own wall time (the runs beside it share the cores).
+        if plan.checkpointed(&specs[i]) && !exec.quiet {
+            let line = format!(
+                "{}: {} in {:.2} s",
+                plan.name(),
+                plan.label(&specs[i]),
+                t.elapsed().as_secs_f64()
+            );
+            match &progress {
+                Some(b) => b.println(line),
+                None => eprintln!("{line}"),
+            }
+        }
         let stored = Stored {
             config_sha256: hash.clone(),
             index: i,

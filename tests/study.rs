@@ -161,3 +161,40 @@ fn the_claims_are_judged_from_the_rows() {
         qdsega::runset::Verified::Broken(why) => panic!("{why}"),
     }
 }
+
+#[test]
+fn merged_study_shards_equal_the_unsharded_study() {
+    // STUDY.R7: the study in three shards, merged, writes exactly the files of one run.
+    let root = tempfile::tempdir().unwrap();
+    let cfg_path = root.path().join("study.ron");
+    std::fs::write(&cfg_path, SMALL).unwrap();
+    let opts = |out: std::path::PathBuf, shard: Option<(usize, usize)>| qdsega::repro::RunOptions {
+        out,
+        config: Some(cfg_path.clone()),
+        shard,
+        quiet: true,
+        ..Default::default()
+    };
+    qdsega::cli::reproduce_one(qdsega::cli::Name::Study, &opts(root.path().join("whole"), None)).unwrap();
+    let shards: Vec<std::path::PathBuf> = (1..=3)
+        .map(|k| {
+            let d = root.path().join(format!("s{k}"));
+            qdsega::cli::reproduce_one(qdsega::cli::Name::Study, &opts(d.clone(), Some((k, 3)))).unwrap();
+            d
+        })
+        .collect();
+    qdsega::cli::merge(&root.path().join("merged"), &shards).unwrap();
+    for f in [
+        "runs.csv",
+        "study.csv",
+        "curve.csv",
+        "reduced.csv",
+        "study.svg",
+        "curve.svg",
+        "claims.csv",
+    ] {
+        let a = std::fs::read(root.path().join("whole/study").join(f)).unwrap();
+        let b = std::fs::read(root.path().join("merged/study").join(f)).unwrap();
+        assert!(a == b, "{f} differs");
+    }
+}
