@@ -320,6 +320,15 @@ pub fn median_band(
 
 /// Fig. 7-style chart of one run: gain (left) and Q-table size (right) against generation.
 pub fn gain_size_chart(title: &str, records: &[GenerationRecord]) -> Result<String, ReproError> {
+    gain_size_chart_over(title, records, &[])
+}
+
+/// [`gain_size_chart`] over shaded `bands` on the gain axis.
+pub fn gain_size_chart_over(
+    title: &str,
+    records: &[GenerationRecord],
+    bands: &[crate::plot::Band],
+) -> Result<String, ReproError> {
     use crate::plot::{two_axis_chart, Axis, Series, Style};
     let gain = Series {
         name: "gain (task reward per step)".into(),
@@ -338,7 +347,7 @@ pub fn gain_size_chart(title: &str, records: &[GenerationRecord]) -> Result<Stri
         &Axis::auto("Q-table size"),
         &[gain],
         &[size],
-        &[],
+        bands,
         &[],
     )?)
 }

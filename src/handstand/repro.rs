@@ -705,16 +705,6 @@ pub fn fig6(arm: &Arm, b: &Behaviour) -> Result<String, ReproError> {
 /// Fig. 7: gain and Q-table size against generation, over a band marking the generations
 /// whose closed subset was solvable (the lens).
 pub fn fig7(records: &[GenerationRecord]) -> Result<String, ReproError> {
-    let gain = Series {
-        name: "gain (task reward per step)".into(),
-        points: records.iter().map(|r| [r.generation as f64, r.gain]).collect(),
-        style: Style::LineWithCircles,
-    };
-    let size = Series {
-        name: "Q-table size N_s × N_a".into(),
-        points: records.iter().map(|r| [r.generation as f64, r.q_size as f64]).collect(),
-        style: Style::Dashed,
-    };
     let top = records.iter().map(|r| r.gain).fold(0.0, f64::max).max(0.01);
     let mut band = Band {
         name: "closed subset solvable (lens)".into(),
@@ -734,16 +724,7 @@ pub fn fig7(records: &[GenerationRecord]) -> Result<String, ReproError> {
             band.hi.push(h);
         }
     }
-    Ok(plot::two_axis_chart(
-        "Fig. 7 — gain and size of the exploration subset",
-        &Axis::auto("generation"),
-        &Axis::auto("gain"),
-        &Axis::auto("Q-table size"),
-        &[gain],
-        &[size],
-        &[band],
-        &[],
-    )?)
+    crate::repro::gain_size_chart_over("Fig. 7 — gain and size of the exploration subset", records, &[band])
 }
 
 fn sweep_figure(rows: &[SweepRow]) -> Result<String, ReproError> {
