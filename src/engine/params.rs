@@ -67,7 +67,6 @@ pub struct LearningParams {
     pub q_init: QInit,
 }
 
-
 impl Default for LearningParams {
     fn default() -> Self {
         Self {
