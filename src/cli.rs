@@ -31,12 +31,25 @@ pub enum Name {
     Snake,
     /// The pre-registered study of the paper's open choices (spec/study.md).
     Study,
-    /// Every reproduction above, in order.
+    /// The paper's title claim measured: learning with and without a body image on 2–10
+    /// links (spec/bodyimage.md). Not part of `all` (about half an hour on two cores).
+    Bodyimage,
+    /// Every reproduction of `NAMES`, in order.
     All,
 }
 
-/// The reproductions `reproduce all` and `verify` cover, in order.
+/// The reproductions `reproduce all` runs, in order (each within the default run's time).
 pub const NAMES: [Name; 4] = [Name::Handstand, Name::Reachable, Name::Snake, Name::Study];
+
+/// The reproductions `verify` checks and `merge` merges: those of [`NAMES`] and the ones
+/// too long for `reproduce all`.
+pub const VERIFIED: [Name; 5] = [
+    Name::Handstand,
+    Name::Reachable,
+    Name::Snake,
+    Name::Study,
+    Name::Bodyimage,
+];
 
 impl Name {
     /// The directory name under the output root.
@@ -46,6 +59,7 @@ impl Name {
             Name::Reachable => "reachable",
             Name::Snake => "snake",
             Name::Study => "study",
+            Name::Bodyimage => "bodyimage",
             Name::All => "all",
         }
     }
@@ -119,6 +133,7 @@ pub fn reproduce_one(name: Name, opts: &RunOptions) -> Result<Outcome, ReproErro
         Name::Reachable => crate::reachable::repro::reproduce(opts),
         Name::Snake => crate::snake::repro::reproduce(opts).map(Outcome::Finished),
         Name::Study => crate::study::reproduce(opts),
+        Name::Bodyimage => crate::bodyimage::reproduce(opts),
         Name::All => Err(ReproError::Other("`all` is not one reproduction".into())),
     }
 }
@@ -130,6 +145,7 @@ pub fn verify_one(name: Name, root: &Path) -> Verified {
         Name::Handstand => runset::verify_dir(&dir, crate::handstand::repro::plan_of),
         Name::Reachable => runset::verify_dir(&dir, crate::reachable::repro::plan_of),
         Name::Study => runset::verify_dir(&dir, crate::study::plan_of),
+        Name::Bodyimage => runset::verify_dir(&dir, crate::bodyimage::plan_of),
         // Not yet a run set: its claims as written.
         Name::Snake | Name::All => match claims::read(&dir.join("claims.csv")) {
             Ok(c) => Verified::Claims(c),
@@ -268,7 +284,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
         Command::Verify { dir, report } => {
             let mut sections = Vec::new();
             let mut broken = Vec::new();
-            for n in NAMES {
+            for n in VERIFIED {
                 match verify_one(n, &dir) {
                     Verified::Claims(c) => sections.push(claims::Section {
                         name: n.dir().to_owned(),
@@ -327,7 +343,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
 /// `qdsega merge`: every reproduction some shard holds, merged into `out`.
 pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> {
     let mut lines = Vec::new();
-    for n in NAMES {
+    for n in VERIFIED {
         let found = runset::read_shards(n.dir(), shards)?;
         if found.is_empty() {
             continue;
@@ -346,6 +362,7 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
             Name::Handstand => runset::merge(&crate::handstand::repro::plan_of(&config)?, &found, out)?,
             Name::Reachable => runset::merge(&crate::reachable::repro::plan_of(&config)?, &found, out)?,
             Name::Study => runset::merge(&crate::study::plan_of(&config)?, &found, out)?,
+            Name::Bodyimage => runset::merge(&crate::bodyimage::plan_of(&config)?, &found, out)?,
             _ => {
                 return Err(runset::RunError::Merge(format!("{} cannot be sharded yet", n.dir())).into());
             }

@@ -13,8 +13,11 @@
 //! * [`handstand`] — the 10-link manipulator of §6 (Figs. 6–7);
 //! * [`reachable`] — the Clarabel cross-check of the handstand's static-torque limits;
 //! * [`snake`] — the 5-link snake robot of §7 (Figs. 9–10);
+//! * [`bodyimage`] — the paper's title claim measured: learning with and without a body
+//!   image as the arm grows from 2 to 10 links;
 //! * [`claims`], [`config`], [`io`], [`plot`], [`rng`] — the reproduction machinery.
 
+pub mod bodyimage;
 pub mod claims;
 pub mod cli;
 pub mod config;

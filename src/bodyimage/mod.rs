@@ -1,0 +1,39 @@
+//! `qdsega reproduce bodyimage`: the paper's title claim, measured. Conventional
+//! reinforcement learning is said to fail on redundant robots because the exploration
+//! space grows exponentially with the degrees of freedom, and a body image (lower agents
+//! that realise desired states, so that actions are desired interior states and a closed
+//! subset can be extracted, §3–§5) is said to remove that obstacle. The paper argues this;
+//! here it is measured on the handstand arm as it grows from 2 to 10 links
+//! (`spec/bodyimage.md`).
+//!
+//! One role per file:
+//!
+//! * [`limit`] — the arms and their torque limit, one rule for every number of links;
+//! * [`env`] — the environment every learner sees: the body behind a step meter (the
+//!   budget accounting) and the task behind a goal watch;
+//! * [`sparse`] — the sparse Q-table of the tabular learners (unvisited entries are 0);
+//! * [`learner`] — the [`learner::Learner`] trait and what a run returns;
+//! * [`tabular`] — tabular Q-learning over an action space: (b) all desired states (body
+//!   image, no structuring) and (c) unit joint steps (no body image);
+//! * [`random`] — (d) random desired states, the floor;
+//! * [`qdsega`] — (a) QDSEGA as shipped, the engine behind the same trait;
+//! * [`config`] — the pre-registered configuration;
+//! * [`plan`] — the run set;
+//! * [`judge`] — the claims BI1–BI3, from the written rows alone;
+//! * [`writers`] — the CSV files and figures.
+
+pub mod config;
+pub mod env;
+pub mod judge;
+pub mod learner;
+pub mod limit;
+pub mod plan;
+pub mod qdsega;
+pub mod random;
+pub mod sparse;
+pub mod tabular;
+pub mod writers;
+
+pub use config::BodyImageConfig;
+pub use learner::{Learner, LearnerKind, Outcome};
+pub use plan::{plan_of, reproduce, BodyImagePlan};

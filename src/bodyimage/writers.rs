@@ -1,0 +1,321 @@
+//! The body-image files: `bodyimage.csv` (one row per run), `summary.csv` (one per task,
+//! arm and learner), `fits.csv` (the slope of ln(steps to success) against n per task and
+//! learner), `witness.csv` (per arm: its limit and the fewest moves known), and the
+//! figures `success_<task>.svg`, `steps_<task>.svg`, `entries_<task>.svg`.
+//!
+//! Steps are plotted as log₁₀ values (computed by arithmetic only, [`super::judge::log10`])
+//! on a linear axis, so the figure is a log-scale chart whose bytes do not depend on a
+//! platform's `log`.
+
+use serde::{Deserialize, Serialize};
+
+use super::config::BodyImageConfig;
+use super::judge::{log10, steps_fit, Z95};
+use super::learner::LearnerKind;
+use crate::plot::{self, Axis, Band, Series, Style};
+use crate::repro::ReproError;
+use crate::stats::{quantile, Rate};
+
+/// One run: a row of `bodyimage.csv` (what every claim is judged from).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRow {
+    /// The task's name.
+    pub task: String,
+    /// Its goal: tip height ≥ this × n l.
+    pub goal_height: f64,
+    /// Links.
+    pub n_links: usize,
+    /// Torque limit, m g l.
+    pub limit: f64,
+    /// The learner's label.
+    pub learner: String,
+    /// The seed.
+    pub seed: u64,
+    /// A rollout (learning episode or evaluation) reached the goal within the budget.
+    pub success: bool,
+    /// Environment steps taken when the goal was first reached.
+    pub steps_to_success: Option<u64>,
+    /// An evaluated greedy policy reached the goal.
+    pub greedy_success: bool,
+    /// Environment steps taken at the first such evaluation.
+    pub steps_to_greedy: Option<u64>,
+    /// Moves of that greedy policy.
+    pub greedy_moves: Option<usize>,
+    /// Environment steps taken in all (≤ the budget).
+    pub steps: u64,
+    /// Moves tried by evaluations (not steps).
+    pub eval_moves: u64,
+    /// Learning episodes.
+    pub episodes: u64,
+    /// Episodes ended by a penalty.
+    pub penalties: u64,
+    /// Q-table entries stored.
+    pub entries: u64,
+    /// Distinct moves the lower agents checked (`Arm::check_move` calls: the deterministic
+    /// cost).
+    pub move_checks: u64,
+    /// Moves asked of the lower agents in all (steps and evaluation moves).
+    pub moves_asked: u64,
+    /// Generations run (QDSEGA).
+    pub generations: Option<usize>,
+    /// How the last greedy evaluation ended (`goal`, `penalty`, `horizon`; (b) and (c)).
+    pub eval_end: Option<String>,
+    /// Moves of the last greedy evaluation whose action was never tried in its state.
+    pub eval_untried: Option<usize>,
+    /// Highest tip height of any state reached, over the arm's length.
+    pub best_tip: f64,
+}
+
+/// Per arm: its limit and the fewest moves known (a row of `witness.csv`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WitnessRow {
+    /// Links.
+    pub n_links: usize,
+    /// Torque limit, m g l.
+    pub limit: f64,
+    /// The limit's share of the straight swing-up's peak.
+    pub share: f64,
+    /// The straight swing-up is blocked.
+    pub straight_swing_up_blocked: bool,
+    /// BFS fewest moves from hanging to the straight handstand (small arms only).
+    pub bfs_fewest_moves: Option<usize>,
+    /// The planner's witness: its moves (an upper bound on the fewest).
+    pub witness_moves: Option<usize>,
+    /// The witness's unit-step path length (an upper bound on (c)'s shortest solution).
+    pub witness_unit_steps: Option<usize>,
+    /// The witness's peak static torque, m g l.
+    pub witness_peak_torque: Option<f64>,
+}
+
+/// One row of `summary.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SummaryRow {
+    task: String,
+    n_links: usize,
+    learner: String,
+    runs: usize,
+    successes: usize,
+    success_rate: f64,
+    success_lo: f64,
+    success_hi: f64,
+    greedy_successes: usize,
+    greedy_rate: f64,
+    /// Median steps to success, failures censored at the budget.
+    steps_median: f64,
+    steps_q25: f64,
+    steps_q75: f64,
+    censored: usize,
+    /// Median steps to success over the successful runs only.
+    steps_median_successful: Option<f64>,
+    greedy_steps_median: f64,
+    greedy_moves_median: Option<f64>,
+    fewest_moves: Option<usize>,
+    entries_median: f64,
+    entries_q25: f64,
+    entries_q75: f64,
+    entries_max: u64,
+    move_checks_median: f64,
+    steps_used_median: f64,
+    best_tip_median: f64,
+}
+
+/// One row of `fits.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FitRow {
+    task: String,
+    learner: String,
+    runs: usize,
+    censored: usize,
+    slope: Option<f64>,
+    slope_lo: Option<f64>,
+    slope_hi: Option<f64>,
+}
+
+/// Rounds to 1e-9 (what the files keep of a float).
+pub fn round9(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
+}
+
+fn q(values: &[f64], p: f64) -> f64 {
+    quantile(values, p).unwrap_or(0.0)
+}
+
+fn rows_of<'a>(rows: &'a [RunRow], task: &str, n: usize, learner: LearnerKind) -> Vec<&'a RunRow> {
+    rows.iter()
+        .filter(|r| r.task == task && r.n_links == n && r.learner == learner.label())
+        .collect()
+}
+
+/// `summary.csv`'s rows, in (task, links, learner) order.
+pub fn summary(cfg: &BodyImageConfig, rows: &[RunRow], witness: &[WitnessRow]) -> Vec<SummaryRow> {
+    let mut out = Vec::new();
+    let budget = cfg.budget as f64;
+    for t in &cfg.tasks {
+        for &n in &cfg.links {
+            let fewest = witness
+                .iter()
+                .find(|w| w.n_links == n)
+                .and_then(|w| w.bfs_fewest_moves.or(w.witness_moves));
+            for &l in &cfg.learners {
+                let mine = rows_of(rows, &t.name, n, l);
+                let rate = Rate::wilson(mine.iter().filter(|r| r.success).count(), mine.len());
+                let greedy = mine.iter().filter(|r| r.greedy_success).count();
+                let steps: Vec<f64> = mine
+                    .iter()
+                    .map(|r| r.steps_to_success.map_or(budget, |s| s as f64))
+                    .collect();
+                let ok: Vec<f64> = mine
+                    .iter()
+                    .filter_map(|r| r.steps_to_success)
+                    .map(|s| s as f64)
+                    .collect();
+                let gsteps: Vec<f64> = mine
+                    .iter()
+                    .map(|r| r.steps_to_greedy.map_or(budget, |s| s as f64))
+                    .collect();
+                let gmoves: Vec<f64> = mine.iter().filter_map(|r| r.greedy_moves).map(|m| m as f64).collect();
+                let entries: Vec<f64> = mine.iter().map(|r| r.entries as f64).collect();
+                let col = |f: &dyn Fn(&RunRow) -> f64| -> Vec<f64> { mine.iter().map(|r| f(r)).collect() };
+                out.push(SummaryRow {
+                    task: t.name.clone(),
+                    n_links: n,
+                    learner: l.label().into(),
+                    runs: mine.len(),
+                    successes: rate.successes,
+                    success_rate: round9(rate.rate),
+                    success_lo: round9(rate.lo),
+                    success_hi: round9(rate.hi),
+                    greedy_successes: greedy,
+                    greedy_rate: round9(greedy as f64 / mine.len().max(1) as f64),
+                    steps_median: q(&steps, 0.5),
+                    steps_q25: q(&steps, 0.25),
+                    steps_q75: q(&steps, 0.75),
+                    censored: mine.len() - ok.len(),
+                    steps_median_successful: quantile(&ok, 0.5),
+                    greedy_steps_median: q(&gsteps, 0.5),
+                    greedy_moves_median: quantile(&gmoves, 0.5),
+                    fewest_moves: fewest,
+                    entries_median: q(&entries, 0.5),
+                    entries_q25: q(&entries, 0.25),
+                    entries_q75: q(&entries, 0.75),
+                    entries_max: mine.iter().map(|r| r.entries).max().unwrap_or(0),
+                    move_checks_median: q(&col(&|r| r.move_checks as f64), 0.5),
+                    steps_used_median: q(&col(&|r| r.steps as f64), 0.5),
+                    best_tip_median: round9(q(&col(&|r| r.best_tip), 0.5)),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// `fits.csv`'s rows, in (task, learner) order.
+pub fn fits(cfg: &BodyImageConfig, rows: &[RunRow]) -> Vec<FitRow> {
+    let mut out = Vec::new();
+    for t in &cfg.tasks {
+        for &l in &cfg.learners {
+            let (f, censored) = steps_fit(rows, &t.name, l, cfg.budget);
+            out.push(FitRow {
+                task: t.name.clone(),
+                learner: l.label().into(),
+                runs: f.map_or(0, |f| f.points),
+                censored,
+                slope: f.map(|f| round9(f.slope)),
+                slope_lo: f.map(|f| round9(f.slope - Z95 * f.se)),
+                slope_hi: f.map(|f| round9(f.slope + Z95 * f.se)),
+            });
+        }
+    }
+    out
+}
+
+/// The three figures of `task`: (file name, SVG text).
+pub fn figures(cfg: &BodyImageConfig, task: &str, summary: &[SummaryRow]) -> Result<Vec<(String, String)>, ReproError> {
+    let mine = |l: LearnerKind| -> Vec<&SummaryRow> {
+        summary
+            .iter()
+            .filter(|r| r.task == task && r.learner == l.label())
+            .collect()
+    };
+    let goal = cfg.tasks.iter().find(|t| t.name == task).map_or(0.0, |t| t.goal_height);
+    let x = Axis::auto("links n");
+    let (mut s_series, mut s_bands) = (Vec::new(), Vec::new());
+    let (mut t_series, mut t_bands) = (Vec::new(), Vec::new());
+    let (mut e_series, mut e_bands) = (Vec::new(), Vec::new());
+    for &l in &cfg.learners {
+        let rows = mine(l);
+        let xs: Vec<f64> = rows.iter().map(|r| r.n_links as f64).collect();
+        s_series.push(Series::new(
+            l.label(),
+            rows.iter().map(|r| [r.n_links as f64, r.success_rate]).collect(),
+            Style::LineWithCircles,
+        ));
+        s_bands.push(Band {
+            name: String::new(),
+            x: xs.clone(),
+            lo: rows.iter().map(|r| r.success_lo).collect(),
+            hi: rows.iter().map(|r| r.success_hi).collect(),
+        });
+        let lg = |v: f64| round9(log10(v.max(1.0)));
+        t_series.push(Series::new(
+            l.label(),
+            rows.iter().map(|r| [r.n_links as f64, lg(r.steps_median)]).collect(),
+            Style::LineWithCircles,
+        ));
+        t_bands.push(Band {
+            name: String::new(),
+            x: xs.clone(),
+            lo: rows.iter().map(|r| lg(r.steps_q25)).collect(),
+            hi: rows.iter().map(|r| lg(r.steps_q75)).collect(),
+        });
+        if l != LearnerKind::Random {
+            e_series.push(Series::new(
+                l.label(),
+                rows.iter().map(|r| [r.n_links as f64, lg(r.entries_median)]).collect(),
+                Style::LineWithCircles,
+            ));
+            e_bands.push(Band {
+                name: String::new(),
+                x: xs,
+                lo: rows.iter().map(|r| lg(r.entries_q25)).collect(),
+                hi: rows.iter().map(|r| lg(r.entries_q75)).collect(),
+            });
+        }
+    }
+    let what = format!("{task} (tip ≥ {goal} n l), limit {} × ½n² m g l", cfg.limit_share);
+    Ok(vec![
+        (
+            format!("success_{task}.svg"),
+            plot::xy_chart(
+                &format!("Success within {} steps against links: {what}", cfg.budget),
+                &x,
+                &Axis::fixed("success rate (95% Wilson interval)", 0.0, 1.05),
+                &s_series,
+                &s_bands,
+            )?,
+        ),
+        (
+            format!("steps_{task}.svg"),
+            plot::xy_chart(
+                &format!("Steps to first success against links: {what}"),
+                &x,
+                &Axis::auto(format!(
+                    "log10 steps, median and quartiles (failures at the budget, log10 = {:.2})",
+                    log10(cfg.budget as f64)
+                )),
+                &t_series,
+                &t_bands,
+            )?,
+        ),
+        (
+            format!("entries_{task}.svg"),
+            plot::xy_chart(
+                &format!("Q-table entries stored against links: {task} (random search stores none)"),
+                &x,
+                &Axis::auto("log10 entries, median and quartiles"),
+                &e_series,
+                &e_bands,
+            )?,
+        ),
+    ])
+}
