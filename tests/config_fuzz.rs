@@ -119,7 +119,9 @@ proptest! {
         check::<qdsega::handstand::repro::HandstandConfig>(qdsega::handstand::repro::DEFAULT_CONFIG, &e, |cfg| {
             let plan = qdsega::handstand::repro::HandstandPlan { cfg: cfg.clone() };
             let specs = plan.specs();
-            let _ = specs.iter().take(3).map(|s| plan.cost(s)).count();
+            for s in specs.iter().take(3) {
+                let _ = plan.cost(s);
+            }
         })?;
     }
 

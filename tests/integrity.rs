@@ -136,7 +136,8 @@ fn verify_rejudges_instead_of_trusting_claims_csv() {
         Verified::Broken(w) => assert!(w.contains(why), "{w}"),
         Verified::Claims(_) => panic!("tampered results verified"),
     };
-    let edits: [(&str, Box<dyn Fn(String) -> String>); 3] = [
+    type Edit = Box<dyn Fn(String) -> String>;
+    let edits: [(&str, Edit); 3] = [
         ("fail→pass", Box::new(|t: String| t.replace(",fail", ",pass"))),
         (
             "row deleted",

@@ -96,7 +96,7 @@ fn row(role: &str, reached: bool, moves: usize) -> RunRow {
 
 #[test]
 fn the_claims_are_judged_from_the_rows() {
-    // STUDY.R1–R3: H<k>-<arm> are Wilson rates of the per-run claims; M-best compares the
+    // STUDY.R1, STUDY.R2, STUDY.R3: H<k>-<arm> are Wilson rates of the per-run claims; M-best compares the
     // median moves with twice the planner's fewest; R4-<n>-best uses the reduced summary.
     // STUDY.R6: a finished study re-judges from its files to exactly its claims.csv.
     let cfg: StudyConfig = config::parse("small", SMALL).unwrap();

@@ -133,7 +133,7 @@ fn merged_moves_are_never_fewer_than_the_bfs_optimum() {
     let a = arm(3);
     let path = plan(&a, 2.5, 1.0, &PlannerParams::default()).path.expect("a path");
     let moves = merge(&a, &path, 2.5, 1.0);
-    assert!(moves.len() - 1 >= 2, "{moves:?}");
+    assert!(moves.len() > 2, "at least 2 moves: {moves:?}");
     for m in moves.windows(2) {
         assert_eq!(a.check_move(&m[0], &m[1], 2.5, 1.0), MoveCheck::Realised);
     }

@@ -73,15 +73,15 @@ pub fn closed_subset(space: &Space, oracle: &mut impl MoveOracle) -> SubsetDiagn
     while !frontier.is_empty() {
         depth += 1;
         let mut next = Vec::new();
-        for t in 0..n {
-            if dist[t].is_some() {
+        for (t, slot) in dist.iter_mut().enumerate() {
+            if slot.is_some() {
                 continue;
             }
             if frontier.iter().any(|&f| {
                 asked += 1;
                 oracle.realised(&space.states[f], &space.states[t])
             }) {
-                dist[t] = Some(depth);
+                *slot = Some(depth);
                 next.push(t);
                 best = best.max(oracle.progress(&space.states[t]));
                 if goal_at.is_none() && oracle.is_goal(&space.states[t]) {
