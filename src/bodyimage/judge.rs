@@ -277,9 +277,9 @@ mod tests {
         assert!((ln(std::f64::consts::E) - 1.0).abs() < 1e-15);
         assert!((ln(2.0) - std::f64::consts::LN_2).abs() < 1e-16);
         assert!((ln(1000.0) - 3.0 * std::f64::consts::LN_10).abs() < 1e-14);
-        assert!((log10(241_200.0) - 5.382_377_303_0).abs() < 1e-9);
+        assert!((log10(241_200.0) - 5.382_377_303_468_114).abs() < 1e-14);
         assert!(ln(0.0).is_nan() && ln(-1.0).is_nan());
-        assert!((ln(1e-310) - (-713.801_444_359_1)).abs() < 1e-9);
+        assert!((ln(1e-310) - (-713.801_378_828_154_2)).abs() < 1e-9);
     }
 
     #[test]
