@@ -17,12 +17,15 @@
 //!   image, no structuring) and (c) unit joint steps (no body image);
 //! * [`random`] — (d) random desired states, the floor;
 //! * [`qdsega`] — (a) QDSEGA as shipped, the engine behind the same trait;
+//! * [`diagnosis`] — what the shared reward pays along a known solution, to the goal or
+//!   ending in a penalty part way;
 //! * [`config`] — the pre-registered configuration;
 //! * [`plan`] — the run set;
 //! * [`judge`] — the claims BI1–BI3, from the written rows alone;
 //! * [`writers`] — the CSV files and figures.
 
 pub mod config;
+pub mod diagnosis;
 pub mod env;
 pub mod judge;
 pub mod learner;

@@ -11,6 +11,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::config::BodyImageConfig;
+use super::diagnosis;
 use super::env::{Env, Progress};
 use super::learner::{Learner, LearnerKind, Outcome, QParams};
 use super::limit;
@@ -210,6 +211,11 @@ impl BodyImagePlan {
         };
         let floor = lower_bound(&arm, lim, 1e-3);
         let (w, _) = find_witness(&arm, lim, h, &self.cfg.witness, floor);
+        let task = self.task(self.cfg.task_index(&self.cfg.claims.handstand_task).unwrap_or(0), &arm);
+        let lp = &self.hs.qdsega.learning;
+        let along = |path: &[Vec<u8>]| diagnosis::returns(&task, path, lp.gamma, lp.penalty);
+        let unit = w.as_ref().map(|w| along(&w.path));
+        let moves = w.as_ref().map(|w| along(&w.moves));
         Ok(WitnessRow {
             n_links: n,
             limit: round9(lim),
@@ -219,6 +225,12 @@ impl BodyImagePlan {
             witness_moves: w.as_ref().map(|w| w.moves.len() - 1),
             witness_unit_steps: w.as_ref().map(|w| w.path.len() - 1),
             witness_peak_torque: w.as_ref().map(|w| round9(w.peak_torque)),
+            unit_steps_to_goal: unit.map(|r| r.moves),
+            unit_return_to_goal: unit.map(|r| round9(r.to_goal)),
+            unit_best_penalty_return: unit.map(|r| round9(r.best_penalty)),
+            unit_penalty_after: unit.map(|r| r.penalty_after),
+            moves_return_to_goal: moves.map(|r| round9(r.to_goal)),
+            moves_best_penalty_return: moves.map(|r| round9(r.best_penalty)),
         })
     }
 

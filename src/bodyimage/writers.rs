@@ -85,6 +85,18 @@ pub struct WitnessRow {
     pub witness_unit_steps: Option<usize>,
     /// The witness's peak static torque, m g l.
     pub witness_peak_torque: Option<f64>,
+    /// Unit steps of the witness path to its first state in the handstand task's goal.
+    pub unit_steps_to_goal: Option<usize>,
+    /// The shared reward's discounted return of following those unit steps to the goal.
+    pub unit_return_to_goal: Option<f64>,
+    /// Its best return of a penalty after some prefix of them ([`super::diagnosis`]).
+    pub unit_best_penalty_return: Option<f64>,
+    /// The prefix length of that penalty, unit steps.
+    pub unit_penalty_after: Option<usize>,
+    /// The return of following the witness's moves (desired states) to the goal.
+    pub moves_return_to_goal: Option<f64>,
+    /// Its best return of a penalty after some prefix of the moves.
+    pub moves_best_penalty_return: Option<f64>,
 }
 
 /// One row of `summary.csv`.
