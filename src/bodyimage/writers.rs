@@ -249,7 +249,6 @@ pub fn figures(cfg: &BodyImageConfig, task: &str, summary: &[SummaryRow]) -> Res
             .filter(|r| r.task == task && r.learner == l.label())
             .collect()
     };
-    let goal = cfg.tasks.iter().find(|t| t.name == task).map_or(0.0, |t| t.goal_height);
     let x = Axis::auto("links n");
     let (mut s_series, mut s_bands) = (Vec::new(), Vec::new());
     let (mut t_series, mut t_bands) = (Vec::new(), Vec::new());
@@ -294,12 +293,13 @@ pub fn figures(cfg: &BodyImageConfig, task: &str, summary: &[SummaryRow]) -> Res
             });
         }
     }
-    let what = format!("{task} (tip ≥ {goal} n l), limit {} × ½n² m g l", cfg.limit_share);
+    // Titles stay short enough for the figure's width (the goal and the limit rule are in
+    // the README and REPORT); random search stores no table and has no entries line.
     Ok(vec![
         (
             format!("success_{task}.svg"),
             plot::xy_chart(
-                &format!("Success within {} steps against links: {what}", cfg.budget),
+                &format!("{task}: success within {} steps", cfg.budget),
                 &x,
                 &Axis::fixed("success rate (95% Wilson interval)", 0.0, 1.05),
                 &s_series,
@@ -309,10 +309,10 @@ pub fn figures(cfg: &BodyImageConfig, task: &str, summary: &[SummaryRow]) -> Res
         (
             format!("steps_{task}.svg"),
             plot::xy_chart(
-                &format!("Steps to first success against links: {what}"),
+                &format!("{task}: steps to first success"),
                 &x,
                 &Axis::auto(format!(
-                    "log10 steps, median and quartiles (failures at the budget, log10 = {:.2})",
+                    "log10 steps (median, quartiles; failures at {:.2})",
                     log10(cfg.budget as f64)
                 )),
                 &t_series,
@@ -322,9 +322,9 @@ pub fn figures(cfg: &BodyImageConfig, task: &str, summary: &[SummaryRow]) -> Res
         (
             format!("entries_{task}.svg"),
             plot::xy_chart(
-                &format!("Q-table entries stored against links: {task} (random search stores none)"),
+                &format!("{task}: Q-table entries stored"),
                 &x,
-                &Axis::auto("log10 entries, median and quartiles"),
+                &Axis::auto("log10 entries (median, quartiles)"),
                 &e_series,
                 &e_bands,
             )?,
