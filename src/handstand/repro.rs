@@ -855,7 +855,7 @@ mod tests {
         // witness and its seeds.
         let cfg: HandstandConfig = crate::config::parse(
             "t",
-            "(seeds: (first: 5, count: 2), sweep: (references: [FirstKHorizontal(k: 2)], seeds: 1))",
+            "(seed: 1, seeds: (first: 5, count: 2), sweep: (references: [FirstKHorizontal(k: 2)], seeds: 1))",
         )
         .unwrap();
         let plan = HandstandPlan { cfg };
