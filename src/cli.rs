@@ -32,7 +32,7 @@ pub enum Name {
     /// The pre-registered study of the paper's open choices (spec/study.md).
     Study,
     /// The paper's title claim measured: learning with and without a body image on 2–10
-    /// links (spec/bodyimage.md). Not part of `all` (about half an hour on two cores).
+    /// links (spec/bodyimage.md). Not part of `all` (3–7 minutes on two cores).
     Bodyimage,
     /// Every reproduction of `NAMES`, in order.
     All,
