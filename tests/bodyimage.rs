@@ -73,7 +73,6 @@ fn the_limit_rule_keeps_every_arm_weak_and_the_two_link_arm_solvable() {
 }
 
 #[test]
-#[ignore = "the planner on 4–10 links: about a minute"]
 fn every_arm_of_the_run_set_has_a_realisable_handstand() {
     // BI.R2: under its limit every arm of the shipped run set reaches the straight handstand
     // by realisable moves: BFS on 2–3 links, the planner's witness (re-checked by
@@ -380,6 +379,32 @@ fn outputs_are_byte_identical_and_rejudge_equals_the_written_claims() {
         qdsega::cli::verify_one(Name::Bodyimage, a.path()),
         Verified::Broken(_)
     ));
+}
+
+#[test]
+fn shards_merge_to_the_unsharded_run() {
+    // BI.R7: the small run set in two shards, merged, writes exactly the files of one
+    // unsharded run (each run is seeded from its own spec, never from its shard).
+    let root = tempfile::tempdir().unwrap();
+    qdsega::cli::reproduce_one(Name::Bodyimage, &options(SMALL, &root.path().join("whole"))).unwrap();
+    let shards: Vec<std::path::PathBuf> = (1..=2)
+        .map(|k| {
+            let d = root.path().join(format!("shard{k}"));
+            let mut opts = options(SMALL, &d);
+            opts.shard = Some((k, 2));
+            assert!(matches!(
+                qdsega::cli::reproduce_one(Name::Bodyimage, &opts).unwrap(),
+                qdsega::runset::Outcome::Shard { .. }
+            ));
+            d
+        })
+        .collect();
+    let merged = root.path().join("merged");
+    qdsega::cli::merge(&merged, &shards).unwrap();
+    assert_eq!(
+        files(&merged.join("bodyimage")),
+        files(&root.path().join("whole/bodyimage"))
+    );
 }
 
 fn row(task: &str, n: usize, learner: LearnerKind, seed: u64, steps: Option<u64>) -> RunRow {
