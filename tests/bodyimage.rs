@@ -515,6 +515,7 @@ fn bad_configs_name_the_field_and_seeds_are_split() {
         ("(tasks: [(name: \"a/b\", goal_height: 0.5)])", "tasks[0].name"),
         ("(claims: (bi3_links: 7))", "claims.bi3_links"),
         ("(learners: [Qdsega, Qdsega])", "learners"),
+        ("(heldout_seeds: (first: 1000, count: 100000))", "heldout_seeds.count"),
     ] {
         let e = bad(text);
         assert!(e.contains(&format!("`{field}`")), "{text}: {e}");

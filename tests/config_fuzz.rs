@@ -126,6 +126,18 @@ proptest! {
     }
 
     #[test]
+    fn the_bodyimage_config(e in edits()) {
+        check::<qdsega::bodyimage::BodyImageConfig>(qdsega::bodyimage::plan::DEFAULT_CONFIG, &e, |cfg| {
+            let plan = qdsega::bodyimage::BodyImagePlan::new(cfg.clone()).unwrap();
+            let specs = plan.specs();
+            for s in specs.iter().take(3) {
+                let _ = plan.cost(s);
+                let _ = plan.label(s);
+            }
+        })?;
+    }
+
+    #[test]
     fn the_reachable_config(e in edits()) {
         check::<qdsega::reachable::repro::ReachableConfig>(qdsega::reachable::repro::DEFAULT_CONFIG, &e, |_| {})?;
     }

@@ -12,6 +12,9 @@ use crate::config::{at_least, in_closed, in_open, require, RangeError, Validate}
 use crate::reachable::witness::WitnessParams;
 use crate::repro::SeedRange;
 
+/// Most learning runs a run set may hold (a larger one is a typo, not a plan).
+pub const MAX_RUNS: usize = 1_000_000;
+
 /// Most links an arm of the run set may have (state and action codes fit in `u64`, the
 /// witness planner packs 12 joints).
 pub const MAX_LINKS: usize = 12;
@@ -222,6 +225,22 @@ impl Validate for BodyImageConfig {
         let (d, h) = (&self.dev_seeds, &self.heldout_seeds);
         let overlap = d.first < h.first + h.count as u64 && h.first < d.first + d.count as u64;
         require(!overlap, "heldout_seeds", h, "disjoint from dev_seeds")?;
+        let (field, seeds) = match self.stage {
+            Stage::Development => ("dev_seeds.count", self.dev_seeds.count),
+            Stage::Heldout => ("heldout_seeds.count", self.heldout_seeds.count),
+        };
+        let runs = self
+            .tasks
+            .len()
+            .saturating_mul(self.links.len())
+            .saturating_mul(self.learners.len())
+            .saturating_mul(seeds);
+        require(
+            runs <= MAX_RUNS,
+            field,
+            seeds,
+            &format!("small enough that tasks × links × learners × seeds ({runs}) is at most {MAX_RUNS}"),
+        )?;
         let c = &self.claims;
         let named = std::iter::once(("claims.handstand_task".to_owned(), &c.handstand_task)).chain(
             c.steps_tasks
