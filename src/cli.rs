@@ -32,24 +32,23 @@ pub enum Name {
     /// The pre-registered study of the paper's open choices (spec/study.md).
     Study,
     /// The paper's title claim measured: learning with and without a body image on 2–10
-    /// links (spec/bodyimage.md). Not part of `all` (3–7 minutes on two cores).
+    /// links (spec/bodyimage.md).
     Bodyimage,
-    /// Every reproduction of `NAMES`, in order.
+    /// Every reproduction above, in order.
     All,
 }
 
-/// The reproductions `reproduce all` runs, in order (each within the default run's time).
-pub const NAMES: [Name; 4] = [Name::Handstand, Name::Reachable, Name::Snake, Name::Study];
-
-/// The reproductions `verify` checks and `merge` merges: those of [`NAMES`] and the ones
-/// too long for `reproduce all`.
-pub const VERIFIED: [Name; 5] = [
+/// The reproductions `reproduce all` runs, `verify` checks and `merge` merges, in order.
+pub const NAMES: [Name; 5] = [
     Name::Handstand,
     Name::Reachable,
     Name::Snake,
     Name::Study,
     Name::Bodyimage,
 ];
+
+/// The reproductions `verify` checks and `merge` merges (all of [`NAMES`]).
+pub const VERIFIED: [Name; 5] = NAMES;
 
 impl Name {
     /// The directory name under the output root.
