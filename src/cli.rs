@@ -47,9 +47,6 @@ pub const NAMES: [Name; 5] = [
     Name::Bodyimage,
 ];
 
-/// The reproductions `verify` checks and `merge` merges (all of [`NAMES`]).
-pub const VERIFIED: [Name; 5] = NAMES;
-
 impl Name {
     /// The directory name under the output root.
     pub fn dir(self) -> &'static str {
@@ -256,16 +253,11 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 }
             }
             if summary.len() > 1 {
-                println!("summary:");
-                for (n, pass, fail, secs) in &summary {
-                    println!("  {:<10} {secs:>7.1} s  {pass} pass, {fail} fail", n.dir());
+                let rows: Vec<(&str, usize, usize, f64)> =
+                    summary.iter().map(|(n, p, f, t)| (n.dir(), *p, *f, *t)).collect();
+                for line in summary_lines(&rows, started.elapsed().as_secs_f64()) {
+                    println!("{line}");
                 }
-                let (p, f): (usize, usize) = summary.iter().fold((0, 0), |a, s| (a.0 + s.1, a.1 + s.2));
-                println!(
-                    "  {:<10} {:>7.1} s  {p} pass, {f} fail",
-                    "total",
-                    started.elapsed().as_secs_f64()
-                );
             }
             if failed {
                 ExitCode::FAILURE
@@ -288,7 +280,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
         Command::Verify { dir, report } => {
             let mut sections = Vec::new();
             let mut broken = Vec::new();
-            for n in VERIFIED {
+            for n in NAMES {
                 match verify_one(n, &dir) {
                     Verified::Claims(c) => sections.push(claims::Section {
                         name: n.dir().to_owned(),
@@ -347,7 +339,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
 /// `qdsega merge`: every reproduction some shard holds, merged into `out`.
 pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> {
     let mut lines = Vec::new();
-    for n in VERIFIED {
+    for n in NAMES {
         let found = runset::read_shards(n.dir(), shards)?;
         if found.is_empty() {
             continue;

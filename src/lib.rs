@@ -15,7 +15,11 @@
 //! * [`snake`] — the 5-link snake robot of §7 (Figs. 9–10);
 //! * [`bodyimage`] — the paper's title claim measured: learning with and without a body
 //!   image as the arm grows from 2 to 10 links;
-//! * [`claims`], [`config`], [`io`], [`plot`], [`rng`] — the reproduction machinery.
+//! * [`study`] — the pre-registered study of the paper's open choices for the handstand;
+//! * [`runset`] — reproductions as sets of independent runs: shards, merge, resume,
+//!   manifests and the re-judging verify;
+//! * [`claims`], [`config`], [`ronmerge`], [`io`], [`plot`], [`rng`], [`stats`] — the
+//!   reproduction machinery.
 
 pub mod bodyimage;
 pub mod claims;

@@ -156,12 +156,6 @@ pub fn parse_seed_range(text: &str) -> Result<Range<u64>, String> {
     Ok(a..b)
 }
 
-/// The saved run state (a checkpoint) at `path`.
-pub fn read_checkpoint(path: &Path) -> Result<crate::engine::RunState, ReproError> {
-    let text = crate::io::read_text(path)?;
-    ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", path.display())))
-}
-
 /// The canonical RON text of an effective config (what the manifest records and hashes).
 pub fn config_text<T: Serialize>(cfg: &T) -> String {
     ron::ser::to_string_pretty(cfg, ron::ser::PrettyConfig::default())

@@ -310,7 +310,20 @@ pub fn git_commit() -> Option<String> {
         return None;
     }
     let s = String::from_utf8(out.stdout).ok()?.trim().to_owned();
-    (!s.is_empty()).then_some(s)
+    if s.is_empty() {
+        return None;
+    }
+    let dirty = std::process::Command::new("git")
+        .args(["status", "--porcelain", "--untracked-files=no"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()
+        .is_some_and(|o| !o.stdout.is_empty());
+    Some(if dirty {
+        format!("{s} (with uncommitted changes)")
+    } else {
+        s
+    })
 }
 
 fn ron_text<T: Serialize>(value: &T) -> Result<String, ReproError> {
@@ -342,35 +355,39 @@ pub struct DirLock {
 }
 
 impl DirLock {
-    /// Takes the lock of `dir` (creating it), or says who holds it.
+    /// Takes the lock of `dir` (creating it), or says who holds it. The lock file appears
+    /// with its pid already in it (written to a temporary file, then hard-linked into place),
+    /// so no other process can read it empty.
     pub fn acquire(dir: &Path) -> Result<Self, ReproError> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let path = dir.join(LOCK);
-        for _ in 0..2 {
-            match std::fs::OpenOptions::new().write(true).create_new(true).open(&path) {
-                Ok(mut f) => {
-                    use std::io::Write;
-                    write!(f, "{}", std::process::id()).map_err(io(&path))?;
-                    return Ok(Self { path });
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let pid = std::fs::read_to_string(&path).unwrap_or_default().trim().to_owned();
-                    // Our own pid counts too: two writers in one process are still two.
-                    if pid_alive(&pid) {
-                        return Err(RunError::Locked {
-                            dir: dir.to_path_buf(),
-                            pid,
-                            lock: path,
+        let tmp = dir.join(format!(".lock.tmp-{}", std::process::id()));
+        std::fs::write(&tmp, std::process::id().to_string()).map_err(io(&tmp))?;
+        let result = (|| {
+            for _ in 0..2 {
+                match std::fs::hard_link(&tmp, &path) {
+                    Ok(()) => return Ok(Self { path: path.clone() }),
+                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                        let pid = std::fs::read_to_string(&path).unwrap_or_default().trim().to_owned();
+                        // Our own pid counts too: two writers in one process are still two.
+                        if pid_alive(&pid) {
+                            return Err(RunError::Locked {
+                                dir: dir.to_path_buf(),
+                                pid,
+                                lock: path.clone(),
+                            }
+                            .into());
                         }
-                        .into());
+                        // The owner is gone (killed): the lock is stale.
+                        std::fs::remove_file(&path).map_err(io(&path))?;
                     }
-                    // The owner is gone (killed): the lock is stale.
-                    std::fs::remove_file(&path).map_err(io(&path))?;
+                    Err(e) => return Err(io(&path)(e)),
                 }
-                Err(e) => return Err(io(&path)(e)),
             }
-        }
-        Err(ReproError::Other(format!("{}: cannot take the lock", path.display())))
+            Err(ReproError::Other(format!("{}: cannot take the lock", path.display())))
+        })();
+        let _ = std::fs::remove_file(&tmp);
+        result
     }
 }
 
@@ -501,6 +518,11 @@ pub fn execute<P: Plan>(plan: &P, out: &Path, exec: &Execution) -> Result<Outcom
             return Ok(Outcome::AlreadyFinished(crate::claims::read(&dir.join("claims.csv"))?));
         }
     } else {
+        // Refuse work that cannot fit before anything of the earlier run is removed.
+        let all: Vec<usize> = (0..specs.len())
+            .filter(|i| exec.shard.is_none_or(|(k, n)| i % n == k - 1))
+            .collect();
+        check_budget(plan, &specs, &all, exec.quiet)?;
         // A fresh start: nothing of an earlier run may survive into this one.
         for f in [MANIFEST, SHARD_MANIFEST]
             .into_iter()
@@ -527,7 +549,9 @@ pub fn execute<P: Plan>(plan: &P, out: &Path, exec: &Execution) -> Result<Outcom
             todo.push(i);
         }
     }
-    check_budget(plan, &specs, &todo, exec.quiet)?;
+    if exec.resume {
+        check_budget(plan, &specs, &todo, exec.quiet)?;
+    }
     if exec.resume && !exec.quiet && todo.len() < mine.len() {
         eprintln!(
             "{}: resuming: {} of {} runs already finished",
@@ -781,6 +805,15 @@ pub fn verify_dir<P: Plan>(dir: &Path, plan_of: impl Fn(&str) -> Result<P, Repro
         Ok(p) => p,
         Err(e) => return broken(format!("{}: the manifest's config does not load: {e}", mp.display())),
     };
+    let mut expected = plan.outputs();
+    expected.sort();
+    let listed: Vec<String> = m.files.iter().map(|f| f.0.clone()).collect();
+    if m.reproduction != plan.name() || m.runs != plan.specs().len() || listed != expected {
+        return broken(format!(
+            "{}: the manifest does not describe this reproduction's run set (name, number of runs or output files differ)",
+            mp.display()
+        ));
+    }
     let written = match crate::claims::read(&dir.join("claims.csv")) {
         Ok(c) => c,
         Err(e) => return broken(e.to_string()),

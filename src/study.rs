@@ -169,7 +169,37 @@ impl Validate for StudyConfig {
             &self.heldout_seeds,
             "disjoint from dev_seeds",
         )?;
+        let disjoint = |a: &SeedRange, b: &SeedRange| {
+            a.first.saturating_add(a.count as u64) <= b.first || b.first.saturating_add(b.count as u64) <= a.first
+        };
+        require(
+            disjoint(&self.curve.seeds, &self.dev_seeds),
+            "curve.seeds",
+            &self.curve.seeds,
+            "disjoint from dev_seeds (the curve is judged on held-out seeds)",
+        )?;
+        require(
+            disjoint(&self.reduced.seeds, &self.dev_seeds),
+            "reduced.seeds",
+            &self.reduced.seeds,
+            "disjoint from dev_seeds (the reduced arm is judged on held-out seeds)",
+        )?;
+        let base: Option<HandstandConfig> = crate::config::parse("paper_literal.ron", PAPER_LITERAL).ok();
         for (i, a) in self.arms.iter().enumerate() {
+            require(
+                a.name != "curve",
+                &format!("arms[{i}].name"),
+                &a.name,
+                "not `curve` (the name of the curve's rows)",
+            )?;
+            if let (Some(base), Ok(cfg)) = (&base, arm_config(&a.changes)) {
+                require(
+                    cfg.claims == base.claims,
+                    &format!("arms[{i}].changes"),
+                    &a.changes,
+                    "changes that leave the claim thresholds as pre-registered (no `claims`)",
+                )?;
+            }
             require(
                 !a.name.is_empty() && self.arms.iter().filter(|b| b.name == a.name).count() == 1,
                 &format!("arms[{i}].name"),
@@ -204,10 +234,17 @@ impl Validate for StudyConfig {
             )?;
         }
         require(
-            !self.curve.limits.is_empty() && self.curve.limits.iter().all(|l| l.is_finite() && *l > 0.0),
+            !self.curve.limits.is_empty()
+                && self.curve.limits.iter().all(|l| l.is_finite() && *l > 0.0)
+                && self
+                    .curve
+                    .limits
+                    .iter()
+                    .enumerate()
+                    .all(|(i, l)| !self.curve.limits[..i].contains(l)),
             "curve.limits",
             &self.curve.limits,
-            "a non-empty list of limits > 0",
+            "a non-empty list of distinct limits > 0",
         )?;
         self.curve.seeds.validate().map_err(|e| e.within("curve.seeds"))?;
         require(
@@ -319,15 +356,44 @@ impl StudyPlan {
         }
     }
 
+    /// The reduced arm's summary from its runs and its BFS optimum.
+    fn reduced_summary(&self, optimum: Option<usize>, reduced: &[ReducedSeed]) -> ReducedSummary {
+        let r = &self.cfg.reduced;
+        let arm = Arm::new(&ArmParams::with_links(r.n_links));
+        let ratios: Vec<f64> = match optimum {
+            Some(o) if o > 0 => reduced
+                .iter()
+                .filter_map(|s| s.moves)
+                .map(|m| m as f64 / o as f64)
+                .collect(),
+            _ => Vec::new(),
+        };
+        let count = |d: crate::engine::RunDiagnosis| reduced.iter().filter(|s| s.diagnosis == d).count();
+        ReducedSummary {
+            n_links: r.n_links,
+            limit: r.limit.unwrap_or_else(|| reduced_limit(&arm)),
+            optimum,
+            runs: reduced.len(),
+            successes: reduced.iter().filter(|s| s.moves.is_some()).count(),
+            median_ratio: quantile(&ratios, 0.5),
+            never_in_subset: count(crate::engine::RunDiagnosis::NeverInSubset),
+            in_subset_not_learned: count(crate::engine::RunDiagnosis::InSubsetNotLearned),
+            learned_then_lost: count(crate::engine::RunDiagnosis::LearnedThenLost),
+            kept: count(crate::engine::RunDiagnosis::Kept),
+        }
+    }
+
     /// The claims, from `runs.csv`'s rows (role = the arm's name; `curve` for the curve),
     /// the planner's fewest moves and the reduced arm's summary.
     pub fn claims(&self, rows: &[RunRow], fewest: Option<usize>, reduced: &ReducedSummary) -> Vec<Claim> {
-        let min_rate = self.arms.first().map_or(0.5, |a| a.claims.min_rate);
+        // Every arm is judged by the paper-literal base's thresholds (arms may not change
+        // them: the config is refused otherwise).
+        let thresholds = &self.arms[self.arm_index(&self.cfg.literal)].claims;
+        let min_rate = thresholds.min_rate;
         let mut out = Vec::new();
         for (which, name) in [("literal", &self.cfg.literal), ("best", &self.cfg.best)] {
-            let a = self.arm_index(name);
             let judged: Vec<&RunRow> = rows.iter().filter(|r| r.role == *name).collect();
-            let per: Vec<Vec<Claim>> = judged.iter().map(|r| judge_row(r, &self.arms[a].claims)).collect();
+            let per: Vec<Vec<Claim>> = judged.iter().map(|r| judge_row(r, thresholds)).collect();
             for i in 0..6 {
                 let passed = per
                     .iter()
@@ -529,11 +595,7 @@ impl Plan for StudyPlan {
     }
 
     fn run(&self, spec: &StudySpec, _checkpoint: &Path) -> Result<StudyRecord, ReproError> {
-        let curve_cfg = || {
-            let mut c = self.arms[self.arm_index(&self.cfg.curve.arm)].clone();
-            c.witness = self.cfg.witness.clone();
-            c
-        };
+        let curve_cfg = || &self.arms[self.arm_index(&self.cfg.curve.arm)];
         match spec {
             StudySpec::Arm { arm, seed } => {
                 let cfg = &self.arms[*arm];
@@ -549,7 +611,7 @@ impl Plan for StudyPlan {
             StudySpec::Curve { limit, seed } => {
                 let cfg = curve_cfg();
                 let r = ReferencePose::Limit(self.cfg.curve.limits[*limit]);
-                let (rec, body) = run_one(&cfg, &r, *seed, None)?;
+                let (rec, body) = run_one(cfg, &r, *seed, None)?;
                 Ok(StudyRecord::Run(Box::new(RunRow::of(
                     0,
                     &self.cfg.curve.arm,
@@ -632,6 +694,7 @@ impl Plan for StudyPlan {
             "study.csv",
             "curve.csv",
             "reduced.csv",
+            "reduced_runs.csv",
             "study.svg",
             "curve.svg",
             "claims.csv",
@@ -752,11 +815,13 @@ impl Plan for StudyPlan {
                 group: usize::from(r.stage == Stage::Judged),
             })
             .collect();
+        let literal = &self.arms[self.arm_index(&self.cfg.literal)];
+        let limit = Arm::new(&literal.arm).torque_limit(&literal.reference);
         write_text(
             &dir.join("study.svg"),
             &plot::interval_chart(
                 "Handstand study: the acquired behaviour reaches the handstand (H6), per arm",
-                "success rate at 25.5 m g l, with 95% Wilson interval",
+                &format!("success rate at {limit} m g l, with 95% Wilson interval"),
                 &chart_rows,
                 &["development seeds (screening)", "held-out seeds (judged)"],
                 0.5,
@@ -795,43 +860,24 @@ impl Plan for StudyPlan {
             &curve_figure(&self.cfg.curve.arm, &curve_rows, bounds)?,
         )?;
 
-        let r = &self.cfg.reduced;
-        let arm = Arm::new(&ArmParams::with_links(r.n_links));
-        let ratios: Vec<f64> = match optimum {
-            Some(o) if o > 0 => reduced
-                .iter()
-                .filter_map(|s| s.moves)
-                .map(|m| m as f64 / o as f64)
-                .collect(),
-            _ => Vec::new(),
-        };
-        let count = |d: crate::engine::RunDiagnosis| reduced.iter().filter(|s| s.diagnosis == d).count();
-        let summary = ReducedSummary {
-            n_links: r.n_links,
-            limit: r.limit.unwrap_or_else(|| reduced_limit(&arm)),
-            optimum,
-            runs: reduced.len(),
-            successes: reduced.iter().filter(|s| s.moves.is_some()).count(),
-            median_ratio: quantile(&ratios, 0.5),
-            never_in_subset: count(crate::engine::RunDiagnosis::NeverInSubset),
-            in_subset_not_learned: count(crate::engine::RunDiagnosis::InSubsetNotLearned),
-            learned_then_lost: count(crate::engine::RunDiagnosis::LearnedThenLost),
-            kept: count(crate::engine::RunDiagnosis::Kept),
-        };
+        let summary = self.reduced_summary(optimum, &reduced);
+        write_csv(&dir.join("reduced_runs.csv"), &reduced)?;
         write_csv(&dir.join("reduced.csv"), std::slice::from_ref(&summary))?;
         write_claims(dir, self.claims(&rows, fewest, &summary))
     }
 
     fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
         let rows: Vec<RunRow> = read_csv(&dir.join("runs.csv"))?;
-        let reduced: Vec<ReducedSummary> = read_csv(&dir.join("reduced.csv"))?;
+        let bfs: Vec<ReducedSummary> = read_csv(&dir.join("reduced.csv"))?;
+        let optimum = bfs
+            .first()
+            .ok_or_else(|| ReproError::Other("reduced.csv has no row".into()))?
+            .optimum;
+        // The reduced arm's claim from its per-seed rows, not from the summary's aggregates.
+        let runs: Vec<ReducedSeed> = read_csv(&dir.join("reduced_runs.csv"))?;
         let arms: Vec<ArmFewest> = read_csv(&dir.join("study.csv"))?;
         let fewest = arms.first().and_then(|a| a.planner_fewest);
-        let reduced = reduced
-            .into_iter()
-            .next()
-            .ok_or_else(|| ReproError::Other("reduced.csv has no row".into()))?;
-        Ok(self.claims(&rows, fewest, &reduced))
+        Ok(self.claims(&rows, fewest, &self.reduced_summary(optimum, &runs)))
     }
 }
 
@@ -900,7 +946,9 @@ pub fn plan_of(config: &str) -> Result<StudyPlan, ReproError> {
     let (mine, base) = config
         .split_once("\n// paper-literal base\n")
         .ok_or_else(|| ReproError::Other("the recorded study config lacks its paper-literal base".into()))?;
-    if base != PAPER_LITERAL {
+    let recorded: HandstandConfig = crate::config::parse("the recorded paper-literal base", base)?;
+    let ours: HandstandConfig = crate::config::parse("paper_literal.ron", PAPER_LITERAL)?;
+    if recorded != ours {
         return Err(ReproError::Other(
             "the recorded study ran on another paper-literal base than this build's".into(),
         ));

@@ -1,7 +1,7 @@
 //! Fuzzing the config loader (BAD.R4): the shipped configs, mutated at random (numbers
 //! replaced by extreme, negative, fractional and non-finite values; characters deleted,
 //! inserted and repeated), never make the loader or the planner panic, and every rejection
-//! is a clear error naming the file and either a line or a field. 4 × 3 000 cases.
+//! is a clear error naming the file and either a line or a field. 5 × 3 000 cases.
 
 use proptest::prelude::*;
 use qdsega::config::{parse_onto, ConfigError, Validate};
@@ -126,6 +126,7 @@ proptest! {
         })?;
     }
 
+    // BAD.R4
     #[test]
     fn the_bodyimage_config(e in edits()) {
         check::<qdsega::bodyimage::BodyImageConfig>(qdsega::bodyimage::plan::DEFAULT_CONFIG, &e, |cfg| {

@@ -121,7 +121,15 @@ fn handstand_outputs_are_byte_identical() {
         "work directory left: {names:?}"
     );
     assert_eq!(fa, fb);
-    assert!(a.path().join("handstand/run.ron").exists());
+    let manifest: qdsega::runset::Manifest =
+        ron::from_str(&std::fs::read_to_string(a.path().join("handstand/run.ron")).unwrap()).unwrap();
+    let listed: Vec<&str> = manifest.files.iter().map(|(f, _)| f.as_str()).collect();
+    let mut present: Vec<String> = fa.iter().map(|f| f.0.clone()).collect();
+    if a.path().join("handstand/config.ron").exists() {
+        present.push("config.ron".into());
+    }
+    present.sort();
+    assert_eq!(listed, present, "the manifest lists exactly the outputs");
 }
 
 #[test]

@@ -4,8 +4,9 @@
 use qdsega::config;
 use qdsega::engine::{Behaviour, GenerationRecord};
 use qdsega::handstand::repro::{HandstandConfig, DEFAULT_CONFIG as SHIPPED};
-use qdsega::handstand::run::{RunRecord, RunRow};
+use qdsega::handstand::run::{judge_row, RunRecord, RunRow};
 use qdsega::runset::Plan;
+use qdsega::stats::Rate;
 use qdsega::study::{
     arm_config, ReducedSummary, Stage, StudyConfig, StudyPlan, StudySpec, DEFAULT_CONFIG, PAPER_LITERAL,
 };
@@ -131,6 +132,36 @@ fn the_claims_are_judged_from_the_rows() {
     // 10/10 reach the goal: Wilson lower end 0.72 ≥ 0.5.
     assert_eq!(verdict("H6-best"), "pass");
     assert_eq!(verdict("H6-literal"), "fail");
+    // Every H<k>-<arm>, k = 1..6: the Wilson rate of the per-run claim H<k> over the arm's
+    // rows, judged with the paper-literal thresholds.
+    let thresholds = HandstandConfig::default().claims;
+    let mut seen = std::collections::BTreeSet::new();
+    for (which, role) in [("literal", "paper-literal"), ("best", "best")] {
+        let per: Vec<_> = rows
+            .iter()
+            .filter(|r| r.role == role)
+            .map(|r| judge_row(r, &thresholds))
+            .collect();
+        for k in 0..6 {
+            let passed = per.iter().filter(|c| c[k].verdict.to_string() == "pass").count();
+            let want = if Rate::wilson(passed, per.len()).lo >= 0.5 {
+                "pass"
+            } else {
+                "fail"
+            };
+            assert_eq!(verdict(&format!("H{}-{which}", k + 1)), want, "H{}-{which}", k + 1);
+            seen.insert(want);
+        }
+    }
+    assert_eq!(seen.len(), 2, "the rows give both verdicts");
+    // 7 of 10 reaching the goal is a 70% rate whose Wilson lower end (0.40) is below 0.5.
+    let mut mixed: Vec<RunRow> = (0..7).map(|_| row("best", true, 3)).collect();
+    mixed.extend((0..3).map(|_| row("best", false, 3)));
+    let h6 = plan.claims(&mixed, Some(2), &reduced);
+    assert_eq!(
+        h6.iter().find(|c| c.id == "H6-best").unwrap().verdict.to_string(),
+        "fail"
+    );
     // Median 3 moves ≤ 2 × 2.
     assert_eq!(verdict("M-best"), "pass");
     assert_eq!(
@@ -143,6 +174,38 @@ fn the_claims_are_judged_from_the_rows() {
         "fail"
     );
     assert_eq!(verdict("R4-2-best"), "pass");
+    // R4 fails on too few successes, too long a behaviour, or no runs.
+    let r4 = |r: &ReducedSummary| {
+        plan.claims(&rows, Some(2), r)
+            .iter()
+            .find(|c| c.id == "R4-2-best")
+            .unwrap()
+            .verdict
+            .to_string()
+    };
+    assert_eq!(
+        r4(&ReducedSummary {
+            successes: 1,
+            ..reduced.clone()
+        }),
+        "fail"
+    );
+    assert_eq!(
+        r4(&ReducedSummary {
+            median_ratio: Some(2.5),
+            ..reduced.clone()
+        }),
+        "fail"
+    );
+    assert_eq!(
+        r4(&ReducedSummary {
+            runs: 0,
+            successes: 0,
+            median_ratio: None,
+            ..reduced.clone()
+        }),
+        "fail"
+    );
 
     let out = tempfile::tempdir().unwrap();
     let cfg_path = out.path().join("study.ron");

@@ -128,12 +128,23 @@ fn the_planner_witness_is_realised_and_cross_checked() {
 
 #[test]
 fn merged_moves_are_never_fewer_than_the_bfs_optimum() {
-    // WIT.R6: on the 3-link arm at 2.5 m g l (BFS optimum 2 moves), the planner's witness is
-    // realised and has at least the optimum's moves.
+    // WIT.R6: on the 3-link arm at 2.5 m g l the planner's witness is realised move by move
+    // and has at least as many moves as the exhaustive BFS's optimum (computed here, not
+    // assumed).
     let a = arm(3);
+    let optimum = qdsega::reachable::graph::explore(&a, 2.5, 1.0)
+        .unwrap()
+        .optimum
+        .expect("the 3-link handstand is reachable at 2.5");
     let path = plan(&a, 2.5, 1.0, &PlannerParams::default()).path.expect("a path");
     let moves = merge(&a, &path, 2.5, 1.0);
-    assert!(moves.len() >= 3, "at least 2 moves (3 configurations): {moves:?}");
+    assert!(
+        moves.len() > optimum,
+        "{} moves, fewer than the optimum {optimum}: {moves:?}",
+        moves.len() - 1
+    );
+    assert_eq!(moves.first(), Some(&a.hanging()));
+    assert_eq!(moves.last(), Some(&a.handstand()));
     for m in moves.windows(2) {
         assert_eq!(a.check_move(&m[0], &m[1], 2.5, 1.0), MoveCheck::Realised);
     }

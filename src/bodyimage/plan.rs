@@ -391,7 +391,10 @@ pub fn plan_of(config: &str) -> Result<BodyImagePlan, ReproError> {
     let (mine, base) = config
         .split_once(BASE_MARK)
         .ok_or_else(|| ReproError::Other("the recorded bodyimage config lacks its handstand base".into()))?;
-    if base != crate::handstand::repro::DEFAULT_CONFIG {
+    let parse = |what: &str, text: &str| -> Result<crate::handstand::repro::HandstandConfig, ReproError> {
+        Ok(crate::config::parse(what, text)?)
+    };
+    if parse("the recorded handstand base", base)? != parse("config.ron", crate::handstand::repro::DEFAULT_CONFIG)? {
         return Err(ReproError::Other(
             "the recorded bodyimage run used another handstand config than this build's".into(),
         ));

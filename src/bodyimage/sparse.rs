@@ -14,15 +14,16 @@
 //! * [`SparseQ::greedy`] (the evaluated policy) picks the lowest action index among them, as
 //!   the engine's [`crate::qtable::QTable::argmax`] does.
 //!
-//! Keys are action and state codes (`u64`); rows are found through a `HashMap` used only
+//! Keys are action and state codes (`u64`); rows are found through a hash map (fixed hasher) used only
 //! for lookups, never iterated, so hash order cannot reach a result.
 
 use std::cmp::Ordering;
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet};
 
 use rand::Rng as _;
 
 use crate::equations::eq1_update::{q_target, q_update};
+use crate::handstand::body::IntMap;
 use crate::rng::Rng;
 
 /// A Q-value ordered by `f64::total_cmp`.
@@ -67,7 +68,8 @@ impl Row {
 #[derive(Debug)]
 pub struct SparseQ {
     actions: u64,
-    rows: HashMap<u64, Row>,
+    /// Looked up only, never iterated.
+    rows: IntMap<u64, Row>,
     entries: u64,
 }
 
@@ -76,7 +78,7 @@ impl SparseQ {
     pub fn new(actions: u64) -> Self {
         Self {
             actions: actions.max(1),
-            rows: HashMap::new(),
+            rows: IntMap::default(),
             entries: 0,
         }
     }

@@ -374,9 +374,6 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             &initial,
             &mut self.state.rng_ga,
         );
-        if self.params.learning.q_init == QInit::Inherit {
-            self.state.carried = Some((space.clone(), q.clone()));
-        }
         self.state.population = next;
         self.state.generation += 1;
         if self.params.learning.q_init == QInit::Inherit {

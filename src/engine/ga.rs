@@ -202,8 +202,10 @@ mod tests {
 
     #[test]
     fn protected_phenotypes_come_first_and_draw_nothing() {
-        // GA.R5: protected phenotypes lead the next population unchanged, before the elites;
-        // with none protected the population equals the unprotected GA's.
+        // GA.R5: protected phenotypes lead the next population unchanged (distinct), before
+        // the elites; protection draws no random number: after k protected individuals come
+        // exactly the individuals an unprotected GA of population P − k draws from the same
+        // stream.
         let params = GaParams {
             population: 6,
             elite: 1,
@@ -214,11 +216,19 @@ mod tests {
         let protected = vec![vec![2u8, 0], vec![2, 0], vec![0, 2]];
         let next = next_population(&params, &pop, &fit, 3, &protected, &[0, 0], &mut stream(4, 0));
         assert_eq!(&next[..3], &[vec![2u8, 0], vec![0, 2], vec![1, 1]]);
-        let a = next_population(&params, &pop, &fit, 3, &[], &[0, 0], &mut stream(4, 0));
-        let mut r = stream(4, 0);
-        let b = next_population(&params, &pop, &fit, 3, &[], &[0, 0], &mut r);
-        assert_eq!(a, b);
-        assert_eq!(a[0], vec![1u8, 1]);
+        let no_elite = GaParams {
+            elite: 0,
+            ..params.clone()
+        };
+        let (mut r1, mut r2) = (stream(4, 0), stream(4, 0));
+        let with = next_population(&no_elite, &pop, &fit, 3, &protected, &[0, 0], &mut r1);
+        let smaller = GaParams {
+            population: 4,
+            ..no_elite
+        };
+        let without = next_population(&smaller, &pop, &fit, 3, &[], &[0, 0], &mut r2);
+        assert_eq!(&with[2..], &without[..]);
+        assert_eq!(r1, r2, "protection drew from the stream");
     }
 
     #[test]

@@ -60,21 +60,6 @@ impl Drop for Progress {
     }
 }
 
-/// Saves the resumable [`RunState`] (RON) after every generation, atomically, so that a
-/// crash loses at most the generation under way.
-pub struct Checkpoint {
-    /// Where the state is written.
-    pub path: PathBuf,
-}
-
-impl Observer for Checkpoint {
-    fn observe(&mut self, _outcome: &GenerationOutcome, state: &RunState) -> Result<(), ObserverError> {
-        let text = ron::ser::to_string_pretty(state, ron::ser::PrettyConfig::default())
-            .map_err(|e| ObserverError(Box::new(e)))?;
-        write_atomic(&self.path, text.as_bytes()).map_err(|e| ObserverError(Box::new(e)))
-    }
-}
-
 /// A saved run with the tag of what it belongs to (a digest of the config and the seed).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tagged {

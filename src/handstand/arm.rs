@@ -112,7 +112,7 @@ const BATCH: usize = 4;
 
 /// Geometry, mass and discretisation of the handstand arm.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ArmParams {
     /// Number of links $n$. Default 10 (paper §6.2). Must be ≥ 1.
     pub n_links: usize,

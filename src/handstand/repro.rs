@@ -136,6 +136,19 @@ impl Default for HandstandConfig {
 impl Validate for HandstandConfig {
     fn validate(&self) -> Result<(), RangeError> {
         self.arm.validate().map_err(|e| e.within("arm"))?;
+        let most = crate::reachable::witness::MAX_PLANNER_LINKS;
+        require(
+            self.arm.n_links <= most,
+            "arm.n_links",
+            self.arm.n_links,
+            &format!("at most {most} (the witness planner packs a configuration into 64 bits)"),
+        )?;
+        require(
+            self.arm.levels <= 32,
+            "arm.levels",
+            self.arm.levels,
+            "at most 32 (the witness planner packs a level into 5 bits)",
+        )?;
         check_reference("reference", &self.reference, &self.arm)?;
         in_closed("max_step_deg", self.max_step_deg, f64::MIN_POSITIVE, 1.0)?;
         self.task.validate().map_err(|e| e.within("task"))?;
@@ -836,7 +849,7 @@ mod tests {
         // witness and its seeds.
         let cfg: HandstandConfig = crate::config::parse(
             "t",
-            "(seed: 1, seeds: (first: 5, count: 2), sweep: (references: [FirstKHorizontal(k: 2)], seeds: 1))",
+            "(seeds: (first: 5, count: 2), sweep: (references: [FirstKHorizontal(k: 2)], seeds: 1))",
         )
         .unwrap();
         let plan = HandstandPlan { cfg };

@@ -91,7 +91,7 @@ pub fn run_one(
 
 /// A rough cost of one run of `cfg` on one core ([`crate::runset::Plan::cost`]): the
 /// Q-learning steps and the fitness and lens work on an N_s × N_a table per generation,
-/// calibrated on the study (1 112 runs of the paper-literal and best configs in about 250 CPU-seconds on this machine), and the
+/// calibrated on the study (1 113 runs of the paper-literal and best configs in about 250 CPU-seconds on this machine), and the
 /// memory of the table, the learner's memo and the lens's memo.
 pub fn cost(cfg: &HandstandConfig) -> crate::runset::RunCost {
     let ga = &cfg.qdsega.ga;

@@ -800,22 +800,33 @@ impl ReachablePlan {
                 "fewest moves exists and is ≥ 2".into(),
                 r.optimum.is_some_and(|o| o >= 2),
             ));
-            let rate = r.qdsega_successes as f64 / r.qdsega_runs.max(1) as f64;
+            // Judged from the per-seed records, not from the row's aggregates.
+            let mine: Vec<&ReducedSeed> = s.reduced_seeds.iter().filter(|x| x.n_links == r.n_links).collect();
+            let successes = mine.iter().filter(|x| x.moves.is_some()).count();
+            let ratios: Vec<f64> = match r.optimum {
+                Some(opt) if opt > 0 => mine
+                    .iter()
+                    .filter_map(|x| x.moves)
+                    .map(|m| m as f64 / opt as f64)
+                    .collect(),
+                _ => Vec::new(),
+            };
+            let median_ratio = crate::stats::quantile(&ratios, 0.5);
+            let rate = successes as f64 / mine.len().max(1) as f64;
             claims.push(Claim::new(
                 &format!("R4-{}", r.n_links),
                 "Fig. 6 (ours: quality)",
                 "QDSEGA acquires a handstand behaviour of realisable moves",
                 format!(
-                    "{}/{} seeds reach the handstand; median moves/optimum {}",
-                    r.qdsega_successes,
-                    r.qdsega_runs,
-                    r.median_ratio.map_or("-".into(), |m| format!("{m:.2}"))
+                    "{successes}/{} seeds reach the handstand; median moves/optimum {}",
+                    mine.len(),
+                    median_ratio.map_or("-".into(), |m| format!("{m:.2}"))
                 ),
                 format!(
                     "success rate ≥ {}, median ratio ≤ {}",
                     cfg.min_success_rate, cfg.max_median_ratio
                 ),
-                rate >= cfg.min_success_rate && r.median_ratio.is_some_and(|m| m <= cfg.max_median_ratio),
+                rate >= cfg.min_success_rate && median_ratio.is_some_and(|m| m <= cfg.max_median_ratio),
             ));
         }
         let w = &s.witness;
@@ -996,6 +1007,10 @@ pub fn critical_upper_bound(arm: &Arm, limit: f64, lower: f64, max_step_deg: f64
     if best.is_some() {
         while hi - lo > b.tolerance {
             let mid = 0.5 * (lo + hi);
+            // A tolerance below the float spacing would never close the bracket.
+            if mid <= lo || mid >= hi {
+                break;
+            }
             let f = found(mid);
             calls.push((mid, f.is_some()));
             match f {
@@ -1034,6 +1049,11 @@ pub fn witness_csv(n: usize, w: Option<&Witness>) -> String {
 
 /// The effective configs `opts` asks for.
 pub fn config(opts: &RunOptions) -> Result<ReachableConfig, ReproError> {
+    if opts.seed.is_some() {
+        return Err(ReproError::Other(
+            "reachable has no figure seed of its own (it checks the handstand config's figure run); --seed does not apply".into(),
+        ));
+    }
     let mut cfg: ReachableConfig = load_config(opts, "reproductions/reachable/config.ron (built in)", DEFAULT_CONFIG)?;
     if let Some(r) = &opts.seeds {
         cfg.seeds = SeedRange::from_range(r);

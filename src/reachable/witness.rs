@@ -51,9 +51,10 @@
 //! $q_1 = 0°$ is held under that limit. Bisection over the limit gives the bound.
 
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 
 use crate::handstand::arm::{Arm, MoveCheck};
+use crate::handstand::body::IntMap;
 
 /// Bucket width of the torque intervals in [`lower_bound`], m g l.
 pub const LB_BUCKET: f64 = 1e-2;
@@ -322,7 +323,7 @@ pub fn plan(arm: &Arm, limit: f64, max_step_deg: f64, params: &PlannerParams) ->
     let dirs = step_directions(n, params.max_joints.clamp(1, 3));
     let tip = |c: &[u8]| arm.tip(&arm.angles(c))[1];
     // key -> (parent key, steps); the start is its own parent.
-    let mut seen: HashMap<u64, (u64, u32)> = HashMap::new();
+    let mut seen: IntMap<u64, (u64, u32)> = IntMap::default();
     let mut heap = BinaryHeap::new();
     let mut order = 0u64;
     let start_key = pack(&start);
@@ -333,7 +334,7 @@ pub fn plan(arm: &Arm, limit: f64, max_step_deg: f64, params: &PlannerParams) ->
         order,
         key: start_key,
     });
-    let chain = |seen: &HashMap<u64, (u64, u32)>, mut key: u64| -> Vec<Vec<u8>> {
+    let chain = |seen: &IntMap<u64, (u64, u32)>, mut key: u64| -> Vec<Vec<u8>> {
         let mut p = vec![unpack(key, n)];
         while let Some(&(parent, _)) = seen.get(&key) {
             if parent == key {
@@ -456,6 +457,10 @@ pub fn horizontal_first_link_may_hold(arm: &Arm, limit: f64) -> bool {
     let Some(zero) = arm.level_of_deg(0.0) else {
         return true;
     };
+    // No pose needs more than the straight horizontal arm's n²/2 m g l: every pose holds.
+    if limit >= 0.5 * (n * n) as f64 * arm.mgl() {
+        return true;
+    }
     // Relative joint angles in level steps, and cos of every absolute angle modulo a turn.
     let rel: Vec<i64> = (0..arm.levels() as i64).map(|l| l - i64::from(zero)).collect();
     let cos: Vec<f64> = (0..per_turn).map(|a| (a as f64 * step).to_radians().cos()).collect();
@@ -518,6 +523,10 @@ pub fn lower_bound(arm: &Arm, hi: f64, tol: f64) -> f64 {
     }
     while hi - lo > tol {
         let mid = 0.5 * (lo + hi);
+        // A tolerance below the float spacing would never close the bracket.
+        if mid <= lo || mid >= hi {
+            break;
+        }
         if horizontal_first_link_may_hold(arm, mid) {
             hi = mid;
         } else {

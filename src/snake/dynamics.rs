@@ -71,7 +71,7 @@ use crate::config::{at_least, non_negative, positive, RangeError, Validate};
 /// (Liljebäck et al. 2013): `n_links` 5, `half_length` 0.14 m, `mass` 1 kg,
 /// `inertia` $m l^2/3$, `c_t` 0.5 N·s/m, `c_n` 3 N·s/m.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SnakeParams {
     /// Number of links $N$ (≥ 2); the robot has $N-1$ joints. Default 5 (paper §7).
     pub n_links: usize,

@@ -34,7 +34,7 @@ use super::lower::LowerAgentParams;
 
 /// A lateral undulation $\phi_i(t) = \alpha\sin(\omega t + (i-1)\delta)$.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct Undulation {
     /// Amplitude $\alpha$ \[rad\] (≥ 0). Default 30° (MODEL.md §3).
     pub amplitude: f64,
@@ -76,7 +76,7 @@ impl Validate for Undulation {
 
 /// How a gait is simulated and scored.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct GaitParams {
     /// The gait. Default [`Undulation::default`].
     pub undulation: Undulation,
@@ -295,7 +295,7 @@ impl GridAxis {
 
 /// The grid of gaits [`grid_search`] scans (α, δ in rad; ω in rad/s).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct GaitGrid {
     /// Amplitudes α \[rad\]. Default 10°…60°, 6 points (our choice).
     pub amplitude: GridAxis,

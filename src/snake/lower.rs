@@ -48,7 +48,7 @@ pub enum Ramp {
 
 /// Parameters of the lower agents (SI units).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct LowerAgentParams {
     /// Proportional gain $k_p$ \[N·m/rad\] (> 0). Default 100 (MODEL.md §3).
     pub k_p: f64,

@@ -311,19 +311,35 @@ pub fn make_body(cfg: &SnakeConfig, execution: Execution) -> Result<SnakeBody, R
 /// that a resumed run simulates, and counts, exactly the moves of an uninterrupted one).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SnakeCheckpoint {
+    /// What the run belongs to: a digest of the config and the seed.
+    pub tag: String,
     /// The upper agent's state after the last generation saved.
     pub state: RunState,
     /// The learner body's memo.
     pub body: BodyMemo,
 }
 
-fn read_snake_checkpoint(path: &Path) -> Result<SnakeCheckpoint, ReproError> {
-    let text = crate::io::read_text(path)?;
-    ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", path.display())))
+/// What a checkpoint of `seed` under `cfg` belongs to.
+fn checkpoint_tag(cfg: &SnakeConfig, seed: u64) -> String {
+    crate::runset::sha256_hex(format!("{}\nseed {seed}", crate::repro::config_text(cfg)).as_bytes())
 }
 
-fn save_snake_checkpoint(path: &Path, state: &RunState, body: &SnakeBody) -> Result<(), ReproError> {
+fn read_snake_checkpoint(path: &Path, tag: &str) -> Result<SnakeCheckpoint, ReproError> {
+    let text = crate::io::read_text(path)?;
+    let cp: SnakeCheckpoint =
+        ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: cannot resume: {e}", path.display())))?;
+    if cp.tag != tag {
+        return Err(ReproError::Other(format!(
+            "{}: the checkpoint belongs to another config or seed; run without --resume to start over",
+            path.display()
+        )));
+    }
+    Ok(cp)
+}
+
+fn save_snake_checkpoint(path: &Path, tag: &str, state: &RunState, body: &SnakeBody) -> Result<(), ReproError> {
     let cp = SnakeCheckpoint {
+        tag: tag.to_owned(),
         state: state.clone(),
         body: body.memo(),
     };
@@ -345,8 +361,9 @@ pub fn run_seed(
 ) -> Result<(SeedResult, SnakeBody), ReproError> {
     let body = make_body(cfg, cfg.execution)?;
     let task = Locomotion::new(&cfg.goal);
+    let tag = checkpoint_tag(cfg, seed);
     let saved = match checkpoint {
-        Some(p) if p.exists() => Some(read_snake_checkpoint(p)?),
+        Some(p) if p.exists() => Some(read_snake_checkpoint(p, &tag)?),
         _ => None,
     };
     let mut q = match saved {
@@ -357,7 +374,7 @@ pub fn run_seed(
     while !q.finished() {
         let outcome = q.generation();
         if let Some(p) = checkpoint.filter(|_| !q.finished()) {
-            save_snake_checkpoint(p, q.state(), &q.body)?;
+            save_snake_checkpoint(p, &tag, q.state(), &q.body)?;
         }
         last = Some(outcome);
     }
