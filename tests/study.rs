@@ -252,6 +252,7 @@ fn merged_study_shards_equal_the_unsharded_study() {
         "study.csv",
         "curve.csv",
         "reduced.csv",
+        "reduced_runs.csv",
         "study.svg",
         "curve.svg",
         "claims.csv",
