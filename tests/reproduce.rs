@@ -406,9 +406,9 @@ fn merged_snake_shards_equal_the_unsharded_run() {
 
 #[test]
 fn an_interrupted_snake_run_resumes_to_the_uninterrupted_result() {
-    // SNT.R9: half the snake runs finished and the figure run checkpointed after its first
-    // generation (run state and the learner's memo): `--resume` writes exactly what an
-    // uninterrupted run writes — moves simulated included — and leaves no work behind.
+    // SNT.R9: half the snake runs finished and the figure run checkpointed after its second
+    // generation of three (run state and the learner's memo): `--resume` writes exactly what
+    // an uninterrupted run writes — moves simulated included — and leaves no work behind.
     let root = tempfile::tempdir().unwrap();
     run(Name::Snake, SMALL_SNAKE_SET, &root.path().join("whole"));
     let part = root.path().join("part");
@@ -416,13 +416,14 @@ fn an_interrupted_snake_run_resumes_to_the_uninterrupted_result() {
     opts.shard = Some((2, 2));
     qdsega::cli::reproduce_one(Name::Snake, &opts).unwrap();
     std::fs::remove_file(part.join("snake/shard.ron")).unwrap();
-    // The figure run (index 0) was "killed" after generation 1 of 3.
-    // The effective config: the small file merged onto the shipped preset, as the run has it.
+    // The figure run (index 0) was "killed" during its last generation: a run of its own
+    // config leaves the checkpoint saved after generation 2 of 3 (the last generation is
+    // never saved). The effective config: the small file merged onto the shipped preset, as
+    // the run has it, so that the checkpoint's tag is the one the resumed run expects.
     let cfg = qdsega::snake::repro::config(&options(SMALL_SNAKE_SET, &part)).unwrap();
-    let mut two = cfg.clone();
-    two.qdsega.ga.generations = 2;
+    assert_eq!(cfg.qdsega.ga.generations, 3);
     let cp = qdsega::runset::checkpoint_path(&part.join("snake"), 0);
-    qdsega::snake::repro::run_seed(&two, cfg.seed, Some(&cp)).unwrap();
+    qdsega::snake::repro::run_seed(&cfg, cfg.seed, Some(&cp)).unwrap();
     assert!(cp.exists());
     let mut opts = options(SMALL_SNAKE_SET, &part);
     opts.resume = true;

@@ -9,7 +9,7 @@
 //! One role per file:
 //!
 //! * [`limit`] — the arms and their torque limit, one rule for every number of links;
-//! * [`env`] — the environment every learner sees: the body behind a step meter (the
+//! * [`env`](mod@env) — the environment every learner sees: the body behind a step meter (the
 //!   budget accounting) and the task behind a goal watch;
 //! * [`sparse`] — the sparse Q-table of the tabular learners (unvisited entries are 0);
 //! * [`learner`] — the [`learner::Learner`] trait and what a run returns;
