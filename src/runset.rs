@@ -313,8 +313,19 @@ pub fn git_commit() -> Option<String> {
     if s.is_empty() {
         return None;
     }
+    // Only the code and the built-in configs count: the results a run rewrites are tracked
+    // files too, and would mark every regenerated manifest dirty.
     let dirty = std::process::Command::new("git")
-        .args(["status", "--porcelain", "--untracked-files=no"])
+        .args([
+            "status",
+            "--porcelain",
+            "--untracked-files=no",
+            "--",
+            ":/src",
+            ":/Cargo.toml",
+            ":/Cargo.lock",
+            ":/reproductions/*/config.ron",
+        ])
         .stderr(std::process::Stdio::null())
         .output()
         .ok()
@@ -357,11 +368,16 @@ pub struct DirLock {
 impl DirLock {
     /// Takes the lock of `dir` (creating it), or says who holds it. The lock file appears
     /// with its pid already in it (written to a temporary file, then hard-linked into place),
-    /// so no other process can read it empty.
+    /// so no other process can read it empty. The output directory must be on a file system
+    /// with hard links (any local Unix one); elsewhere this is an I/O error naming the lock.
     pub fn acquire(dir: &Path) -> Result<Self, ReproError> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let path = dir.join(LOCK);
-        let tmp = dir.join(format!(".lock.tmp-{}", std::process::id()));
+        // Unique per call, so that two writers in one process never share a temporary file.
+        static CALLS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        // (`.NAME.tmp-PID`, the form `remove_stale_temp_files` reads.)
+        let tmp = dir.join(format!(".lock-{call}.tmp-{}", std::process::id()));
         std::fs::write(&tmp, std::process::id().to_string()).map_err(io(&tmp))?;
         let result = (|| {
             for _ in 0..2 {

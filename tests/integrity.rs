@@ -169,6 +169,38 @@ fn verify_rejudges_instead_of_trusting_claims_csv() {
     ));
 }
 
+/// A forger's edit of a manifest.
+type ManifestEdit = Box<dyn Fn(&mut qdsega::runset::Manifest)>;
+
+#[test]
+fn verify_checks_the_manifest_against_the_run_set() {
+    // VER.R3: a manifest that claims another reproduction, another number of runs, or that
+    // leaves an output out (hashes of the files it lists all correct) is refused.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    let text = std::fs::read_to_string(dir.join("run.ron")).unwrap();
+    let original: qdsega::runset::Manifest = ron::from_str(&text).unwrap();
+    let edits: [(&str, ManifestEdit); 3] = [
+        ("name", Box::new(|m| m.reproduction = "snake".into())),
+        ("runs", Box::new(|m| m.runs += 1)),
+        ("file left out", Box::new(|m| m.files.retain(|(f, _)| f != "sweep.svg"))),
+    ];
+    for (what, edit) in &edits {
+        let mut m = original.clone();
+        edit(&mut m);
+        std::fs::write(dir.join("run.ron"), ron::to_string(&m).unwrap()).unwrap();
+        match qdsega::cli::verify_one(Name::Handstand, root.path()) {
+            Verified::Broken(w) => assert!(w.contains("does not describe"), "{what}: {w}"),
+            Verified::Claims(_) => panic!("{what}: a forged manifest verified"),
+        }
+    }
+    std::fs::write(dir.join("run.ron"), text).unwrap();
+    assert!(matches!(
+        qdsega::cli::verify_one(Name::Handstand, root.path()),
+        Verified::Claims(_)
+    ));
+}
+
 const SMALL_SNAKE: &str = "(
     qdsega: (learning: (episodes: 4, max_steps: 4), ga: (population: 5, generations: 2)),
     seeds: (first: 1, count: 2),
@@ -277,7 +309,8 @@ fn work_that_cannot_fit_is_refused_before_it_starts() {
 #[test]
 fn errors_come_early_and_in_plain_words() {
     // BAD.R3 (failure 9): `--out` naming a file fails before any computing; an overflowing
-    // seed range says so; a fraction where a whole number belongs says so.
+    // seed range says so; a fraction where a whole number belongs says so; an option a
+    // reproduction has no use for is refused.
     let root = tempfile::tempdir().unwrap();
     let file = root.path().join("a-file");
     std::fs::write(&file, "x").unwrap();
@@ -286,6 +319,20 @@ fn errors_come_early_and_in_plain_words() {
     assert_eq!(code, 1);
     assert!(err.contains("not a directory"), "{err}");
     assert!(t.elapsed().as_secs_f64() < 5.0, "the error came late");
+    // reachable has no figure seed: `--seed` is refused, not silently ignored.
+    let out = root.path().join("r");
+    let (code, _, err) = qdsega(&[
+        "reproduce",
+        "reachable",
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--seed does not apply"), "{err}");
+    assert!(!out.join("reachable/run.ron").exists());
     let e = qdsega::repro::parse_seed_range("1..=18446744073709551615").unwrap_err();
     assert!(e.contains("largest seed"), "{e}");
     let e = qdsega::repro::parse_seed_range("1..99999999999999999999").unwrap_err();

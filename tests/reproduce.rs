@@ -125,9 +125,6 @@ fn handstand_outputs_are_byte_identical() {
         ron::from_str(&std::fs::read_to_string(a.path().join("handstand/run.ron")).unwrap()).unwrap();
     let listed: Vec<&str> = manifest.files.iter().map(|(f, _)| f.as_str()).collect();
     let mut present: Vec<String> = fa.iter().map(|f| f.0.clone()).collect();
-    if a.path().join("handstand/config.ron").exists() {
-        present.push("config.ron".into());
-    }
     present.sort();
     assert_eq!(listed, present, "the manifest lists exactly the outputs");
 }
@@ -360,6 +357,25 @@ fn a_checkpoint_of_another_config_or_seed_is_refused() {
     assert!(e.contains("another config or seed"), "{e}");
     // The same config and seed resume (here: a finished run, nothing left to do).
     assert!(run_one(&cfg, &cfg.reference, 3, Some(&cp)).is_ok());
+
+    // The snake's checkpoint (state and the learner's memo) is tagged the same way.
+    let cp = dir.path().join("snake-cp.ron");
+    let opts = options(SMALL_SNAKE_SET, &dir.path().join("snake"));
+    let cfg = qdsega::snake::repro::config(&opts).unwrap();
+    qdsega::snake::repro::run_seed(&cfg, 7, Some(&cp)).unwrap();
+    assert!(cp.exists());
+    let e = qdsega::snake::repro::run_seed(&cfg, 8, Some(&cp))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("another config or seed"), "{e}");
+    let mut other = cfg.clone();
+    other.qdsega.ga.population += 1;
+    let e = qdsega::snake::repro::run_seed(&other, 7, Some(&cp))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("another config or seed"), "{e}");
+    // Its own config and seed continue from it (the last generation again).
+    assert!(qdsega::snake::repro::run_seed(&cfg, 7, Some(&cp)).is_ok());
 }
 
 #[test]

@@ -51,6 +51,46 @@ fn seeds_are_split_by_stage() {
 }
 
 #[test]
+fn a_config_that_bends_the_protocol_is_refused() {
+    // STUDY.R8: each edit below is refused with an error naming its field.
+    let first_changes = r#"changes: "(qdsega: (ga: (generations: 2, population: 10), learning: (episodes: 10)))", why: "x"),
+        (name: "paper-literal""#;
+    assert!(SMALL.contains(first_changes));
+    let cases = [
+        (
+            SMALL.replacen(r#"name: "s-one""#, r#"name: "curve""#, 1),
+            "arms[0].name",
+        ),
+        (
+            SMALL.replacen(
+                first_changes,
+                r#"changes: "(claims: (min_rate: 0.3))", why: "x"),
+        (name: "paper-literal""#,
+                1,
+            ),
+            "arms[0].changes",
+        ),
+        (
+            SMALL.replace("limits: [25.5], seeds: (first: 60", "limits: [25.5], seeds: (first: 51"),
+            "curve.seeds",
+        ),
+        (
+            SMALL.replace(
+                "limit: Some(1.6), seeds: (first: 60",
+                "limit: Some(1.6), seeds: (first: 50",
+            ),
+            "reduced.seeds",
+        ),
+        (SMALL.replace("limits: [25.5]", "limits: [25.5, 25.5]"), "curve.limits"),
+    ];
+    for (text, field) in &cases {
+        assert_ne!(text, SMALL, "{field}: the edit did not apply");
+        let err = config::parse::<StudyConfig>("bad.ron", text).unwrap_err().to_string();
+        assert!(err.contains(field), "{field}: {err}");
+    }
+}
+
+#[test]
 fn arms_are_the_paper_literal_config_with_their_changes() {
     // STUDY.R5: an arm without changes is the paper-literal config; the shipped handstand
     // config is the study's `best` arm; the paper-literal variant is `HandstandConfig::default`.
@@ -134,7 +174,9 @@ fn the_claims_are_judged_from_the_rows() {
     assert_eq!(verdict("H6-literal"), "fail");
     // Every H<k>-<arm>, k = 1..6: the Wilson rate of the per-run claim H<k> over the arm's
     // rows, judged with the paper-literal thresholds.
-    let thresholds = HandstandConfig::default().claims;
+    let thresholds = config::parse::<HandstandConfig>("paper_literal.ron", PAPER_LITERAL)
+        .unwrap()
+        .claims;
     let mut seen = std::collections::BTreeSet::new();
     for (which, role) in [("literal", "paper-literal"), ("best", "best")] {
         let per: Vec<_> = rows

@@ -164,6 +164,9 @@ fn the_lower_bound_is_sound() {
         .fold(f64::INFINITY, f64::min);
     assert!(lb <= exact + 1e-9, "bound {lb} above the true minimum {exact}");
     assert!(exact - lb <= 3.0 * LB_BUCKET + 1e-3, "bound {lb} far below {exact}");
+    // A tolerance of 0 (below the float spacing) still ends, next to the tolerant bound.
+    let tight = lower_bound(&a, 10.0, 0.0);
+    assert!((tight - lb).abs() <= 1e-4 && tight <= exact + 1e-9, "{tight} vs {lb}");
     let a = arm(10);
     let lb = lower_bound(&a, 25.5, 1e-3);
     assert!(lb > 4.0, "{lb}");
