@@ -25,7 +25,7 @@ use crate::handstand::repro::HandstandConfig;
 use crate::handstand::run::{judge_row, run_one, RunRow};
 use crate::plot::{self, Axis, IntervalRow, Series, Style};
 use crate::reachable::graph::{explore_with, reduced_limit, ExploreOptions};
-use crate::reachable::repro::ReducedSeed;
+use crate::reachable::repro::{ReducedSeed, SeedTally};
 use crate::reachable::witness::{find_witness, lower_bound, WitnessParams};
 use crate::repro::{load_config, read_csv, write_claims, write_csv, write_text, ReproError, RunOptions, SeedRange};
 use crate::runset::{self, Plan};
@@ -360,26 +360,18 @@ impl StudyPlan {
     fn reduced_summary(&self, optimum: Option<usize>, reduced: &[ReducedSeed]) -> ReducedSummary {
         let r = &self.cfg.reduced;
         let arm = Arm::new(&ArmParams::with_links(r.n_links));
-        let ratios: Vec<f64> = match optimum {
-            Some(o) if o > 0 => reduced
-                .iter()
-                .filter_map(|s| s.moves)
-                .map(|m| m as f64 / o as f64)
-                .collect(),
-            _ => Vec::new(),
-        };
-        let count = |d: crate::engine::RunDiagnosis| reduced.iter().filter(|s| s.diagnosis == d).count();
+        let t = SeedTally::of(reduced, optimum);
         ReducedSummary {
             n_links: r.n_links,
             limit: r.limit.unwrap_or_else(|| reduced_limit(&arm)),
             optimum,
-            runs: reduced.len(),
-            successes: reduced.iter().filter(|s| s.moves.is_some()).count(),
-            median_ratio: quantile(&ratios, 0.5),
-            never_in_subset: count(crate::engine::RunDiagnosis::NeverInSubset),
-            in_subset_not_learned: count(crate::engine::RunDiagnosis::InSubsetNotLearned),
-            learned_then_lost: count(crate::engine::RunDiagnosis::LearnedThenLost),
-            kept: count(crate::engine::RunDiagnosis::Kept),
+            runs: t.runs,
+            successes: t.successes,
+            median_ratio: t.median_ratio,
+            never_in_subset: t.never_in_subset,
+            in_subset_not_learned: t.in_subset_not_learned,
+            learned_then_lost: t.learned_then_lost,
+            kept: t.kept,
         }
     }
 

@@ -289,16 +289,11 @@ fn merged_study_shards_equal_the_unsharded_study() {
         })
         .collect();
     qdsega::cli::merge(&root.path().join("merged"), &shards).unwrap();
-    for f in [
-        "runs.csv",
-        "study.csv",
-        "curve.csv",
-        "reduced.csv",
-        "reduced_runs.csv",
-        "study.svg",
-        "curve.svg",
-        "claims.csv",
-    ] {
+    // Every output the plan declares (the manifest's list), not a list typed here.
+    let plan = StudyPlan::new(config::parse("small", SMALL).unwrap()).unwrap();
+    let outputs = plan.outputs();
+    assert!(outputs.len() >= 8, "{outputs:?}");
+    for f in &outputs {
         let a = std::fs::read(root.path().join("whole/study").join(f)).unwrap();
         let b = std::fs::read(root.path().join("merged/study").join(f)).unwrap();
         assert!(a == b, "{f} differs");

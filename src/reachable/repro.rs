@@ -260,6 +260,52 @@ pub struct ReducedSeed {
     pub first_success: Option<usize>,
 }
 
+/// What a set of reduced-arm runs gives: the counts, the median of moves / BFS optimum over
+/// the runs that reach the handstand, and the lens's diagnoses. One tally for the summary
+/// rows and the R4 claims of reachable and of the study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedTally {
+    /// Runs.
+    pub runs: usize,
+    /// Runs whose acquired behaviour reached the handstand with realisable moves.
+    pub successes: usize,
+    /// Median moves / optimum over the successes (none without successes or optimum).
+    pub median_ratio: Option<f64>,
+    /// Runs whose subset never held a solution.
+    pub never_in_subset: usize,
+    /// Runs whose subset held one that was not learned.
+    pub in_subset_not_learned: usize,
+    /// Runs that learned the task and lost it.
+    pub learned_then_lost: usize,
+    /// Runs that kept it.
+    pub kept: usize,
+}
+
+impl SeedTally {
+    /// The tally of `seeds` against the BFS `optimum`.
+    pub fn of<'a>(seeds: impl IntoIterator<Item = &'a ReducedSeed>, optimum: Option<usize>) -> Self {
+        let seeds: Vec<&ReducedSeed> = seeds.into_iter().collect();
+        let ratios: Vec<f64> = match optimum {
+            Some(opt) if opt > 0 => seeds
+                .iter()
+                .filter_map(|s| s.moves)
+                .map(|m| m as f64 / opt as f64)
+                .collect(),
+            _ => Vec::new(),
+        };
+        let count = |d: RunDiagnosis| seeds.iter().filter(|s| s.diagnosis == d).count();
+        Self {
+            runs: seeds.len(),
+            successes: seeds.iter().filter(|s| s.moves.is_some()).count(),
+            median_ratio: crate::stats::quantile(&ratios, 0.5),
+            never_in_subset: count(RunDiagnosis::NeverInSubset),
+            in_subset_not_learned: count(RunDiagnosis::InSubsetNotLearned),
+            learned_then_lost: count(RunDiagnosis::LearnedThenLost),
+            kept: count(RunDiagnosis::Kept),
+        }
+    }
+}
+
 /// The 10-link figure run's cross-check and the SOCP bound.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HandstandCheck {
@@ -683,16 +729,7 @@ impl ReachablePlan {
         let rows = reduced_arms
             .iter()
             .map(|a| {
-                let mine: Vec<&ReducedSeed> = seeds.iter().filter(|s| s.n_links == a.n_links).collect();
-                let ratios: Vec<f64> = match a.optimum {
-                    Some(opt) if opt > 0 => mine
-                        .iter()
-                        .filter_map(|s| s.moves)
-                        .map(|m| m as f64 / opt as f64)
-                        .collect(),
-                    _ => Vec::new(),
-                };
-                let count = |d: RunDiagnosis| mine.iter().filter(|s| s.diagnosis == d).count();
+                let t = SeedTally::of(seeds.iter().filter(|s| s.n_links == a.n_links), a.optimum);
                 ReducedRow {
                     n_links: a.n_links,
                     limit: a.limit,
@@ -700,13 +737,13 @@ impl ReachablePlan {
                     holdable: a.holdable,
                     reachable: a.reachable,
                     optimum: a.optimum,
-                    qdsega_successes: mine.iter().filter(|s| s.moves.is_some()).count(),
-                    qdsega_runs: mine.len(),
-                    median_ratio: crate::stats::quantile(&ratios, 0.5),
-                    never_in_subset: count(RunDiagnosis::NeverInSubset),
-                    in_subset_not_learned: count(RunDiagnosis::InSubsetNotLearned),
-                    learned_then_lost: count(RunDiagnosis::LearnedThenLost),
-                    kept: count(RunDiagnosis::Kept),
+                    qdsega_successes: t.successes,
+                    qdsega_runs: t.runs,
+                    median_ratio: t.median_ratio,
+                    never_in_subset: t.never_in_subset,
+                    in_subset_not_learned: t.in_subset_not_learned,
+                    learned_then_lost: t.learned_then_lost,
+                    kept: t.kept,
                     lp_poses: a.lp.poses,
                     lp_disagreements: a.lp.disagreements.len(),
                     lp_unresolved: a.lp.unresolved,
@@ -801,25 +838,16 @@ impl ReachablePlan {
                 r.optimum.is_some_and(|o| o >= 2),
             ));
             // Judged from the per-seed records, not from the row's aggregates.
-            let mine: Vec<&ReducedSeed> = s.reduced_seeds.iter().filter(|x| x.n_links == r.n_links).collect();
-            let successes = mine.iter().filter(|x| x.moves.is_some()).count();
-            let ratios: Vec<f64> = match r.optimum {
-                Some(opt) if opt > 0 => mine
-                    .iter()
-                    .filter_map(|x| x.moves)
-                    .map(|m| m as f64 / opt as f64)
-                    .collect(),
-                _ => Vec::new(),
-            };
-            let median_ratio = crate::stats::quantile(&ratios, 0.5);
-            let rate = successes as f64 / mine.len().max(1) as f64;
+            let t = SeedTally::of(s.reduced_seeds.iter().filter(|x| x.n_links == r.n_links), r.optimum);
+            let (successes, median_ratio) = (t.successes, t.median_ratio);
+            let rate = successes as f64 / t.runs.max(1) as f64;
             claims.push(Claim::new(
                 &format!("R4-{}", r.n_links),
                 "Fig. 6 (ours: quality)",
                 "QDSEGA acquires a handstand behaviour of realisable moves",
                 format!(
                     "{successes}/{} seeds reach the handstand; median moves/optimum {}",
-                    mine.len(),
+                    t.runs,
                     median_ratio.map_or("-".into(), |m| format!("{m:.2}"))
                 ),
                 format!(
