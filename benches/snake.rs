@@ -4,6 +4,7 @@
 //! one core, `spec/snake.md`).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use qdsega::math;
 use qdsega::snake::dynamics::{SnakeModel, SnakeParams, SnakeState};
 use qdsega::snake::lower::{execute_move, LowerAgentParams};
 use std::hint::black_box;
@@ -17,10 +18,10 @@ fn rk4_step(c: &mut Criterion) {
             ..SnakeParams::default()
         })
         .expect("valid parameters");
-        let phi: Vec<f64> = (0..n - 1).map(|i| 0.4 * (i as f64).sin()).collect();
-        let u: Vec<f64> = (0..n - 1).map(|i| 0.1 * (i as f64).cos()).collect();
+        let phi: Vec<f64> = (0..n - 1).map(|i| 0.4 * math::sin(i as f64)).collect();
+        let u: Vec<f64> = (0..n - 1).map(|i| 0.1 * math::cos(i as f64)).collect();
         let mut s = SnakeState::at_rest(&phi, 0.0, [0.0, 0.0]);
-        s.theta_dot = (0..n).map(|i| 0.5 * (i as f64).cos()).collect();
+        s.theta_dot = (0..n).map(|i| 0.5 * math::cos(i as f64)).collect();
         let mut ws = model.workspace();
         group.bench_with_input(BenchmarkId::new("n_links", n), &n, |b, _| {
             b.iter(|| {

@@ -29,6 +29,7 @@ pub mod engine;
 pub mod equations;
 pub mod handstand;
 pub mod io;
+pub mod math;
 pub mod plot;
 pub mod qtable;
 pub mod reachable;

@@ -25,6 +25,7 @@ mod svg;
 
 pub use intervals::{interval_chart, IntervalRow};
 
+use crate::math;
 use layout::{Fonts, Plot, Range, Rect, VAxis, INK, MAIN_FONTS, PANEL_FONTS};
 use svg::{Anchor, Fill, Font, Stroke, Svg};
 
@@ -712,7 +713,7 @@ fn sampled(pts: &[(f64, f64)], every: f64) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = pts.first().copied().into_iter().collect();
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let n = ((b.0 - a.0).hypot(b.1 - a.1) / every).ceil().max(1.0) as usize;
+        let n = (math::hypot(b.0 - a.0, b.1 - a.1) / every).ceil().max(1.0) as usize;
         out.extend((1..=n).map(|k| {
             let t = k as f64 / n as f64;
             (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))

@@ -19,6 +19,7 @@ use qdsega::claims::Verdict;
 use qdsega::cli::Name;
 use qdsega::engine::{Body, Levels, MoveResult, QdsegaParams, Reward, Task};
 use qdsega::handstand::arm::{Arm, MoveCheck};
+use qdsega::math;
 use qdsega::reachable::graph::{explore_with, solvable_threshold, ExploreOptions};
 use qdsega::repro::RunOptions;
 use qdsega::runset::{Plan, Verified};
@@ -454,7 +455,7 @@ fn claims_follow_the_rows() {
         for n in [2usize, 6, 10] {
             for seed in 0..4u64 {
                 let raw = if pass {
-                    (n == 2).then(|| (100.0 * (n as f64).exp()) as u64)
+                    (n == 2).then(|| (100.0 * math::exp(n as f64)) as u64)
                 } else {
                     Some(500 + seed)
                 };
@@ -486,7 +487,10 @@ fn claims_follow_the_rows() {
     let (fit, censored) = judge::steps_fit(&world(true), "handstand", LearnerKind::RawJoints, 100_000);
     let fit = fit.unwrap();
     assert_eq!(censored, 8);
-    let (y2, y) = (judge::ln((100.0 * 2f64.exp()).floor()), judge::ln(100_000.0));
+    let (y2, y) = (
+        qdsega::math::ln((100.0 * qdsega::math::exp(2.0)).floor()),
+        qdsega::math::ln(100_000.0),
+    );
     // Four points at x = 2 and eight at y = ln 1e5 (x = 6, 10): slope (y − y2)/8.
     assert!((fit.slope - (y - y2) / 8.0).abs() < 1e-9, "{fit:?}");
 }

@@ -15,6 +15,7 @@ use qdsega::equations::eq4_fit_q::{fit_q, weights, WeightScheme};
 use qdsega::equations::eq5_fit_u::fit_u;
 use qdsega::equations::eq6_fitness::fitness;
 use qdsega::equations::fitness_of_table;
+use qdsega::math;
 use qdsega::qtable::QTable;
 
 /// Slack for results that go through a sum or a quotient (a few ulps of values ≤ ~1e3).
@@ -243,7 +244,7 @@ proptest! {
         k in -20i32..=20, c in 1.0e-3..1.0e3,
     ) {
         let n = normalise(&t, p);
-        let pow2 = 2f64.powi(k);
+        let pow2 = math::pow(2.0, f64::from(k));
         let exact = normalise(&with_row(&t, s, &t.row(s).iter().map(|q| q * pow2).collect::<Vec<_>>()), p);
         prop_assert_eq!(exact.row(s), n.row(s));
         let scaled = normalise(&with_row(&t, s, &t.row(s).iter().map(|q| q * c).collect::<Vec<_>>()), p);

@@ -2,6 +2,7 @@
 //! name. `cargo test --test plot -- --ignored` also writes one example of each figure kind to
 //! `$PLOT_EXAMPLES_DIR` (default: the system temporary folder) for viewing.
 
+use qdsega::math;
 use qdsega::plot::{self, Axis, Band, Frame, Panel, PlotError, Series, Style};
 
 fn series(name: &str, points: Vec<[f64; 2]>, style: Style) -> Series {
@@ -94,7 +95,7 @@ fn poses() -> String {
             let mut polyline = vec![p];
             for _ in 0..10 {
                 angle += s * std::f64::consts::PI / 10.0;
-                p = [p[0] + 0.1 * angle.cos(), p[1] + 0.1 * angle.sin()];
+                p = [p[0] + 0.1 * math::cos(angle), p[1] + 0.1 * math::sin(angle)];
                 polyline.push(p);
             }
             Frame {
@@ -114,13 +115,13 @@ fn locomotion() -> String {
             (0..6)
                 .map(|j| {
                     let x = x0 - 0.1 * f64::from(j);
-                    [x, 0.08 * (6.0 * x + 0.7 * f64::from(k)).sin()]
+                    [x, 0.08 * math::sin(6.0 * x + 0.7 * f64::from(k))]
                 })
                 .collect()
         })
         .collect();
     let path: Vec<[f64; 2]> = (0..=70)
-        .map(|i| [0.03 * f64::from(i) - 0.25, 0.01 * (0.3 * f64::from(i)).sin()])
+        .map(|i| [0.03 * f64::from(i) - 0.25, 0.01 * math::sin(0.3 * f64::from(i))])
         .collect();
     plot::plane(
         "Realised locomotion",
@@ -137,7 +138,7 @@ fn reachable() -> String {
     let bound: Vec<[f64; 2]> = (0..24)
         .map(|i| {
             let a = std::f64::consts::PI * f64::from(i) / 23.0;
-            [a.cos(), 0.8 * a.sin() - 0.2]
+            [math::cos(a), 0.8 * math::sin(a) - 0.2]
         })
         .collect();
     let samples: Vec<[f64; 2]> = (0..200)

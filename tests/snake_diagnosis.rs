@@ -1,6 +1,7 @@
 //! The snake diagnosis (spec/snake-task.md §Diagnosis): executions, searches and S4.
 
 use qdsega::engine::{Body, Levels, MoveResult};
+use qdsega::math;
 use qdsega::snake::body::{Execution, Locomotion, SnakeBody};
 use qdsega::snake::diagnosis::{beam_search, repeat, rollout, wave_cycle};
 use qdsega::snake::repro::{self, judge_s4, make_body, SnakeConfig};
@@ -75,7 +76,7 @@ fn the_reset_drops_the_momentum_a_move_leaves() {
         panic!("penalised")
     };
     assert!(
-        after.p_dot[0].hypot(after.p_dot[1]) > 1e-3,
+        math::hypot(after.p_dot[0], after.p_dot[1]) > 1e-3,
         "the body rests: {:?}",
         after.p_dot
     );

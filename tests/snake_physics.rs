@@ -5,6 +5,7 @@
 use approx::assert_relative_eq;
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
+use qdsega::math;
 use qdsega::snake::dynamics::{SnakeModel, SnakeParams, SnakeState};
 
 /// Strategies and domain ranges shared by the property tests.
@@ -87,7 +88,7 @@ fn newton_euler(model: &SnakeModel, s: &SnakeState, u: &[f64]) -> (Vec<f64>, [f6
     let ihy = |i: usize| 4 * n - 1 + i;
     let mut a = DMatrix::<f64>::zeros(nu, nu);
     let mut b = DVector::<f64>::zeros(nu);
-    let (sn, cs): (Vec<f64>, Vec<f64>) = s.theta.iter().map(|t| t.sin_cos()).unzip();
+    let (sn, cs): (Vec<f64>, Vec<f64>) = s.theta.iter().map(|t| math::sin_cos(*t)).unzip();
     let w2: Vec<f64> = s.theta_dot.iter().map(|w| w * w).collect();
     let mut row = 0;
     for i in 0..n {
@@ -169,8 +170,8 @@ proptest! {
         let mean = [c.iter().map(|x| x[0]).sum::<f64>() / 5.0, c.iter().map(|x| x[1]).sum::<f64>() / 5.0];
         prop_assert!((mean[0] - s.p[0]).abs() < 1e-13 && (mean[1] - s.p[1]).abs() < 1e-13);
         for i in 0..4 {
-            let dx = c[i + 1][0] - c[i][0] - l * (s.theta[i].cos() + s.theta[i + 1].cos());
-            let dy = c[i + 1][1] - c[i][1] - l * (s.theta[i].sin() + s.theta[i + 1].sin());
+            let dx = c[i + 1][0] - c[i][0] - l * (math::cos(s.theta[i]) + math::cos(s.theta[i + 1]));
+            let dy = c[i + 1][1] - c[i][1] - l * (math::sin(s.theta[i]) + math::sin(s.theta[i + 1]));
             prop_assert!(dx.abs() < 1e-13 && dy.abs() < 1e-13);
         }
         // Central difference of the centres along the velocity (error O(h²) ≈ 1e-10).
@@ -329,7 +330,7 @@ proptest! {
         d in prop::array::uniform2(-2.0..2.0f64),
     ) {
         let model = SnakeModel::new(&SnakeParams::default()).expect("valid");
-        let (sb, cb) = beta.sin_cos();
+        let (sb, cb) = math::sin_cos(beta);
         let rot = |v: [f64; 2]| [cb * v[0] - sb * v[1], sb * v[0] + cb * v[1]];
         let mut a = s0.clone();
         let mut r = s0.clone();
@@ -387,7 +388,7 @@ fn rk4_converges_at_fourth_order() {
     let sols: Vec<SnakeState> = [40, 80, 160, 320].iter().map(|&n| run(n)).collect();
     let errs: Vec<f64> = sols.windows(2).map(|w| distance(&w[0], &w[1])).collect();
     for w in errs.windows(2) {
-        let order = (w[0] / w[1]).log2();
+        let order = math::ln(w[0] / w[1]) / std::f64::consts::LN_2;
         assert!((3.5..=4.5).contains(&order), "measured order {order} (errors {errs:?})");
     }
     // The errors are far above round-off, so the ratio measures truncation error.
@@ -458,9 +459,9 @@ fn other_link_counts_match_newton_euler() {
             ..SnakeParams::default()
         })
         .expect("valid");
-        let phi: Vec<f64> = (0..n - 1).map(|i| 0.3 * (i as f64 + 1.0).sin()).collect();
+        let phi: Vec<f64> = (0..n - 1).map(|i| 0.3 * math::sin(i as f64 + 1.0)).collect();
         let mut s = SnakeState::at_rest(&phi, 0.3, [0.1, 0.2]);
-        s.theta_dot = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
+        s.theta_dot = (0..n).map(|i| math::cos(i as f64 * 0.7)).collect();
         s.p_dot = [0.1, -0.2];
         let u: Vec<f64> = (0..n - 1).map(|i| 0.1 * i as f64 - 0.2).collect();
         let mut th = vec![0.0; n];

@@ -17,8 +17,8 @@
 //! $\mathrm{se}(D) = \sqrt{\mathrm{se}_c^2 + k^2 \mathrm{se}_a^2}$ (independent runs) and
 //! passes iff $D - 1.96\,\mathrm{se}(D) > 0$.
 //!
-//! The logarithm is [`ln`], computed with arithmetic only, so the written numbers do not
-//! depend on a platform's `log`.
+//! The logarithm is [`crate::math::ln`] (pure Rust), so the written numbers do not depend
+//! on a platform's `log`.
 
 use serde::Serialize;
 
@@ -26,42 +26,11 @@ use super::config::BodyImageConfig;
 use super::learner::LearnerKind;
 use super::writers::RunRow;
 use crate::claims::Claim;
+use crate::math::ln;
 use crate::stats::Rate;
 
 /// z of a two-sided 95% interval.
 pub const Z95: f64 = 1.959_963_984_540_054;
-
-/// $\ln x$ for finite $x > 0$ by arithmetic only: $x = m\,2^e$ with $m \in [1, 2)$ from the
-/// bits, then $\ln m = 2\,\operatorname{artanh} \frac{m-1}{m+1}$ by its series (|z| ≤ 1/3,
-/// 40 terms: error below $10^{-19}$). NaN for $x \le 0$ or non-finite $x$.
-pub fn ln(x: f64) -> f64 {
-    if !(x.is_finite() && x > 0.0) {
-        return f64::NAN;
-    }
-    let mut bits = x.to_bits();
-    let mut e = ((bits >> 52) & 0x7ff) as i64;
-    if e == 0 {
-        // Subnormal: scale into the normal range first.
-        return ln(x * 2f64.powi(64)) - 64.0 * std::f64::consts::LN_2;
-    }
-    e -= 1023;
-    bits = (bits & !(0x7ffu64 << 52)) | (1023u64 << 52);
-    let m = f64::from_bits(bits);
-    let z = (m - 1.0) / (m + 1.0);
-    let z2 = z * z;
-    let mut term = z;
-    let mut sum = 0.0;
-    for k in 0..40 {
-        sum += term / (2 * k + 1) as f64;
-        term *= z2;
-    }
-    e as f64 * std::f64::consts::LN_2 + 2.0 * sum
-}
-
-/// $\log_{10} x$ by [`ln`].
-pub fn log10(x: f64) -> f64 {
-    ln(x) / std::f64::consts::LN_10
-}
 
 /// A least-squares line through points.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -268,19 +237,6 @@ pub fn claims(cfg: &BodyImageConfig, rows: &[RunRow]) -> Vec<Claim> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn arithmetic_log_matches_known_values() {
-        // BI.R9: ln 1 = 0, ln e = 1, ln 2 = LN_2, ln 1000 = 3 ln 10, to 1e-15 relative; NaN
-        // for 0 and negative input.
-        assert_eq!(ln(1.0), 0.0);
-        assert!((ln(std::f64::consts::E) - 1.0).abs() < 1e-15);
-        assert!((ln(2.0) - std::f64::consts::LN_2).abs() < 1e-16);
-        assert!((ln(1000.0) - 3.0 * std::f64::consts::LN_10).abs() < 1e-14);
-        assert!((log10(241_200.0) - 5.382_377_303_468_114).abs() < 1e-14);
-        assert!(ln(0.0).is_nan() && ln(-1.0).is_nan());
-        assert!((ln(1e-310) - (-713.801_378_828_154_2)).abs() < 1e-9);
-    }
 
     #[test]
     fn ols_recovers_a_line_and_its_error() {

@@ -3,15 +3,16 @@
 //! learner), `witness.csv` (per arm: its limit and the fewest moves known), and the
 //! figures `success_<task>.svg`, `steps_<task>.svg`, `entries_<task>.svg`.
 //!
-//! Steps are plotted as log₁₀ values (computed by arithmetic only, [`super::judge::log10`])
+//! Steps are plotted as log₁₀ values (computed by [`crate::math::log10`], pure Rust)
 //! on a linear axis, so the figure is a log-scale chart whose bytes do not depend on a
 //! platform's `log`.
 
 use serde::{Deserialize, Serialize};
 
 use super::config::BodyImageConfig;
-use super::judge::{log10, steps_fit, Z95};
+use super::judge::{steps_fit, Z95};
 use super::learner::LearnerKind;
+use crate::math::log10;
 use crate::plot::{self, Axis, Band, Series, Style};
 use crate::repro::ReproError;
 use crate::stats::{quantile, Rate};

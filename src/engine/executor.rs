@@ -20,6 +20,7 @@ use super::lens::{Lens, SubsetDiagnosis};
 use super::params::{Exploration, GaParams, LearningParams, QInit};
 use crate::config::{RangeError, Validate};
 use crate::equations::{eq1_update, eq23_normalise, eq4_fit_q, eq5_fit_u, eq6_fitness};
+use crate::math;
 use crate::qtable::QTable;
 use crate::rng::{self, Rng};
 
@@ -489,7 +490,7 @@ pub fn choose(row: &[f64], exploration: Exploration, rng: &mut Rng) -> usize {
             let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             // The weights are recomputed rather than stored: `exp` is deterministic, so
             // both passes see the same values.
-            let weight = |v: f64| ((v - best) / temperature).exp();
+            let weight = |v: f64| math::exp((v - best) / temperature);
             let total: f64 = row.iter().map(|&v| weight(v)).sum();
             let mut x = rng.random_range(0.0..total);
             for (i, &v) in row.iter().enumerate() {
@@ -577,7 +578,7 @@ mod tests {
             }
             Exploration::Boltzmann { temperature } => {
                 let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                let weights: Vec<f64> = row.iter().map(|v| ((v - best) / temperature).exp()).collect();
+                let weights: Vec<f64> = row.iter().map(|v| math::exp((v - best) / temperature)).collect();
                 let total: f64 = weights.iter().sum();
                 let mut x = rng.random_range(0.0..total);
                 for (i, w) in weights.iter().enumerate() {

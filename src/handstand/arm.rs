@@ -85,6 +85,7 @@
 use std::sync::{Arc, OnceLock};
 
 use crate::config::{positive, require, RangeError, Validate};
+use crate::math;
 
 /// Relative tolerance of the torque-limit test: $|\tau| \le \tau_{\max}(1 + 10^{-9})$ passes.
 ///
@@ -338,7 +339,7 @@ impl CosTable {
         let mut cos = Vec::with_capacity(total);
         for k in 0..n {
             let base = (k + 1) as f64 * p.min_deg;
-            cos.extend((0..=(k + 1) * span).map(|a| (base + u * a as f64).to_radians().cos()));
+            cos.extend((0..=(k + 1) * span).map(|a| math::cos((base + u * a as f64).to_radians())));
         }
         // Rounding, with eps = 2^-52 and R = (|min| + step L) pi/180 bounding every joint
         // angle in radians: an exact joint angle is off by <= 6 eps R (5 roundings of
@@ -353,7 +354,7 @@ impl CosTable {
         let nf = n as f64;
         let err = 4.0 * eps * w * (nf * (nf + 12.0) * r + 2.0 * nf + 4.0);
         // 1e-9 covers the rounding of this product and of the sums it multiplies.
-        let curvature = p.step_deg.to_radians().powi(2) / 8.0 * (1.0 + 1e-9);
+        let curvature = p.step_deg.to_radians() * p.step_deg.to_radians() / 8.0 * (1.0 + 1e-9);
         Some(Self {
             m,
             offset,
@@ -590,8 +591,8 @@ impl Arm {
         pts.push([x, y]);
         for i in 0..self.n_links() {
             theta += Self::q_at(q, i);
-            x += l * theta.cos();
-            y += l * theta.sin();
+            x += l * math::cos(theta);
+            y += l * math::sin(theta);
             pts.push([x, y]);
         }
         pts
@@ -603,8 +604,8 @@ impl Arm {
         let (mut x, mut y, mut theta) = (0.0, 0.0, 0.0);
         for i in 0..self.n_links() {
             theta += Self::q_at(q, i);
-            x += l * theta.cos();
-            y += l * theta.sin();
+            x += l * math::cos(theta);
+            y += l * math::sin(theta);
         }
         [x, y]
     }
@@ -615,7 +616,7 @@ impl Arm {
         let mut theta = 0.0;
         for (k, c) in cos.iter_mut().enumerate() {
             theta += angle(k);
-            *c = theta.cos();
+            *c = math::cos(theta);
         }
     }
 

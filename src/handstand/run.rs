@@ -13,6 +13,7 @@ use super::repro::{setup, ClaimThresholds, HandstandConfig};
 use crate::claims::Claim;
 use crate::engine::observers::{Tagged, TaggedCheckpoint};
 use crate::engine::{Behaviour, GenerationRecord, Observer, Qdsega, RunDiagnosis};
+use crate::math;
 use crate::repro::ReproError;
 
 /// What one handstand run returns.
@@ -268,7 +269,7 @@ pub fn judge_row(row: &RunRow, c: &ClaimThresholds) -> Vec<Claim> {
         format!(
             "{} entries ({:.1e} of 19^20)",
             row.peak_q_size,
-            row.peak_q_size as f64 / 19f64.powi(20)
+            row.peak_q_size as f64 / math::pow(19.0, 20.0)
         ),
         format!("in [{lo}, {hi}]"),
         (lo..=hi).contains(&(row.peak_q_size as f64)),

@@ -49,6 +49,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
 use crate::handstand::arm::{max_abs, Arm};
+use crate::math;
 
 /// Relative tolerance (with absolute floor $10^{-6}\,mgl$) for LP $t^\star$ vs closed form.
 pub const T_REL_TOL: f64 = 1e-6;
@@ -120,8 +121,8 @@ fn build(arm: &Arm, q: &[f64]) -> Problem {
     let mut theta = 0.0;
     for i in 0..n {
         theta += q.get(i).copied().unwrap_or(0.0);
-        dx.push(l * theta.cos());
-        dy.push(l * theta.sin());
+        dx.push(l * math::cos(theta));
+        dy.push(l * math::sin(theta));
     }
     let nv = 3 * n + 1;
     let nr = 5 * n;

@@ -31,6 +31,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
 use crate::handstand::arm::{Arm, LIMIT_REL_TOL};
+use crate::math;
 use crate::reachable::lp::status_name;
 
 /// One support point: direction $d$, value $h(d)$ and a maximising (relaxed) tip.
@@ -78,7 +79,7 @@ pub fn support(arm: &Arm, limit: f64, d: [f64; 2]) -> Result<BoundPoint, SocpErr
     if !(limit.is_finite() && limit >= 0.0) {
         return Err(SocpError::BadLimit(limit));
     }
-    let norm = d[0].hypot(d[1]);
+    let norm = math::hypot(d[0], d[1]);
     if !(norm.is_finite() && norm > 0.0) {
         return Err(SocpError::BadDirection(d));
     }
@@ -153,7 +154,7 @@ pub fn tip_bound(arm: &Arm, limit: f64, directions: usize) -> Result<Vec<BoundPo
     (0..directions)
         .map(|j| {
             let a = std::f64::consts::TAU * j as f64 / directions as f64;
-            support(arm, limit, [a.cos(), a.sin()])
+            support(arm, limit, [math::cos(a), math::sin(a)])
         })
         .collect()
 }

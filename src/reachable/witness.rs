@@ -55,6 +55,7 @@ use std::collections::BinaryHeap;
 
 use crate::handstand::arm::{Arm, MoveCheck};
 use crate::handstand::body::IntMap;
+use crate::math;
 
 /// Bucket width of the torque intervals in [`lower_bound`], m g l.
 pub const LB_BUCKET: f64 = 1e-2;
@@ -463,7 +464,9 @@ pub fn horizontal_first_link_may_hold(arm: &Arm, limit: f64) -> bool {
     }
     // Relative joint angles in level steps, and cos of every absolute angle modulo a turn.
     let rel: Vec<i64> = (0..arm.levels() as i64).map(|l| l - i64::from(zero)).collect();
-    let cos: Vec<f64> = (0..per_turn).map(|a| (a as f64 * step).to_radians().cos()).collect();
+    let cos: Vec<f64> = (0..per_turn)
+        .map(|a| math::cos((a as f64 * step).to_radians()))
+        .collect();
     let mgl = arm.mgl();
     let w = |k: usize| mgl * (n as f64 - k as f64 - 0.5);
     // Bucket b covers [-limit' + b·B, -limit' + (b+1)·B) with limit' the tolerant limit.

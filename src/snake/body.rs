@@ -30,6 +30,7 @@ use super::dynamics::{SnakeModel, SnakeState};
 use super::lower::{execute_move, LowerAgentParams, MoveOutcome};
 use crate::config::{positive, require, RangeError, Validate};
 use crate::engine::{Body, Levels, MoveResult, Reward, Task};
+use crate::math;
 
 /// The discrete desired joint angles of the upper agent.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -213,7 +214,7 @@ pub struct BodyMemo {
 /// `s` moved by the rigid motion: rotation by `psi` about the origin, then translation by
 /// `p`.
 pub fn transform(s: &SnakeState, psi: f64, p: [f64; 2]) -> SnakeState {
-    let (sn, cs) = psi.sin_cos();
+    let (sn, cs) = math::sin_cos(psi);
     let rot = |v: [f64; 2]| [cs * v[0] - sn * v[1], sn * v[0] + cs * v[1]];
     let q = rot(s.p);
     SnakeState {
@@ -288,7 +289,7 @@ impl Validate for GoalParams {
 impl GoalParams {
     /// The goal's position, m.
     pub fn position(&self) -> [f64; 2] {
-        let (s, c) = self.direction_deg.to_radians().sin_cos();
+        let (s, c) = math::sin_cos(self.direction_deg.to_radians());
         [self.distance * c, self.distance * s]
     }
 }
@@ -309,7 +310,7 @@ impl Locomotion {
 
     /// Distance of the centre of mass from the goal, m.
     pub fn distance(&self, s: &SnakeState) -> f64 {
-        (self.goal[0] - s.p[0]).hypot(self.goal[1] - s.p[1])
+        math::hypot(self.goal[0] - s.p[0], self.goal[1] - s.p[1])
     }
 }
 

@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use super::body::{JointLevels, Locomotion, SnakeBody};
 use crate::config::{at_least, require, RangeError, Validate};
 use crate::engine::{Body, Levels, MoveResult};
+use crate::math;
 
 /// What the diagnosis runs (`diagnosis` in the snake config).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -152,7 +153,7 @@ pub fn wave_cycle(
                 .map(|i| {
                     let arg =
                         std::f64::consts::TAU * f64::from(direction) * m as f64 / period as f64 + i as f64 * phase;
-                    let x = (f64::from(amplitude) * arg.sin()).round() as i32;
+                    let x = (f64::from(amplitude) * math::sin(arg)).round() as i32;
                     (mid + x).clamp(0, top) as u8
                 })
                 .collect()

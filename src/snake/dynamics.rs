@@ -43,13 +43,15 @@
 //! \theta_j)$, which is how they are assembled here. $M_\theta$ is symmetric positive definite
 //! ($V \succeq 0$, $J > 0$), so each evaluation solves it by a Cholesky factorisation.
 //!
-//! **Linear algebra.** faer builds $D$, $A$ and factors $DD^\top$ once to form $V$ and $K$
-//! ([`SnakeModel::new`]). In the hot loop $N$ is tiny (5): faer's general blocked
+//! **Linear algebra.** $V$ and $K$ are formed once ([`SnakeModel::new`]) by solving
+//! $DD^\top X = A$ and $DD^\top X = D$ column by column with the unblocked in-place $LL^\top$
+//! of [`cholesky_solve_in_place`], in plain arithmetic with a fixed order of summation, so
+//! that they are the same bits on every platform (faer's kernels dispatch on the CPU's
+//! SIMD features, FMA among them). In the hot loop $N$ is tiny (5): faer's general blocked
 //! Cholesky-and-solve of a $5\times5$ system costs about 590 ns (measured), more than half
 //! of an evaluation, so each evaluation assembles the lower triangle of $M_\theta$ into a
-//! preallocated [`Workspace`] and factors it with an unblocked in-place $LL^\top$
-//! ([`cholesky_solve_in_place`], checked against faer in the unit tests): no allocation
-//! and about 0.5 µs per evaluation in all.
+//! preallocated [`Workspace`] and factors it with the same routine (checked against faer
+//! in the unit tests): no allocation and about 0.5 µs per evaluation in all.
 //!
 //! # Integrator
 //!
@@ -60,10 +62,8 @@
 //! far inside RK4's stability region ($|\lambda h| \lesssim 2.8$ on both axes) and in its
 //! accurate range; friction alone is much slower ($c_n/m = 3\ \mathrm{s}^{-1}$).
 
-use faer::linalg::solvers::Solve;
-use faer::{Mat, Side};
-
 use crate::config::{at_least, non_negative, positive, RangeError, Validate};
+use crate::math;
 
 /// Physical parameters of the snake (SI units).
 ///
@@ -229,41 +229,64 @@ impl SnakeModel {
     pub fn new(params: &SnakeParams) -> Result<Self, RangeError> {
         params.validate()?;
         let n = params.n_links;
-        let mut d = Mat::<f64>::zeros(n - 1, n);
-        let mut a = Mat::<f64>::zeros(n - 1, n);
-        for i in 0..n - 1 {
-            d[(i, i)] = 1.0;
-            d[(i, i + 1)] = -1.0;
-            a[(i, i)] = 1.0;
-            a[(i, i + 1)] = 1.0;
+        let m = n - 1;
+        // D (difference) and A (addition), (N−1)×N, row-major.
+        let mut d = vec![0.0; m * n];
+        let mut a = vec![0.0; m * n];
+        for i in 0..m {
+            d[i * n + i] = 1.0;
+            d[i * n + i + 1] = -1.0;
+            a[i * n + i] = 1.0;
+            a[i * n + i + 1] = 1.0;
         }
-        let ddt = &d * d.transpose();
         // D Dᵀ is the (positive definite) tridiagonal matrix 2, -1: Cholesky never fails.
-        let chol = ddt
-            .llt(Side::Lower)
-            .map_err(|_| RangeError::new("n_links", n, "a size for which D Dᵀ is SPD"))?;
-        let inv_a = chol.solve(&a);
-        let inv_d = chol.solve(&d);
-        let v = a.transpose() * &inv_a;
-        let k = a.transpose() * &inv_d;
-        let flat = |x: &Mat<f64>| {
-            let mut out = Vec::with_capacity(n * n);
+        let mut ddt = vec![0.0; m * m];
+        for i in 0..m {
+            for j in 0..m {
+                ddt[i * m + j] = (0..n).map(|k| d[i * n + k] * d[j * n + k]).sum();
+            }
+        }
+        // (D Dᵀ)⁻¹ X for X = A or D, one column at a time; then Aᵀ times it.
+        let solve = |x: &[f64]| -> Result<Vec<f64>, RangeError> {
+            let mut out = vec![0.0; m * n];
+            for col in 0..n {
+                let mut f = ddt.clone();
+                let mut b: Vec<f64> = (0..m).map(|r| x[r * n + col]).collect();
+                if !cholesky_solve_in_place(m, &mut f, &mut b) {
+                    return Err(RangeError::new("n_links", n, "a size for which D Dᵀ is SPD"));
+                }
+                for r in 0..m {
+                    out[r * n + col] = b[r];
+                }
+            }
+            Ok(out)
+        };
+        let at_times = |y: &[f64]| -> Vec<f64> {
+            let mut out = vec![0.0; n * n];
             for i in 0..n {
                 for j in 0..n {
-                    out.push(x[(i, j)]);
+                    out[i * n + j] = (0..m).map(|r| a[r * n + i] * y[r * n + j]).sum();
                 }
             }
             out
         };
+        let v = at_times(&solve(&a)?);
+        let k = at_times(&solve(&d)?);
+        let mut kt = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                kt[j * n + i] = k[i * n + j];
+            }
+        }
         Ok(Self {
             params: params.clone(),
             n,
             l: params.half_length,
             m: params.mass,
             j: params.link_inertia(),
-            v: flat(&v),
-            k: flat(&k),
-            kt: flat(&k.transpose().to_owned()),
+            v,
+            k,
+            kt,
         })
     }
 
@@ -351,7 +374,7 @@ impl SnakeModel {
         let (ct, cn) = (self.params.c_t, self.params.c_n);
         let ml2 = m * l * l;
         for i in 0..n {
-            let (si, ci) = s.theta[i].sin_cos();
+            let (si, ci) = math::sin_cos(s.theta[i]);
             ws.sin[i] = si;
             ws.cos[i] = ci;
         }
@@ -496,8 +519,8 @@ impl SnakeModel {
                 let mut y = 0.0;
                 for jj in 0..n {
                     let kji = self.k[jj * n + i];
-                    x += kji * s.theta[jj].cos();
-                    y += kji * s.theta[jj].sin();
+                    x += kji * math::cos(s.theta[jj]);
+                    y += kji * math::sin(s.theta[jj]);
                 }
                 [-self.l * x + s.p[0], -self.l * y + s.p[1]]
             })
@@ -513,8 +536,8 @@ impl SnakeModel {
                 let mut yd = 0.0;
                 for jj in 0..n {
                     let kji = self.k[jj * n + i];
-                    xd += kji * s.theta[jj].sin() * s.theta_dot[jj];
-                    yd -= kji * s.theta[jj].cos() * s.theta_dot[jj];
+                    xd += kji * math::sin(s.theta[jj]) * s.theta_dot[jj];
+                    yd -= kji * math::cos(s.theta[jj]) * s.theta_dot[jj];
                 }
                 [self.l * xd + s.p_dot[0], self.l * yd + s.p_dot[1]]
             })
@@ -528,7 +551,7 @@ impl SnakeModel {
             .iter()
             .zip(&s.theta)
             .map(|(v, th)| {
-                let (si, ci) = th.sin_cos();
+                let (si, ci) = math::sin_cos(*th);
                 let cross = (ct - cn) * si * ci;
                 [
                     -(ct * ci * ci + cn * si * si) * v[0] - cross * v[1],
@@ -621,6 +644,8 @@ pub fn cholesky_solve_in_place(n: usize, a: &mut [f64], b: &mut [f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use faer::linalg::solvers::Solve;
+    use faer::{Mat, Side};
 
     /// SN.D13 — For N = 2: D = (1, -1), A = (1, 1), D Dᵀ = 2, so V = AᵀA/2 = [[1,1],[1,1]]/2 and
     /// K = AᵀD/2 = [[1,-1],[1,-1]]/2 (hand-derived).
@@ -704,15 +729,48 @@ mod tests {
         .is_ok());
     }
 
+    /// SN.D14 — V = Aᵀ(DDᵀ)⁻¹A and K = Aᵀ(DDᵀ)⁻¹D, formed in plain arithmetic, agree with
+    /// faer's to 1e-13 relative for 2–12 links (cond(DDᵀ) grows as N², so both carry
+    /// rounding errors of order N² ε; a wrong index or transpose would be off by O(1)).
+    #[test]
+    fn model_matrices_match_faer() {
+        for n in 2..=12 {
+            let model = SnakeModel::new(&SnakeParams {
+                n_links: n,
+                ..SnakeParams::default()
+            })
+            .expect("valid");
+            let mut d = Mat::<f64>::zeros(n - 1, n);
+            let mut a = Mat::<f64>::zeros(n - 1, n);
+            for i in 0..n - 1 {
+                d[(i, i)] = 1.0;
+                d[(i, i + 1)] = -1.0;
+                a[(i, i)] = 1.0;
+                a[(i, i + 1)] = 1.0;
+            }
+            let chol = (&d * d.transpose()).llt(Side::Lower).expect("SPD");
+            let v = a.transpose() * chol.solve(&a);
+            let k = a.transpose() * chol.solve(&d);
+            for i in 0..n {
+                for j in 0..n {
+                    let close = |x: f64, y: f64| (x - y).abs() <= 1e-13 * (1.0 + y.abs());
+                    assert!(close(model.v[i * n + j], v[(i, j)]), "V n={n} ({i},{j})");
+                    assert!(close(model.k[i * n + j], k[(i, j)]), "K n={n} ({i},{j})");
+                    assert_eq!(model.kt[j * n + i], model.k[i * n + j]);
+                }
+            }
+        }
+    }
+
     /// SN.D14 — The hot-loop Cholesky agrees with faer's on SPD matrices like M_θ (and rejects
     /// a matrix that is not positive definite).
     #[test]
     fn hand_cholesky_matches_faer() {
         for n in [1usize, 2, 5, 9] {
             // A = BᵀB + I with a deterministic, dense B.
-            let b = Mat::<f64>::from_fn(n, n, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
+            let b = Mat::<f64>::from_fn(n, n, |i, j| math::sin((i * 7 + j * 3) as f64 * 0.37));
             let a = b.transpose() * &b + Mat::<f64>::identity(n, n);
-            let rhs = Mat::<f64>::from_fn(n, 1, |i, _| (i as f64 * 1.3).cos());
+            let rhs = Mat::<f64>::from_fn(n, 1, |i, _| math::cos(i as f64 * 1.3));
             let want = a.llt(Side::Lower).expect("SPD").solve(&rhs);
             let mut flat: Vec<f64> = (0..n * n).map(|k| a[(k / n, k % n)]).collect();
             let mut x: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();

@@ -28,6 +28,7 @@
 use rayon::prelude::*;
 
 use crate::config::{non_negative, positive, require, RangeError, Validate};
+use crate::math;
 
 use super::dynamics::{SnakeModel, SnakeState};
 use super::lower::LowerAgentParams;
@@ -57,7 +58,7 @@ impl Default for Undulation {
 impl Undulation {
     /// The unclipped reference of joint `joint` (0-based, so $i - 1$) at time `t` \[rad\].
     pub fn reference(&self, joint: usize, t: f64) -> f64 {
-        self.amplitude * (self.frequency * t + joint as f64 * self.phase_offset).sin()
+        self.amplitude * math::sin(self.frequency * t + joint as f64 * self.phase_offset)
     }
 }
 
@@ -231,7 +232,7 @@ pub fn simulate_gait(model: &SnakeModel, lp: &LowerAgentParams, gait: &GaitParam
     let speed = if diverged {
         f64::NAN
     } else {
-        ((s.p[0] - p_start[0]) * dir.cos() + (s.p[1] - p_start[1]) * dir.sin()) / elapsed
+        ((s.p[0] - p_start[0]) * math::cos(dir) + (s.p[1] - p_start[1]) * math::sin(dir)) / elapsed
     };
     let nan_if = |x: f64| if diverged { f64::NAN } else { x };
     let samples = n_samples.max(1) as f64;

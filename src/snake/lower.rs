@@ -34,6 +34,7 @@
 //! error ([`LowerError`]), never a penalty, and leaves the state untouched.
 
 use crate::config::{in_closed, positive, RangeError, Validate};
+use crate::math;
 
 use super::dynamics::{SnakeModel, SnakeState};
 
@@ -134,7 +135,7 @@ impl LowerAgentParams {
         let s = (tau / self.ramp_time).clamp(0.0, 1.0);
         match self.ramp {
             Ramp::Linear => s,
-            Ramp::Cosine => 0.5 * (1.0 - (std::f64::consts::PI * s).cos()),
+            Ramp::Cosine => 0.5 * (1.0 - math::cos(std::f64::consts::PI * s)),
         }
     }
 

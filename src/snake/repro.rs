@@ -30,6 +30,7 @@ use super::lower::{execute_move, LowerAgentParams, MoveOutcome, MoveTrace};
 use crate::claims::Claim;
 use crate::config::{in_closed, non_negative, RangeError, Validate};
 use crate::engine::{Behaviour, GenerationRecord, Levels, Qdsega, QdsegaParams, RunState};
+use crate::math;
 use crate::plot::{self, Axis, Panel, Series, Style};
 use crate::repro::{
     gain_size_bands, gain_size_chart, load_config, rate_claims, read_csv, write_claims, write_csv, write_ron,
@@ -865,7 +866,7 @@ impl Plan for SnakePlan {
             ),
             SnakeSpec::PoolBeam => {
                 // At most every shape of every cycle, at most every action.
-                let actions = (cfg.levels.levels as f64).powi(cfg.robot.n_links.saturating_sub(1) as i32);
+                let actions = math::pow(cfg.levels.levels as f64, cfg.robot.n_links.saturating_sub(1) as f64);
                 let pool = (wave_cycles * cfg.diagnosis.max_period as f64).min(actions);
                 (0.0, beam(cfg.diagnosis.pool_beam_continuous, pool))
             }
@@ -1283,7 +1284,7 @@ pub fn fig10(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
         })
         .collect();
     let g = cfg.goal.position();
-    let d = (g[0].hypot(g[1])).max(f64::MIN_POSITIVE);
+    let d = math::hypot(g[0], g[1]).max(f64::MIN_POSITIVE);
     let end = path.last().copied().unwrap_or([0.0, 0.0]);
     let arrow = [end[0] + 0.2 * g[0] / d, end[1] + 0.2 * g[1] / d];
     Ok(plot::plane(
