@@ -14,6 +14,8 @@ pub mod lens;
 pub mod observers;
 pub mod params;
 
+/// The weights w_j of eq. (4), a field of [`LearningParams`].
+pub use crate::equations::eq4_fit_q::WeightScheme;
 pub use body::{Body, Levels, MoveResult, Reward, Task};
 pub use executor::{
     Behaviour, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Space,
