@@ -5,11 +5,13 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use qdsega::engine::Qdsega;
-use qdsega::handstand::repro::{setup, HandstandConfig};
+use qdsega::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG};
+use qdsega::runs::arm::ArmRun;
+use qdsega::runset::Run;
 
 fn bench(c: &mut Criterion) {
     let cfg = HandstandConfig::default();
-    let (body, _, limit) = setup(&cfg, &cfg.reference);
+    let (body, _, limit) = cfg.setup().parts(&cfg.reference);
     let (from, mut to) = (body.arm.hanging(), body.arm.hanging());
     to[1] = 18;
     to[2] = 18;
@@ -31,7 +33,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("generation/pop100_episodes200", |b| {
         b.iter_batched(
             || {
-                let (body, task, _) = setup(&cfg, &cfg.reference);
+                let (body, task, _) = cfg.setup().parts(&cfg.reference);
                 Qdsega::new(body, task, cfg.qdsega.clone(), 1)
             },
             |mut q| q.generation(),
@@ -40,19 +42,22 @@ fn bench(c: &mut Criterion) {
     });
     // The lens's cost: the shipped config's figure-seed run (60 generations) with and
     // without the per-generation diagnosis of the closed subset.
-    let shipped: HandstandConfig =
-        qdsega::config::parse("config.ron", qdsega::handstand::repro::DEFAULT_CONFIG).expect("the shipped config");
+    let shipped: HandstandConfig = qdsega::config::parse("config.ron", DEFAULT_CONFIG).expect("the shipped config");
     g.bench_function("run/shipped_60_generations/without_lens", |b| {
         b.iter(|| {
-            let (body, task, _) = setup(&shipped, &shipped.reference);
+            let (body, task, _) = shipped.setup().parts(&shipped.reference);
             let mut q = Qdsega::new(body, task, shipped.qdsega.clone(), shipped.seed);
             q.run(&mut []).map(|o| o.map(|o| o.record.q_size))
         })
     });
     g.bench_function("run/shipped_60_generations/with_lens", |b| {
-        b.iter(|| {
-            qdsega::handstand::run::run_one(&shipped, &shipped.reference, shipped.seed, None).map(|r| r.0.records.len())
-        })
+        let run = ArmRun {
+            setup: shipped.setup(),
+            reference: shipped.reference.clone(),
+            seed: shipped.seed,
+            checkpointed: false,
+        };
+        b.iter(|| run.run(None).map(|r| r.records.len()))
     });
     g.finish();
 }

@@ -4,8 +4,8 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use qdsega::crosscheck::{lp, socp};
 use qdsega::handstand::arm::{Arm, ArmParams, ReferencePose};
-use qdsega::reachable::{lp, socp};
 
 fn arm10() -> (Arm, f64) {
     let arm = Arm::new(&ArmParams::default());

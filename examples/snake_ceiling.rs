@@ -5,17 +5,18 @@
 //! cargo run --release --example snake_ceiling -- CONFIG.ron...
 //! ```
 
+use qdsega::reproductions::snake::write::{best_waves, waves_best};
+use qdsega::reproductions::snake::SnakeConfig;
 use qdsega::snake::body::{Execution, Locomotion};
 use qdsega::snake::diagnosis::wave_search;
-use qdsega::snake::repro::{best_waves, make_body, waves_best, SnakeConfig};
 
 fn main() -> anyhow::Result<()> {
     for path in std::env::args().skip(1) {
         let cfg: SnakeConfig = qdsega::config::load(std::path::Path::new(&path))?;
         let task = Locomotion::new(&cfg.goal);
         let horizon = cfg.qdsega.learning.max_steps;
-        let mut rest = make_body(&cfg, Execution::RestToRest)?;
-        let cont = make_body(&cfg, Execution::Continuous)?;
+        let mut rest = cfg.setup().body(Execution::RestToRest)?;
+        let cont = cfg.setup().body(Execution::Continuous)?;
         let waves = wave_search(&mut rest, &cont, &task, &cfg.diagnosis, horizon);
         let (r, c) = best_waves(&waves);
         let t = horizon as f64 * cfg.lower.step_time;

@@ -13,7 +13,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use qdsega::claims::Verdict;
-use qdsega::snake::repro::{baseline, run_seeds, SnakeConfig};
+use qdsega::reproductions::snake::judge::seed_claims;
+use qdsega::reproductions::snake::screening::check_screening_seeds;
+use qdsega::reproductions::snake::{baseline, run_seeds, SnakeConfig};
 
 #[derive(serde::Serialize)]
 struct Row {
@@ -39,7 +41,7 @@ fn main() -> anyhow::Result<()> {
         match a.as_str() {
             "--seeds" => {
                 let text = args.next().ok_or_else(|| anyhow::anyhow!("--seeds needs A..B"))?;
-                seeds = Some(qdsega::repro::parse_seed_range(&text).map_err(anyhow::Error::msg)?);
+                seeds = Some(qdsega::config::parse_seed_range(&text).map_err(anyhow::Error::msg)?);
             }
             "--out" => {
                 out = Some(PathBuf::from(
@@ -50,7 +52,7 @@ fn main() -> anyhow::Result<()> {
         }
     }
     let seeds = seeds.ok_or_else(|| anyhow::anyhow!("give --seeds A..B within 100..200"))?;
-    qdsega::snake::study::check_screening_seeds(&seeds).map_err(anyhow::Error::msg)?;
+    check_screening_seeds(&seeds).map_err(anyhow::Error::msg)?;
     let out = out.ok_or_else(|| anyhow::anyhow!("give --out FILE.csv"))?;
     let seeds: Vec<u64> = seeds.collect();
     let mut w = csv::Writer::from_path(&out)?;
@@ -69,7 +71,7 @@ fn main() -> anyhow::Result<()> {
         let mut fractions = Vec::new();
         let mut s2 = 0;
         for r in &results {
-            let claims = r.claims(&cfg.claims);
+            let claims = seed_claims(r, &cfg.claims);
             let pass = |i: usize| claims[i].verdict == Verdict::Pass;
             fractions.push(r.speed() / best);
             s2 += usize::from(pass(1));

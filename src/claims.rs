@@ -269,6 +269,31 @@ pub fn update_report(report: &Path, table: &str) -> Result<bool, ClaimsError> {
     Ok(true)
 }
 
+/// Each claim's rate over seeds: one `<id>-rate` claim per claim of `figure`, passing when
+/// the 95% Wilson interval's lower end is at least `min_rate`. `per_seed[k]` holds seed k's
+/// claims in the same order as `figure`.
+pub fn rate_claims(figure: &[Claim], per_seed: &[&[Claim]], min_rate: f64) -> Vec<Claim> {
+    figure
+        .iter()
+        .enumerate()
+        .map(|(i, base)| {
+            let passed = per_seed
+                .iter()
+                .filter(|c| c.get(i).is_some_and(|c| c.verdict == Verdict::Pass))
+                .count();
+            let rate = crate::stats::Rate::wilson(passed, per_seed.len());
+            Claim::new(
+                &format!("{}-rate", base.id),
+                &base.source,
+                &base.paper,
+                format!("{rate}"),
+                format!("95% CI lower end ≥ {min_rate}"),
+                rate.lo >= min_rate,
+            )
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

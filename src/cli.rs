@@ -4,11 +4,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 
 use crate::claims::{self, Claim, Verdict};
-use crate::repro::{parse_seed_range, ReproError, RunOptions};
-use crate::runset::{self, Outcome, Verified};
+use crate::config::parse_seed_range;
+use crate::registry::{find, REPRODUCTIONS};
+use crate::runset::{self, Entry, Outcome, ReproError, RunOptions, Verified};
 
 /// QDSEGA reproduction harness (Ito & Matsuno, "Necessity of Body Image in Applying
 /// Reinforcement Learning to Redundant Robots").
@@ -20,46 +21,19 @@ pub struct Cli {
     pub command: Command,
 }
 
-/// A reproduction, or all of them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Name {
-    /// §6, Figs. 6–7: the 10-link handstand.
-    Handstand,
-    /// The Clarabel cross-check, reduced-arm optima and the feasibility witness.
-    Reachable,
-    /// §7, Figs. 9–10: the 5-link snake.
-    Snake,
-    /// The pre-registered study of the paper's open choices (spec/study.md).
-    Study,
-    /// The paper's title claim measured: learning with and without a body image on 2–10
-    /// links (spec/bodyimage.md).
-    Bodyimage,
-    /// Every reproduction above, in order.
-    All,
+/// The names `reproduce` takes: every reproduction of the registry, and `all` (each in
+/// turn).
+fn name_parser() -> clap::builder::PossibleValuesParser {
+    let mut names: Vec<clap::builder::PossibleValue> = REPRODUCTIONS
+        .iter()
+        .map(|e| clap::builder::PossibleValue::new(e.name()).help(e.about()))
+        .collect();
+    names.push(clap::builder::PossibleValue::new(ALL).help("Every reproduction above, in order."));
+    clap::builder::PossibleValuesParser::new(names)
 }
 
-/// The reproductions `reproduce all` runs, `verify` checks and `merge` merges, in order.
-pub const NAMES: [Name; 5] = [
-    Name::Handstand,
-    Name::Reachable,
-    Name::Snake,
-    Name::Study,
-    Name::Bodyimage,
-];
-
-impl Name {
-    /// The directory name under the output root.
-    pub fn dir(self) -> &'static str {
-        match self {
-            Name::Handstand => "handstand",
-            Name::Reachable => "reachable",
-            Name::Snake => "snake",
-            Name::Study => "study",
-            Name::Bodyimage => "bodyimage",
-            Name::All => "all",
-        }
-    }
-}
+/// The name that runs every reproduction.
+pub const ALL: &str = "all";
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
@@ -68,7 +42,8 @@ pub enum Command {
     /// OUT/NAME/. Exit codes: 0 done (claims may still fail: see `verify`), 1 error, 2 usage.
     Reproduce {
         /// Which reproduction.
-        name: Name,
+        #[arg(value_parser = name_parser())]
+        name: String,
         /// A RON config: the fields it gives replace those of the built-in one
         /// (reproductions/NAME/config.ron).
         #[arg(long)]
@@ -132,31 +107,6 @@ pub fn parse_jobs(s: &str) -> Result<usize, String> {
     }
 }
 
-/// Runs the reproduction `name` (not `all`).
-pub fn reproduce_one(name: Name, opts: &RunOptions) -> Result<Outcome, ReproError> {
-    match name {
-        Name::Handstand => crate::handstand::repro::reproduce(opts),
-        Name::Reachable => crate::reachable::repro::reproduce(opts),
-        Name::Snake => crate::snake::repro::reproduce(opts),
-        Name::Study => crate::study::reproduce(opts),
-        Name::Bodyimage => crate::bodyimage::reproduce(opts),
-        Name::All => Err(ReproError::Other("`all` is not one reproduction".into())),
-    }
-}
-
-/// The claims of `dir/<name>/`, re-judged (see [`runset::verify_dir`]).
-pub fn verify_one(name: Name, root: &Path) -> Verified {
-    let dir = root.join(name.dir());
-    match name {
-        Name::Handstand => runset::verify_dir(&dir, crate::handstand::repro::plan_of),
-        Name::Reachable => runset::verify_dir(&dir, crate::reachable::repro::plan_of),
-        Name::Snake => runset::verify_dir(&dir, crate::snake::repro::plan_of),
-        Name::Study => runset::verify_dir(&dir, crate::study::plan_of),
-        Name::Bodyimage => runset::verify_dir(&dir, crate::bodyimage::plan_of),
-        Name::All => Verified::Broken("`all` is not one reproduction".into()),
-    }
-}
-
 /// The summary of `reproduce all`: per reproduction its wall time and claims, then the
 /// total.
 pub fn summary_lines(rows: &[(&str, usize, usize, f64)], total_seconds: f64) -> Vec<String> {
@@ -188,7 +138,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
             jobs,
             quiet,
         } => {
-            if name == Name::All && config.is_some() {
+            if name == ALL && config.is_some() {
                 eprintln!("error: --config names one reproduction's file; use it with a single name");
                 return ExitCode::from(2);
             }
@@ -199,7 +149,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
                     return ExitCode::from(2);
                 }
             }
-            if let Err(e) = crate::repro::check_out_dir(&out) {
+            if let Err(e) = crate::runset::check_out_dir(&out) {
                 eprintln!("error: {e}");
                 return ExitCode::FAILURE;
             }
@@ -212,20 +162,23 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 shard,
                 quiet,
             };
-            let names: Vec<Name> = if name == Name::All { NAMES.to_vec() } else { vec![name] };
+            let entries: Vec<&dyn Entry> = match find(&name) {
+                Some(e) => vec![e],
+                None => REPRODUCTIONS.to_vec(),
+            };
             let started = Instant::now();
             let mut failed = false;
             let mut summary = Vec::new();
-            for n in names {
+            for n in entries {
                 let t = Instant::now();
-                match reproduce_one(n, &opts) {
+                match n.reproduce(&opts) {
                     Ok(Outcome::Finished(claims)) => {
                         let (pass, fail) = tally(&claims);
                         println!(
                             "{}: {} claims, {pass} pass, {fail} fail → {} ({:.1} s)",
-                            n.dir(),
+                            n.name(),
                             claims.len(),
-                            opts.dir(n.dir()).join("claims.csv").display(),
+                            opts.dir(n.name()).join("claims.csv").display(),
                             t.elapsed().as_secs_f64()
                         );
                         summary.push((n, pass, fail, t.elapsed().as_secs_f64()));
@@ -234,27 +187,27 @@ pub fn main_with(cli: Cli) -> ExitCode {
                         let (pass, fail) = tally(&claims);
                         println!(
                             "{}: already finished, nothing to resume ({pass} claims pass, {fail} fail) → {}",
-                            n.dir(),
-                            opts.dir(n.dir()).display()
+                            n.name(),
+                            opts.dir(n.name()).display()
                         );
                     }
                     Ok(Outcome::Shard { runs }) => {
                         let (k, total) = opts.shard.unwrap_or((1, 1));
                         println!(
                             "{}: shard {k}/{total}: {runs} runs → {}; combine all {total} shards with `qdsega merge`",
-                            n.dir(),
-                            opts.dir(n.dir()).display()
+                            n.name(),
+                            opts.dir(n.name()).display()
                         );
                     }
                     Err(e) => {
-                        eprintln!("error: {}: {e}", n.dir());
+                        eprintln!("error: {}: {e}", n.name());
                         failed = true;
                     }
                 }
             }
             if summary.len() > 1 {
                 let rows: Vec<(&str, usize, usize, f64)> =
-                    summary.iter().map(|(n, p, f, t)| (n.dir(), *p, *f, *t)).collect();
+                    summary.iter().map(|(n, p, f, t)| (n.name(), *p, *f, *t)).collect();
                 for line in summary_lines(&rows, started.elapsed().as_secs_f64()) {
                     println!("{line}");
                 }
@@ -280,16 +233,16 @@ pub fn main_with(cli: Cli) -> ExitCode {
         Command::Verify { dir, report } => {
             let mut sections = Vec::new();
             let mut broken = Vec::new();
-            for n in NAMES {
-                match verify_one(n, &dir) {
+            for n in REPRODUCTIONS {
+                match n.verify(&dir) {
                     Verified::Claims(c) => sections.push(claims::Section {
-                        name: n.dir().to_owned(),
+                        name: n.name().to_owned(),
                         claims: Ok(c),
                     }),
                     Verified::Broken(why) => {
-                        broken.push(format!("{}: {why}", n.dir()));
+                        broken.push(format!("{}: {why}", n.name()));
                         sections.push(claims::Section {
-                            name: n.dir().to_owned(),
+                            name: n.name().to_owned(),
                             claims: Err(claims::ClaimsError::Broken(why)),
                         });
                     }
@@ -339,8 +292,8 @@ pub fn main_with(cli: Cli) -> ExitCode {
 /// `qdsega merge`: every reproduction some shard holds, merged into `out`.
 pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> {
     let mut lines = Vec::new();
-    for n in NAMES {
-        let found = runset::read_shards(n.dir(), shards)?;
+    for n in REPRODUCTIONS {
+        let found = runset::read_shards(n.name(), shards)?;
         if found.is_empty() {
             continue;
         }
@@ -349,27 +302,17 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
                 "{} of the {} directories given hold no shard of {}",
                 shards.len() - found.len(),
                 shards.len(),
-                n.dir()
+                n.name()
             ))
             .into());
         }
-        let config = found[0].1.config.clone();
-        let claims = match n {
-            Name::Handstand => runset::merge(&crate::handstand::repro::plan_of(&config)?, &found, out)?,
-            Name::Reachable => runset::merge(&crate::reachable::repro::plan_of(&config)?, &found, out)?,
-            Name::Snake => runset::merge(&crate::snake::repro::plan_of(&config)?, &found, out)?,
-            Name::Study => runset::merge(&crate::study::plan_of(&config)?, &found, out)?,
-            Name::Bodyimage => runset::merge(&crate::bodyimage::plan_of(&config)?, &found, out)?,
-            Name::All => {
-                return Err(runset::RunError::Merge("`all` is not one reproduction".into()).into());
-            }
-        };
+        let claims = n.merge(&found, out)?;
         let (pass, fail) = tally(&claims);
         lines.push(format!(
             "{}: merged {} shards → {} ({pass} claims pass, {fail} fail)",
-            n.dir(),
+            n.name(),
             found.len(),
-            out.join(n.dir()).display()
+            out.join(n.name()).display()
         ));
     }
     if lines.is_empty() {

@@ -5,9 +5,11 @@
 //! a [`RangeError`] naming the field and its allowed range. [`load`] adds the file's path and
 //! the line where the field is set, so every error names file, line and field.
 
+use std::ops::Range;
 use std::path::Path;
 
 use serde::de::DeserializeOwned;
+use serde::Serialize;
 
 /// A value outside its allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -241,9 +243,119 @@ pub fn line_of_field(text: &str, field: &str) -> usize {
     0
 }
 
+/// Seeds run in parallel for the rates.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SeedRange {
+    /// First seed.
+    pub first: u64,
+    /// Number of seeds, ≥ 1.
+    pub count: usize,
+}
+
+impl Default for SeedRange {
+    fn default() -> Self {
+        Self { first: 1, count: 20 }
+    }
+}
+
+/// Most seeds a range may hold (a run set of a million runs is a typo, not a plan).
+pub const MAX_SEEDS: usize = 1_000_000;
+
+impl Validate for SeedRange {
+    fn validate(&self) -> Result<(), RangeError> {
+        require(
+            (1..=MAX_SEEDS).contains(&self.count),
+            "count",
+            self.count,
+            &format!("in 1..={MAX_SEEDS} (0 seeds would run nothing)"),
+        )?;
+        require(
+            self.first.checked_add(self.count as u64).is_some(),
+            "first",
+            self.first,
+            &format!(
+                "such that first + count ({}) does not overflow a 64-bit seed",
+                self.count
+            ),
+        )
+    }
+}
+
+impl SeedRange {
+    /// The seeds, in order (saturating at the largest seed; [`Validate`] refuses ranges
+    /// that would overflow).
+    pub fn seeds(&self) -> Vec<u64> {
+        (self.first..self.first.saturating_add(self.count as u64)).collect()
+    }
+
+    /// The range given on the command line.
+    pub fn from_range(r: &Range<u64>) -> Self {
+        Self {
+            first: r.start,
+            count: (r.end - r.start) as usize,
+        }
+    }
+}
+
+/// Parses a seed range `A..B` (B exclusive) or `A..=B`.
+pub fn parse_seed_range(text: &str) -> Result<Range<u64>, String> {
+    let bad = || format!("`{text}` is not a seed range: write A..B (B exclusive) or A..=B, e.g. 1..21");
+    let (a, b, inclusive) = if let Some((a, b)) = text.split_once("..=") {
+        (a, b, true)
+    } else if let Some((a, b)) = text.split_once("..") {
+        (a, b, false)
+    } else {
+        return Err(bad());
+    };
+    let num = |t: &str| -> Result<u64, String> {
+        t.trim().parse::<u64>().map_err(|e| match e.kind() {
+            std::num::IntErrorKind::PosOverflow => {
+                format!("`{text}`: {} is larger than the largest seed, {}", t.trim(), u64::MAX)
+            }
+            _ => bad(),
+        })
+    };
+    let a = num(a)?;
+    let mut b = num(b)?;
+    if inclusive {
+        b = b.checked_add(1).ok_or_else(|| {
+            format!(
+                "`{text}`: a range that includes {} ends past the largest seed; write A..{} instead",
+                u64::MAX,
+                u64::MAX
+            )
+        })?;
+    }
+    if b <= a {
+        return Err(format!("seed range `{text}` is empty"));
+    }
+    if b - a > MAX_SEEDS as u64 {
+        return Err(format!(
+            "seed range `{text}` holds {} seeds, more than {MAX_SEEDS}",
+            b - a
+        ));
+    }
+    Ok(a..b)
+}
+
+/// The canonical RON text of an effective config (what the manifest records and hashes).
+pub fn config_text<T: Serialize>(cfg: &T) -> String {
+    ron::ser::to_string_pretty(cfg, ron::ser::PrettyConfig::default())
+        .unwrap_or_else(|e| format!("unserialisable config: {e}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn seed_ranges() {
+        assert_eq!(parse_seed_range("1..21"), Ok(1..21));
+        assert_eq!(parse_seed_range("1..=20"), Ok(1..21));
+        assert!(parse_seed_range("5..5").is_err());
+        assert!(parse_seed_range("x..3").unwrap_err().contains("x..3"));
+    }
 
     #[test]
     fn finds_the_line_of_a_nested_field() {

@@ -74,6 +74,11 @@ pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
     })
 }
 
+/// Rounds to 1e-9 (what the output files keep of a float).
+pub fn round9(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,23 +6,23 @@ use std::collections::VecDeque;
 use std::path::Path;
 
 use approx::assert_relative_eq;
-use qdsega::bodyimage::config::BodyImageConfig;
+mod common;
+
+use common::{files, options, reproduce, shards, verify};
 use qdsega::bodyimage::env::{Env, Progress};
 use qdsega::bodyimage::learner::{Learner, LearnerKind, QParams};
-use qdsega::bodyimage::plan::{BodyImagePlan, BodyImageRecord, BodyImageSpec, DEFAULT_CONFIG};
+use qdsega::bodyimage::limit;
 use qdsega::bodyimage::qdsega::QdsegaLearner;
 use qdsega::bodyimage::random::RandomSearch;
 use qdsega::bodyimage::tabular::{DesiredStates, Tabular, UnitSteps};
-use qdsega::bodyimage::writers::RunRow;
-use qdsega::bodyimage::{judge, limit};
 use qdsega::claims::Verdict;
-use qdsega::cli::Name;
 use qdsega::engine::{Body, Levels, MoveResult, QdsegaParams, Reward, Task};
 use qdsega::handstand::arm::{Arm, MoveCheck};
+use qdsega::handstand::graph::{explore_with, solvable_threshold, ExploreOptions};
 use qdsega::math;
-use qdsega::reachable::graph::{explore_with, solvable_threshold, ExploreOptions};
-use qdsega::repro::RunOptions;
-use qdsega::runset::{Plan, Verified};
+use qdsega::reproductions::bodyimage::{judge, write, BodyImageConfig, BodyImagePlan, DEFAULT_CONFIG};
+use qdsega::runs::learner::LearnerRow as RunRow;
+use qdsega::runset::{Run, RunOptions, Verified};
 use rayon::prelude::*;
 
 /// A small run set: 2 and 3 links, 2 development seeds, a short budget.
@@ -80,7 +80,7 @@ fn every_arm_of_the_run_set_has_a_realisable_handstand() {
     // Arm::check_move) on 4–10; at least 2 moves, since the swing-up is blocked.
     let p = plan("()");
     for &n in &p.cfg.links {
-        let w = p.witness(n).unwrap();
+        let w = write::witness(&p, n).unwrap();
         let fewest = w.bfs_fewest_moves.or(w.witness_moves);
         assert!(fewest.is_some_and(|m| m >= 2), "{w:?}");
         assert!(w.straight_swing_up_blocked, "{w:?}");
@@ -278,7 +278,9 @@ fn each_learner_reaches_the_two_link_handstand_against_the_bfs_optimum() {
         "{fewest_moves}, {fewest_steps}"
     );
     for kind in LearnerKind::ALL {
-        let rows: Vec<RunRow> = (1..=10).map(|seed| p.run_one(0, 2, kind, seed)).collect();
+        let rows: Vec<RunRow> = (1..=10)
+            .map(|seed| p.learner_run(0, 2, kind, seed).run(None).unwrap())
+            .collect();
         assert!(
             rows[0].success && rows[0].steps_to_success.is_some_and(|s| s <= 20_000),
             "{:?}",
@@ -305,42 +307,23 @@ fn same_seed_same_record_and_parallel_equals_serial() {
     // BI.R7: every record of the small run set, computed one by one, equals the same record
     // computed again, and the run set computed in parallel (rayon) equals the serial one.
     let p = plan(SMALL);
-    let specs = p.specs();
-    let run = |s: &BodyImageSpec| -> BodyImageRecord { p.run(s, Path::new("unused")).unwrap() };
-    let serial: Vec<BodyImageRecord> = specs.iter().map(run).collect();
-    let again: Vec<BodyImageRecord> = specs.iter().map(run).collect();
-    let parallel: Vec<BodyImageRecord> = specs.par_iter().map(run).collect();
+    let specs: Vec<_> = p.runs.specs().collect();
+    let run = |s: &&qdsega::runs::learner::LearnerRun| -> RunRow { s.run(None).unwrap() };
+    let serial: Vec<RunRow> = specs.iter().map(run).collect();
+    let again: Vec<RunRow> = specs.iter().map(run).collect();
+    let parallel: Vec<RunRow> = specs.par_iter().map(run).collect();
     assert_eq!(serial, again);
     assert_eq!(serial, parallel);
-    assert!(serial.len() > 2 * 2 * 4 * 2, "{}", serial.len());
-}
-
-fn options(config: &str, out: &Path) -> RunOptions {
-    let cfg = out.join("config.ron");
-    std::fs::create_dir_all(out).unwrap();
-    std::fs::write(&cfg, config).unwrap();
-    RunOptions {
-        out: out.to_path_buf(),
-        config: Some(cfg),
-        quiet: true,
-        ..Default::default()
-    }
-}
-
-fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file() && p.file_name().is_some_and(|n| n != "run.ron"))
-        .map(|p| {
-            (
-                p.file_name().unwrap().to_string_lossy().into_owned(),
-                std::fs::read(&p).unwrap(),
-            )
-        })
+    assert_eq!(serial.len(), 2 * 2 * 4 * 2);
+    let witnesses: Vec<_> = p.witness.specs().map(|w| w.run(None).unwrap()).collect();
+    let parallel: Vec<_> = p
+        .witness
+        .specs()
+        .collect::<Vec<_>>()
+        .par_iter()
+        .map(|w| w.run(None).unwrap())
         .collect();
-    v.sort();
-    v
+    assert_eq!(witnesses, parallel);
 }
 
 #[test]
@@ -349,7 +332,7 @@ fn outputs_are_byte_identical_and_rejudge_equals_the_written_claims() {
     // re-judges from bodyimage.csv the claims of claims.csv; a changed row is caught.
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     for d in [a.path(), b.path()] {
-        qdsega::cli::reproduce_one(Name::Bodyimage, &options(SMALL, d)).unwrap();
+        reproduce("bodyimage", &options(SMALL, d)).unwrap();
     }
     let (fa, fb) = (files(&a.path().join("bodyimage")), files(&b.path().join("bodyimage")));
     let names: Vec<&str> = fa.iter().map(|f| f.0.as_str()).collect();
@@ -367,7 +350,7 @@ fn outputs_are_byte_identical_and_rejudge_equals_the_written_claims() {
     }
     assert_eq!(fa, fb);
     let written = qdsega::claims::read(&a.path().join("bodyimage/claims.csv")).unwrap();
-    match qdsega::cli::verify_one(Name::Bodyimage, a.path()) {
+    match verify("bodyimage", a.path()) {
         Verified::Claims(c) => assert_eq!(c, written),
         Verified::Broken(why) => panic!("{why}"),
     }
@@ -376,10 +359,7 @@ fn outputs_are_byte_identical_and_rejudge_equals_the_written_claims() {
     let csv = a.path().join("bodyimage/bodyimage.csv");
     let text = std::fs::read_to_string(&csv).unwrap().replacen("true", "false", 1);
     std::fs::write(&csv, text).unwrap();
-    assert!(matches!(
-        qdsega::cli::verify_one(Name::Bodyimage, a.path()),
-        Verified::Broken(_)
-    ));
+    assert!(matches!(verify("bodyimage", a.path()), Verified::Broken(_)));
 }
 
 #[test]
@@ -387,19 +367,8 @@ fn shards_merge_to_the_unsharded_run() {
     // BI.R7: the small run set in two shards, merged, writes exactly the files of one
     // unsharded run (each run is seeded from its own spec, never from its shard).
     let root = tempfile::tempdir().unwrap();
-    qdsega::cli::reproduce_one(Name::Bodyimage, &options(SMALL, &root.path().join("whole"))).unwrap();
-    let shards: Vec<std::path::PathBuf> = (1..=2)
-        .map(|k| {
-            let d = root.path().join(format!("shard{k}"));
-            let mut opts = options(SMALL, &d);
-            opts.shard = Some((k, 2));
-            assert!(matches!(
-                qdsega::cli::reproduce_one(Name::Bodyimage, &opts).unwrap(),
-                qdsega::runset::Outcome::Shard { .. }
-            ));
-            d
-        })
-        .collect();
+    reproduce("bodyimage", &options(SMALL, &root.path().join("whole"))).unwrap();
+    let shards = shards("bodyimage", root.path(), 2, SMALL);
     let merged = root.path().join("merged");
     qdsega::cli::merge(&merged, &shards).unwrap();
     assert_eq!(
@@ -537,9 +506,7 @@ fn bad_configs_name_the_field_and_seeds_are_split() {
         quiet: true,
         ..Default::default()
     };
-    let e = qdsega::cli::reproduce_one(Name::Bodyimage, &opts)
-        .unwrap_err()
-        .to_string();
+    let e = reproduce("bodyimage", &opts).unwrap_err().to_string();
     assert!(e.contains("pre-registered"), "{e}");
 }
 
@@ -548,7 +515,7 @@ fn committed_results_verify() {
     // BI.R13: reproductions/bodyimage/ holds a finished run whose manifest, hashes and
     // claims (re-judged from bodyimage.csv) check out, judged on the held-out seeds.
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions");
-    match qdsega::cli::verify_one(Name::Bodyimage, &root) {
+    match verify("bodyimage", &root) {
         Verified::Claims(c) => {
             assert_eq!(c.len(), 4);
             assert!(c.iter().all(|c| c.measured.contains("held-out seeds")), "{c:?}");
@@ -565,8 +532,8 @@ fn the_shipped_config_is_the_pre_registered_one() {
     assert_eq!(p.cfg.links, vec![2, 3, 4, 5, 6, 8, 10]);
     assert_eq!(p.cfg.seeds(), (1000..1020).collect::<Vec<u64>>());
     assert_eq!(p.cfg.learners, LearnerKind::ALL.to_vec());
-    let hs: qdsega::handstand::repro::HandstandConfig =
-        qdsega::config::parse("hs", qdsega::handstand::repro::DEFAULT_CONFIG).unwrap();
+    let hs: qdsega::reproductions::handstand::HandstandConfig =
+        qdsega::config::parse("hs", qdsega::reproductions::handstand::DEFAULT_CONFIG).unwrap();
     let shipped: QdsegaParams = hs.qdsega;
     assert_eq!(p.hs.qdsega, shipped);
     let lp = &shipped.learning;

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use qdsega::config::{self, ConfigError};
-use qdsega::handstand::repro::{HandstandConfig, DEFAULT_CONFIG};
+use qdsega::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG};
 
 fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
     let p = dir.join(name);
@@ -19,7 +19,8 @@ fn the_embedded_default_is_valid_and_equals_default() {
     let cfg: HandstandConfig = config::parse("config.ron", DEFAULT_CONFIG).unwrap();
     let merged: HandstandConfig = config::parse_onto("empty.ron", "()", DEFAULT_CONFIG).unwrap();
     assert_eq!(cfg, merged);
-    let literal: HandstandConfig = config::parse("paper_literal.ron", qdsega::study::PAPER_LITERAL).unwrap();
+    let literal: HandstandConfig =
+        config::parse("paper_literal.ron", qdsega::reproductions::study::PAPER_LITERAL).unwrap();
     assert_eq!(literal, HandstandConfig::default());
 }
 
@@ -119,7 +120,7 @@ fn a_missing_file_names_its_path() {
 fn the_embedded_reachable_config_is_valid_and_equals_default() {
     // CFG.R8: the shipped reachable config parses and validates, and its reduced-arm
     // learner is the shipped handstand config's (the study's best arm).
-    use qdsega::reachable::repro::{ReachableConfig, DEFAULT_CONFIG as REACHABLE};
+    use qdsega::reproductions::reachable::{ReachableConfig, DEFAULT_CONFIG as REACHABLE};
     let cfg: ReachableConfig = config::parse("config.ron", REACHABLE).unwrap();
     let hs: HandstandConfig = config::parse("config.ron", DEFAULT_CONFIG).unwrap();
     assert_eq!(cfg.qdsega, hs.qdsega);

@@ -5,7 +5,6 @@
 
 use proptest::prelude::*;
 use qdsega::config::{parse_onto, ConfigError, Validate};
-use qdsega::runset::Plan;
 use serde::de::DeserializeOwned;
 
 /// A mutation of a config text.
@@ -111,58 +110,61 @@ fn check<T: DeserializeOwned + Validate>(
     Ok(())
 }
 
+/// Asks a plan for its run set in order and the cost and label of its first and last
+/// three runs: none of it may panic.
+fn touch(plan: &dyn qdsega::runset::Plan) {
+    let runs = qdsega::runset::order(plan).expect("a plan's runs are numbered 0..n");
+    for (g, k) in runs.iter().take(3).chain(runs.iter().rev().take(3)) {
+        let _ = (g.cost(*k), g.label(*k));
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
 
     // BAD.R4
     #[test]
     fn the_handstand_config(e in edits()) {
-        check::<qdsega::handstand::repro::HandstandConfig>(qdsega::handstand::repro::DEFAULT_CONFIG, &e, |cfg| {
-            let plan = qdsega::handstand::repro::HandstandPlan { cfg: cfg.clone() };
-            let specs = plan.specs();
-            for s in specs.iter().take(3) {
-                let _ = plan.cost(s);
-            }
+        check::<qdsega::reproductions::handstand::HandstandConfig>(qdsega::reproductions::handstand::DEFAULT_CONFIG, &e, |cfg| {
+            let plan = qdsega::reproductions::handstand::HandstandPlan::new(cfg.clone());
+            touch(&plan);
         })?;
     }
 
     // BAD.R4
     #[test]
     fn the_bodyimage_config(e in edits()) {
-        check::<qdsega::bodyimage::BodyImageConfig>(qdsega::bodyimage::plan::DEFAULT_CONFIG, &e, |cfg| {
-            let plan = qdsega::bodyimage::BodyImagePlan::new(cfg.clone()).unwrap();
-            let specs = plan.specs();
-            for s in specs.iter().take(3) {
-                let _ = plan.cost(s);
-                let _ = plan.label(s);
-            }
+        check::<qdsega::reproductions::bodyimage::BodyImageConfig>(qdsega::reproductions::bodyimage::DEFAULT_CONFIG, &e, |cfg| {
+            let plan = qdsega::reproductions::bodyimage::BodyImagePlan::new(cfg.clone()).unwrap();
+            touch(&plan);
         })?;
     }
 
     // BAD.R4
     #[test]
     fn the_reachable_config(e in edits()) {
-        check::<qdsega::reachable::repro::ReachableConfig>(qdsega::reachable::repro::DEFAULT_CONFIG, &e, |_| {})?;
+        check::<qdsega::reproductions::reachable::ReachableConfig>(qdsega::reproductions::reachable::DEFAULT_CONFIG, &e, |cfg| {
+            let handstand =
+                qdsega::runset::builtin::<qdsega::reproductions::handstand::HandstandReproduction>().unwrap();
+            touch(&qdsega::reproductions::reachable::ReachablePlan::new(cfg.clone(), handstand));
+        })?;
     }
 
     // BAD.R4
     #[test]
     fn the_snake_config(e in edits()) {
-        check::<qdsega::snake::repro::SnakeConfig>(qdsega::snake::repro::DEFAULT_CONFIG, &e, |cfg| {
-            let plan = qdsega::snake::repro::SnakePlan { cfg: cfg.clone() };
-            let specs = plan.specs();
-            for s in specs.iter().take(3).chain(specs.last()) {
-                let _ = (plan.cost(s), plan.label(s));
-            }
+        check::<qdsega::reproductions::snake::SnakeConfig>(qdsega::reproductions::snake::DEFAULT_CONFIG, &e, |cfg| {
+            let plan = qdsega::reproductions::snake::SnakePlan::new(cfg.clone());
+            touch(&plan);
         })?;
     }
 
     // BAD.R4
     #[test]
     fn the_study_config(e in edits()) {
-        check::<qdsega::study::StudyConfig>(qdsega::study::DEFAULT_CONFIG, &e, |cfg| {
-            if let Ok(plan) = qdsega::study::StudyPlan::new(cfg.clone()) {
-                let _ = plan.specs().len();
+        check::<qdsega::reproductions::study::StudyConfig>(qdsega::reproductions::study::DEFAULT_CONFIG, &e, |cfg| {
+            if let Ok(plan) = qdsega::reproductions::study::StudyPlan::new(cfg.clone()) {
+                touch(&plan);
             }
         })?;
     }

@@ -5,8 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use qdsega::cli::Name;
-use qdsega::repro::RunOptions;
+mod common;
+
+use common::{options, reproduce, verify};
 use qdsega::runset::{Outcome, Verified};
 
 const SMALL: &str = "(
@@ -15,18 +16,6 @@ const SMALL: &str = "(
     sweep: (references: [FirstKHorizontal(k: 3)], seeds: 1),
     witness: (planner: (max_expansions: 100), joints: [2], margins: [1.0]),
 )";
-
-fn options(config: &str, out: &Path) -> RunOptions {
-    std::fs::create_dir_all(out).unwrap();
-    let cfg = out.join("small.ron");
-    std::fs::write(&cfg, config).unwrap();
-    RunOptions {
-        out: out.to_path_buf(),
-        config: Some(cfg),
-        quiet: true,
-        ..Default::default()
-    }
-}
 
 fn qdsega(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_qdsega")).args(args).output().unwrap();
@@ -38,7 +27,7 @@ fn qdsega(args: &[&str]) -> (i32, String, String) {
 }
 
 fn finished(root: &Path) -> PathBuf {
-    qdsega::cli::reproduce_one(Name::Handstand, &options(SMALL, root)).unwrap();
+    reproduce("handstand", &options(SMALL, root)).unwrap();
     root.join("handstand")
 }
 
@@ -50,14 +39,11 @@ fn resume_after_the_figure_run_continues_the_rest() {
     let dir = root.path().join("k");
     let mut opts = options(SMALL, &dir);
     opts.shard = Some((1, 3)); // holds run 0, the figure run
-    qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap();
+    reproduce("handstand", &opts).unwrap();
     std::fs::remove_file(dir.join("handstand/shard.ron")).unwrap();
     let mut opts = options(SMALL, &dir);
     opts.resume = true;
-    assert!(matches!(
-        qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap(),
-        Outcome::Finished(_)
-    ));
+    assert!(matches!(reproduce("handstand", &opts).unwrap(), Outcome::Finished(_)));
     assert!(!dir.join("handstand/work").exists());
     assert!(dir.join("handstand/run.ron").exists());
 }
@@ -82,7 +68,7 @@ fn a_second_writer_is_refused() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("handstand");
     let _held = qdsega::runset::DirLock::acquire(&dir).unwrap();
-    let e = qdsega::cli::reproduce_one(Name::Handstand, &options(SMALL, root.path()))
+    let e = reproduce("handstand", &options(SMALL, root.path()))
         .unwrap_err()
         .to_string();
     assert!(e.contains("being written by another run"), "{e}");
@@ -96,9 +82,9 @@ fn a_fresh_run_never_mixes_with_an_old_one() {
     let dir = finished(root.path());
     let mut opts = options(SMALL, root.path());
     opts.shard = Some((1, 2)); // an interrupted rerun: half the runs, no writers
-    qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap();
+    reproduce("handstand", &opts).unwrap();
     assert!(!dir.join("run.ron").exists() && !dir.join("claims.csv").exists());
-    match qdsega::cli::verify_one(Name::Handstand, root.path()) {
+    match verify("handstand", root.path()) {
         Verified::Broken(why) => assert!(why.contains("incomplete"), "{why}"),
         Verified::Claims(_) => panic!("an interrupted run verified"),
     }
@@ -135,7 +121,7 @@ fn verify_rejudges_instead_of_trusting_claims_csv() {
     let dir = finished(root.path());
     let original = std::fs::read_to_string(dir.join("claims.csv")).unwrap();
     assert!(original.contains(",fail"), "the small run should fail some claims");
-    let broken = |why: &str| match qdsega::cli::verify_one(Name::Handstand, root.path()) {
+    let broken = |why: &str| match verify("handstand", root.path()) {
         Verified::Broken(w) => assert!(w.contains(why), "{w}"),
         Verified::Claims(_) => panic!("tampered results verified"),
     };
@@ -163,10 +149,7 @@ fn verify_rejudges_instead_of_trusting_claims_csv() {
     // Restored, it verifies again.
     std::fs::write(dir.join("claims.csv"), &original).unwrap();
     rehash(&dir, "claims.csv");
-    assert!(matches!(
-        qdsega::cli::verify_one(Name::Handstand, root.path()),
-        Verified::Claims(_)
-    ));
+    assert!(matches!(verify("handstand", root.path()), Verified::Claims(_)));
 }
 
 /// A forger's edit of a manifest.
@@ -189,16 +172,13 @@ fn verify_checks_the_manifest_against_the_run_set() {
         let mut m = original.clone();
         edit(&mut m);
         std::fs::write(dir.join("run.ron"), ron::to_string(&m).unwrap()).unwrap();
-        match qdsega::cli::verify_one(Name::Handstand, root.path()) {
+        match verify("handstand", root.path()) {
             Verified::Broken(w) => assert!(w.contains("does not describe"), "{what}: {w}"),
             Verified::Claims(_) => panic!("{what}: a forged manifest verified"),
         }
     }
     std::fs::write(dir.join("run.ron"), text).unwrap();
-    assert!(matches!(
-        qdsega::cli::verify_one(Name::Handstand, root.path()),
-        Verified::Claims(_)
-    ));
+    assert!(matches!(verify("handstand", root.path()), Verified::Claims(_)));
 }
 
 const SMALL_SNAKE: &str = "(
@@ -216,9 +196,9 @@ fn verify_rejudges_the_snake_claims() {
     // forged too, by re-judging S1–S4 from `runs.csv`, `baseline.csv` and `diagnosis.csv`;
     // an edited `runs.csv` (the figure run made penalised) is caught the same way.
     let root = tempfile::tempdir().unwrap();
-    qdsega::cli::reproduce_one(Name::Snake, &options(SMALL_SNAKE, root.path())).unwrap();
+    reproduce("snake", &options(SMALL_SNAKE, root.path())).unwrap();
     let dir = root.path().join("snake");
-    let verdict = || qdsega::cli::verify_one(Name::Snake, root.path());
+    let verdict = || verify("snake", root.path());
     let broken = |why: &str| match verdict() {
         Verified::Broken(w) => assert!(w.contains(why), "{w}"),
         Verified::Claims(_) => panic!("tampered snake results verified"),
@@ -282,9 +262,7 @@ fn empty_or_impossible_work_is_refused() {
     ];
     for (i, (text, field)) in cases.iter().enumerate() {
         let opts = options(text, &root.path().join(format!("c{i}")));
-        let e = qdsega::cli::reproduce_one(Name::Handstand, &opts)
-            .unwrap_err()
-            .to_string();
+        let e = reproduce("handstand", &opts).unwrap_err().to_string();
         assert!(e.contains(field) && e.contains("small.ron"), "{text}: {e}");
         assert!(!root.path().join(format!("c{i}/handstand/claims.csv")).exists());
     }
@@ -296,14 +274,12 @@ fn work_that_cannot_fit_is_refused_before_it_starts() {
     // abort, no output); a run of days is estimated (plan cost).
     let root = tempfile::tempdir().unwrap();
     let opts = options("(qdsega: (ga: (population: 100000000000)))", root.path());
-    let e = qdsega::cli::reproduce_one(Name::Handstand, &opts)
-        .unwrap_err()
-        .to_string();
+    let e = reproduce("handstand", &opts).unwrap_err().to_string();
     assert!(e.contains("cannot fit") && e.contains("GiB"), "{e}");
     assert!(!root.path().join("handstand/claims.csv").exists());
-    let cfg: qdsega::handstand::repro::HandstandConfig =
+    let cfg: qdsega::reproductions::handstand::HandstandConfig =
         qdsega::config::parse("x", "(qdsega: (ga: (generations: 1000000000000)))").unwrap();
-    assert!(qdsega::handstand::run::cost(&cfg).seconds > 86_400.0);
+    assert!(cfg.setup().cost().seconds > 86_400.0);
 }
 
 #[test]
@@ -333,11 +309,11 @@ fn errors_come_early_and_in_plain_words() {
     assert_ne!(code, 0);
     assert!(err.contains("--seed does not apply"), "{err}");
     assert!(!out.join("reachable/run.ron").exists());
-    let e = qdsega::repro::parse_seed_range("1..=18446744073709551615").unwrap_err();
+    let e = qdsega::config::parse_seed_range("1..=18446744073709551615").unwrap_err();
     assert!(e.contains("largest seed"), "{e}");
-    let e = qdsega::repro::parse_seed_range("1..99999999999999999999").unwrap_err();
+    let e = qdsega::config::parse_seed_range("1..99999999999999999999").unwrap_err();
     assert!(e.contains("larger than the largest seed"), "{e}");
-    let e = qdsega::config::parse::<qdsega::handstand::repro::HandstandConfig>(
+    let e = qdsega::config::parse::<qdsega::reproductions::handstand::HandstandConfig>(
         "f.ron",
         "(qdsega: (ga: (population: 2.5)))",
     )
@@ -357,22 +333,24 @@ fn a_partial_config_keeps_the_preset_everywhere() {
     let p = root.path().join("partial.ron");
     std::fs::write(&p, "(qdsega: (ga: (generations: 5)))").unwrap();
     use qdsega::config::{load_onto, parse};
-    let snake_preset: qdsega::snake::repro::SnakeConfig = parse("s", qdsega::snake::repro::DEFAULT_CONFIG).unwrap();
-    let snake: qdsega::snake::repro::SnakeConfig = load_onto(&p, qdsega::snake::repro::DEFAULT_CONFIG).unwrap();
+    let snake_preset: qdsega::reproductions::snake::SnakeConfig =
+        parse("s", qdsega::reproductions::snake::DEFAULT_CONFIG).unwrap();
+    let snake: qdsega::reproductions::snake::SnakeConfig =
+        load_onto(&p, qdsega::reproductions::snake::DEFAULT_CONFIG).unwrap();
     let mut expected = snake_preset.clone();
     expected.qdsega.ga.generations = 5;
     assert_eq!(snake, expected);
-    let hs_preset: qdsega::handstand::repro::HandstandConfig =
-        parse("h", qdsega::handstand::repro::DEFAULT_CONFIG).unwrap();
-    let hs: qdsega::handstand::repro::HandstandConfig =
-        load_onto(&p, qdsega::handstand::repro::DEFAULT_CONFIG).unwrap();
+    let hs_preset: qdsega::reproductions::handstand::HandstandConfig =
+        parse("h", qdsega::reproductions::handstand::DEFAULT_CONFIG).unwrap();
+    let hs: qdsega::reproductions::handstand::HandstandConfig =
+        load_onto(&p, qdsega::reproductions::handstand::DEFAULT_CONFIG).unwrap();
     assert_eq!(hs.qdsega.ga.population, hs_preset.qdsega.ga.population);
     assert_eq!(hs.qdsega.ga.immigrants, hs_preset.qdsega.ga.immigrants);
     assert_eq!(hs.qdsega.ga.generations, 5);
-    let re_preset: qdsega::reachable::repro::ReachableConfig =
-        parse("r", qdsega::reachable::repro::DEFAULT_CONFIG).unwrap();
-    let re: qdsega::reachable::repro::ReachableConfig =
-        load_onto(&p, qdsega::reachable::repro::DEFAULT_CONFIG).unwrap();
+    let re_preset: qdsega::reproductions::reachable::ReachableConfig =
+        parse("r", qdsega::reproductions::reachable::DEFAULT_CONFIG).unwrap();
+    let re: qdsega::reproductions::reachable::ReachableConfig =
+        load_onto(&p, qdsega::reproductions::reachable::DEFAULT_CONFIG).unwrap();
     assert_eq!(re.qdsega.ga.initial, re_preset.qdsega.ga.initial);
     assert_eq!(re.qdsega.ga.generations, 5);
 }

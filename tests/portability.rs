@@ -9,8 +9,9 @@
 //! REPORT.md saying why. Unlike the insta snapshots, which round to 1e-6 or 1e-9 so as to be
 //! about the algorithm, these pin the last bit.
 
-use qdsega::handstand::repro::HandstandConfig;
-use qdsega::handstand::run::run_one;
+use qdsega::reproductions::handstand::HandstandConfig;
+use qdsega::runs::arm::ArmRun;
+use qdsega::runset::Run;
 use qdsega::snake::dynamics::{SnakeModel, SnakeParams, SnakeState};
 use sha2::{Digest, Sha256};
 
@@ -33,7 +34,13 @@ fn short_handstand_run_bits_are_pinned() {
         "(qdsega: (learning: (episodes: 20), ga: (population: 20, generations: 4)))",
     )
     .unwrap();
-    let (result, _) = run_one(&cfg, &cfg.reference, 7, None).unwrap();
+    let run = ArmRun {
+        setup: cfg.setup(),
+        reference: cfg.reference.clone(),
+        seed: 7,
+        checkpointed: false,
+    };
+    let result = run.run(None).unwrap();
     let mut h = Sha256::new();
     for r in &result.records {
         feed(&mut h, &[r.gain, r.greedy_gain, r.best_fitness, r.mean_fitness]);

@@ -14,16 +14,16 @@ use std::sync::OnceLock;
 use std::time::Instant;
 
 use proptest::prelude::*;
+use qdsega::crosscheck::lp::{
+    cross_check_configs, cross_check_move, cross_check_pose, holdable, min_max_torque, verdict_band, CrossCheck,
+    LpOutcome, Verdict, T_REL_TOL,
+};
+use qdsega::crosscheck::socp::{inside, tip_bound, BoundPoint};
 use qdsega::handstand::arm::{Arm, ArmParams, MoveCheck, LIMIT_REL_TOL};
-use qdsega::reachable::graph::{
-    config_count, config_of, cross_check_configs, explore, explore_with, first_k_limit, index_of, reduced_k,
-    reduced_limit, smallest_solvable_k, solvable_threshold, ExploreOptions, MoveTable, ReachableSet,
+use qdsega::handstand::graph::{
+    config_count, config_of, explore, explore_with, first_k_limit, index_of, reduced_k, reduced_limit,
+    smallest_solvable_k, solvable_threshold, ExploreOptions, MoveTable, ReachableSet,
 };
-use qdsega::reachable::lp::{
-    cross_check_move, cross_check_pose, holdable, min_max_torque, verdict_band, CrossCheck, LpOutcome, Verdict,
-    T_REL_TOL,
-};
-use qdsega::reachable::socp::{inside, tip_bound, BoundPoint};
 
 /// Strategies and domain ranges for every property in this file.
 mod arm_strategies;

@@ -2,14 +2,28 @@
 //! of the committed handstand results, shards and merge, resume (spec/config.md, DET.R*,
 //! RUN.R*; the snake run set: spec/snake-task.md, SNT.R*).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
-use qdsega::cli::Name;
-use qdsega::handstand::repro::{self as hs, HandstandConfig};
-use qdsega::handstand::run::run_one;
-use qdsega::repro::RunOptions;
-use qdsega::runset::Outcome;
+use common::{assert_same_files, files, options, reproduce, run, shards, verify};
+use qdsega::reproductions::handstand::{write::write_figure, HandstandConfig, HandstandReproduction};
+use qdsega::reproductions::snake::{SnakePlan, SnakeReproduction};
+use qdsega::runs::arm::{ArmRecord, ArmRun};
+use qdsega::runset::{config_of, Outcome, ReproError, Run};
 use rayon::prelude::*;
+
+/// The run of `cfg` with `seed` under its own reference pose, checkpointed at `checkpoint`
+/// if given.
+fn run_one(cfg: &HandstandConfig, seed: u64, checkpoint: Option<&Path>) -> Result<ArmRecord, ReproError> {
+    let run = ArmRun {
+        setup: cfg.setup(),
+        reference: cfg.reference.clone(),
+        seed,
+        checkpointed: checkpoint.is_some(),
+    };
+    run.run(checkpoint)
+}
 
 const SMALL_HANDSTAND: &str = "(
     qdsega: (learning: (episodes: 20), ga: (population: 20, generations: 4)),
@@ -41,66 +55,13 @@ const SMALL_SNAKE_SET: &str = "(
                 population_beam_continuous: 2, pool_beam_continuous: 1),
 )";
 
-fn options(config: &str, out: &Path) -> RunOptions {
-    let cfg = out.join("config.ron");
-    std::fs::create_dir_all(out).unwrap();
-    std::fs::write(&cfg, config).unwrap();
-    RunOptions {
-        out: out.to_path_buf(),
-        config: Some(cfg),
-        quiet: true,
-        ..Default::default()
-    }
-}
-
-fn run(name: Name, config: &str, out: &Path) -> Outcome {
-    qdsega::cli::reproduce_one(name, &options(config, out)).unwrap()
-}
-
-/// Every file under `dir` (recursively) with its bytes, in path order, except the
-/// manifest (it records times) and the input config.
-fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    fn walk(root: &Path, dir: &Path, out: &mut Vec<(String, Vec<u8>)>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(root, &p, out);
-            } else {
-                let name = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
-                if name != "run.ron" && name != "config.ron" {
-                    out.push((name, std::fs::read(&p).unwrap()));
-                }
-            }
-        }
-    }
-    let mut v = Vec::new();
-    walk(dir, dir, &mut v);
-    v.sort();
-    v
-}
-
-/// `files(a) == files(b)`, naming the first file that differs.
-fn assert_same_files(a: &Path, b: &Path) {
-    let (fa, fb) = (files(a), files(b));
-    let names = |f: &[(String, Vec<u8>)]| f.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
-    assert_eq!(names(&fa), names(&fb), "different files");
-    for ((name, x), (_, y)) in fa.iter().zip(&fb) {
-        assert!(
-            x == y,
-            "{name} differs:\n{}\n---\n{}",
-            String::from_utf8_lossy(x),
-            String::from_utf8_lossy(y)
-        );
-    }
-}
-
 #[test]
 fn handstand_outputs_are_byte_identical() {
     // DET.R2, HS.R7: two runs with the same seed and config write the same bytes, SVGs
     // included; the manifest comes last and lists every output.
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-    run(Name::Handstand, SMALL_HANDSTAND, a.path());
-    run(Name::Handstand, SMALL_HANDSTAND, b.path());
+    run("handstand", SMALL_HANDSTAND, a.path());
+    run("handstand", SMALL_HANDSTAND, b.path());
     let (fa, fb) = (files(&a.path().join("handstand")), files(&b.path().join("handstand")));
     let names: Vec<&str> = fa.iter().map(|f| f.0.as_str()).collect();
     for expected in [
@@ -133,8 +94,8 @@ fn handstand_outputs_are_byte_identical() {
 fn snake_outputs_are_byte_identical() {
     // DET.R2, SNT.R5: the same for the snake.
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-    run(Name::Snake, SMALL_SNAKE, a.path());
-    run(Name::Snake, SMALL_SNAKE, b.path());
+    run("snake", SMALL_SNAKE, a.path());
+    run("snake", SMALL_SNAKE, b.path());
     let (fa, fb) = (files(&a.path().join("snake")), files(&b.path().join("snake")));
     let names: Vec<&str> = fa.iter().map(|f| f.0.as_str()).collect();
     for expected in [
@@ -162,7 +123,7 @@ fn handstand_parallel_equals_serial() {
     // DET.R1, HS.R6: seeds run in parallel give, in seed order, exactly the serial results.
     let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
     let seeds = [1u64, 2, 3];
-    let one = |s: u64| run_one(&cfg, &cfg.reference, s, None).unwrap().0;
+    let one = |s: u64| run_one(&cfg, s, None).unwrap();
     let parallel: Vec<_> = seeds.par_iter().map(|&s| one(s)).collect();
     let serial: Vec<_> = seeds.iter().map(|&s| one(s)).collect();
     assert_eq!(parallel, serial);
@@ -175,9 +136,10 @@ fn committed_handstand_figure_run_regenerates_identically() {
     // change, rerun `cargo run --release -- reproduce all`, commit the results and say why
     // in REPORT.md.
     let out = tempfile::tempdir().unwrap();
-    let cfg = hs::config(&RunOptions::default()).unwrap();
-    let (record, body) = run_one(&cfg, &cfg.reference, cfg.seed, None).unwrap();
-    hs::write_figure(&body.arm, &record, out.path()).unwrap();
+    let cfg = qdsega::runset::builtin::<HandstandReproduction>().unwrap();
+    let record = run_one(&cfg, cfg.seed, None).unwrap();
+    let arm = qdsega::handstand::arm::Arm::new(&cfg.arm);
+    write_figure(&arm, &record, &mut qdsega::runset::Sink::new(out.path())).unwrap();
     let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/handstand");
     for f in ["generations.csv", "behaviour.ron", "fig6.svg", "fig7.svg"] {
         let now = std::fs::read(out.path().join(f)).unwrap();
@@ -196,7 +158,7 @@ fn short_handstand_run_records_snapshot() {
     // here means the learning or the GA draws changed: re-mint only for a deliberate
     // change (`INSTA_UPDATE=always cargo test --test reproduce`) and say why in REPORT.md.
     let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
-    let (result, _) = run_one(&cfg, &cfg.reference, 7, None).unwrap();
+    let result = run_one(&cfg, 7, None).unwrap();
     let round = |x: f64| (x * 1e9).round() / 1e9;
     let rows: Vec<_> = result
         .records
@@ -218,31 +180,12 @@ fn short_handstand_run_records_snapshot() {
     insta::assert_ron_snapshot!("short_handstand_run", rows);
 }
 
-fn shard_dirs(root: &Path, n: usize, config: &str) -> Vec<PathBuf> {
-    shards_of(Name::Handstand, root, n, config)
-}
-
-fn shards_of(name: Name, root: &Path, n: usize, config: &str) -> Vec<PathBuf> {
-    (1..=n)
-        .map(|k| {
-            let d = root.join(format!("shard{k}"));
-            let mut opts = options(config, &d);
-            opts.shard = Some((k, n));
-            match qdsega::cli::reproduce_one(name, &opts).unwrap() {
-                Outcome::Shard { .. } => {}
-                other => panic!("expected a shard, got {other:?}"),
-            }
-            d
-        })
-        .collect()
-}
-
 #[test]
 fn merged_shards_equal_the_unsharded_run() {
     // RUN.R1: three shards merged write exactly the files of one unsharded run.
     let root = tempfile::tempdir().unwrap();
-    run(Name::Handstand, SMALL_HANDSTAND, &root.path().join("whole"));
-    let shards = shard_dirs(root.path(), 3, SMALL_HANDSTAND);
+    run("handstand", SMALL_HANDSTAND, &root.path().join("whole"));
+    let shards = shards("handstand", root.path(), 3, SMALL_HANDSTAND);
     let merged = root.path().join("merged");
     qdsega::cli::merge(&merged, &shards).unwrap();
     assert_eq!(
@@ -257,30 +200,31 @@ fn merging_incomplete_or_mismatched_shards_is_refused() {
     // RUN.R2: a missing shard, a shard given twice, a shard of another config and a shard
     // whose record was changed are each refused with a message saying so.
     let root = tempfile::tempdir().unwrap();
-    let shards = shard_dirs(root.path(), 2, SMALL_HANDSTAND);
+    let parts = shards("handstand", root.path(), 2, SMALL_HANDSTAND);
     let out = root.path().join("m");
     let err = |dirs: &[PathBuf]| qdsega::cli::merge(&out, dirs).unwrap_err().to_string();
     assert!(
-        err(&shards[..1]).contains("shard 2/2 is missing"),
+        err(&parts[..1]).contains("shard 2/2 is missing"),
         "{}",
-        err(&shards[..1])
+        err(&parts[..1])
     );
-    let twice = [shards[0].clone(), shards[0].clone()];
+    let twice = [parts[0].clone(), parts[0].clone()];
     assert!(err(&twice).contains("given twice"), "{}", err(&twice));
-    let other = shard_dirs(
+    let other = shards(
+        "handstand",
         &root.path().join("o"),
         2,
         &SMALL_HANDSTAND.replace("count: 3", "count: 2"),
     );
-    let mixed = [shards[0].clone(), other[1].clone()];
+    let mixed = [parts[0].clone(), other[1].clone()];
     assert!(err(&mixed).contains("another config"), "{}", err(&mixed));
-    let rec = shards[1].join("handstand/work/runs/00001.ron");
+    let rec = parts[1].join("handstand/work/runs/00001.ron");
     let text = std::fs::read_to_string(&rec).unwrap();
     std::fs::write(&rec, text.replacen("generation: 1", "generation: 1 ", 1)).unwrap();
     assert!(
-        err(&shards).contains("changed after its shard finished"),
+        err(&parts).contains("changed after its shard finished"),
         "{}",
-        err(&shards)
+        err(&parts)
     );
     assert!(!out.join("handstand/run.ron").exists());
 }
@@ -298,7 +242,7 @@ fn an_interrupted_run_resumes_to_the_uninterrupted_result() {
     // what an uninterrupted run writes; it removes the work directory and the checkpoint;
     // resuming a finished run is a no-op that says so.
     let root = tempfile::tempdir().unwrap();
-    run(Name::Handstand, LONGER, &root.path().join("whole"));
+    run("handstand", LONGER, &root.path().join("whole"));
     let part = root.path().join("part");
     let opts = options(LONGER, &part);
     let cfg_file = opts.config.clone().unwrap();
@@ -326,17 +270,14 @@ fn an_interrupted_run_resumes_to_the_uninterrupted_result() {
     );
     let mut opts = options(LONGER, &part);
     opts.resume = true;
-    assert!(matches!(
-        qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap(),
-        Outcome::Finished(_)
-    ));
+    assert!(matches!(reproduce("handstand", &opts).unwrap(), Outcome::Finished(_)));
     assert_eq!(
         files(&part.join("handstand")),
         files(&root.path().join("whole/handstand"))
     );
     assert!(!cp.exists() && !part.join("handstand/work").exists());
     assert!(matches!(
-        qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap(),
+        reproduce("handstand", &opts).unwrap(),
         Outcome::AlreadyFinished(_)
     ));
 }
@@ -348,34 +289,33 @@ fn a_checkpoint_of_another_config_or_seed_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let cp = dir.path().join("cp.ron");
     let cfg: HandstandConfig = qdsega::config::parse("small", SMALL_HANDSTAND).unwrap();
-    run_one(&cfg, &cfg.reference, 3, Some(&cp)).unwrap();
-    let e = run_one(&cfg, &cfg.reference, 4, Some(&cp)).unwrap_err().to_string();
+    run_one(&cfg, 3, Some(&cp)).unwrap();
+    let e = run_one(&cfg, 4, Some(&cp)).unwrap_err().to_string();
     assert!(e.contains("another config or seed"), "{e}");
     let mut other = cfg.clone();
     other.qdsega.ga.population = 21;
-    let e = run_one(&other, &cfg.reference, 3, Some(&cp)).unwrap_err().to_string();
+    let e = run_one(&other, 3, Some(&cp)).unwrap_err().to_string();
     assert!(e.contains("another config or seed"), "{e}");
     // The same config and seed resume (here: a finished run, nothing left to do).
-    assert!(run_one(&cfg, &cfg.reference, 3, Some(&cp)).is_ok());
+    assert!(run_one(&cfg, 3, Some(&cp)).is_ok());
 
     // The snake's checkpoint (state and the learner's memo) is tagged the same way.
     let cp = dir.path().join("snake-cp.ron");
     let opts = options(SMALL_SNAKE_SET, &dir.path().join("snake"));
-    let cfg = qdsega::snake::repro::config(&opts).unwrap();
-    qdsega::snake::repro::run_seed(&cfg, 7, Some(&cp)).unwrap();
+    let cfg = config_of::<SnakeReproduction>(&opts).unwrap();
+    let seed = |cfg: &qdsega::reproductions::snake::SnakeConfig, seed: u64| {
+        qdsega::reproductions::snake::plan::seed_run(cfg, seed).run_seed(Some(&cp))
+    };
+    seed(&cfg, 7).unwrap();
     assert!(cp.exists());
-    let e = qdsega::snake::repro::run_seed(&cfg, 8, Some(&cp))
-        .unwrap_err()
-        .to_string();
+    let e = seed(&cfg, 8).unwrap_err().to_string();
     assert!(e.contains("another config or seed"), "{e}");
     let mut other = cfg.clone();
     other.qdsega.ga.population += 1;
-    let e = qdsega::snake::repro::run_seed(&other, 7, Some(&cp))
-        .unwrap_err()
-        .to_string();
+    let e = seed(&other, 7).unwrap_err().to_string();
     assert!(e.contains("another config or seed"), "{e}");
     // Its own config and seed continue from it (the last generation again).
-    assert!(qdsega::snake::repro::run_seed(&cfg, 7, Some(&cp)).is_ok());
+    assert!(seed(&cfg, 7).is_ok());
 }
 
 #[test]
@@ -385,19 +325,15 @@ fn resume_refuses_another_config_or_seed() {
     let dir = root.path().join("r");
     let mut opts = options(SMALL_HANDSTAND, &dir);
     opts.shard = Some((1, 2));
-    qdsega::cli::reproduce_one(Name::Handstand, &opts).unwrap();
+    reproduce("handstand", &opts).unwrap();
     let mut opts = options(SMALL_HANDSTAND, &dir);
     opts.resume = true;
     opts.seed = Some(3);
-    let e = qdsega::cli::reproduce_one(Name::Handstand, &opts)
-        .unwrap_err()
-        .to_string();
+    let e = reproduce("handstand", &opts).unwrap_err().to_string();
     assert!(e.contains("another config"), "{e}");
     let mut opts = options(&SMALL_HANDSTAND.replace("generations: 4", "generations: 3"), &dir);
     opts.resume = true;
-    let e = qdsega::cli::reproduce_one(Name::Handstand, &opts)
-        .unwrap_err()
-        .to_string();
+    let e = reproduce("handstand", &opts).unwrap_err().to_string();
     assert!(e.contains("another config"), "{e}");
 }
 
@@ -408,16 +344,13 @@ fn merged_snake_shards_equal_the_unsharded_run() {
     // exactly the files of one unsharded run, and the merge verifies.
     let root = tempfile::tempdir().unwrap();
     let whole = root.path().join("whole");
-    run(Name::Snake, SMALL_SNAKE_SET, &whole);
-    let shards = shards_of(Name::Snake, root.path(), 3, SMALL_SNAKE_SET);
+    run("snake", SMALL_SNAKE_SET, &whole);
+    let shards = shards("snake", root.path(), 3, SMALL_SNAKE_SET);
     let merged = root.path().join("merged");
     qdsega::cli::merge(&merged, &shards).unwrap();
     assert_same_files(&merged.join("snake"), &whole.join("snake"));
     assert!(merged.join("snake/run.ron").exists());
-    assert!(matches!(
-        qdsega::cli::verify_one(Name::Snake, &merged),
-        qdsega::runset::Verified::Claims(_)
-    ));
+    assert!(matches!(verify("snake", &merged), qdsega::runset::Verified::Claims(_)));
 }
 
 #[test]
@@ -426,27 +359,26 @@ fn an_interrupted_snake_run_resumes_to_the_uninterrupted_result() {
     // generation of three (run state and the learner's memo): `--resume` writes exactly what
     // an uninterrupted run writes — moves simulated included — and leaves no work behind.
     let root = tempfile::tempdir().unwrap();
-    run(Name::Snake, SMALL_SNAKE_SET, &root.path().join("whole"));
+    run("snake", SMALL_SNAKE_SET, &root.path().join("whole"));
     let part = root.path().join("part");
     let mut opts = options(SMALL_SNAKE_SET, &part);
     opts.shard = Some((2, 2));
-    qdsega::cli::reproduce_one(Name::Snake, &opts).unwrap();
+    reproduce("snake", &opts).unwrap();
     std::fs::remove_file(part.join("snake/shard.ron")).unwrap();
     // The figure run (index 0) was "killed" during its last generation: a run of its own
     // config leaves the checkpoint saved after generation 2 of 3 (the last generation is
-    // never saved). The effective config: the small file merged onto the shipped preset, as
-    // the run has it, so that the checkpoint's tag is the one the resumed run expects.
-    let cfg = qdsega::snake::repro::config(&options(SMALL_SNAKE_SET, &part)).unwrap();
+    // never saved). The run is the plan's own figure run (of the small file merged onto the
+    // shipped preset), so that the checkpoint's tag is the one the resumed run expects.
+    let cfg = config_of::<SnakeReproduction>(&options(SMALL_SNAKE_SET, &part)).unwrap();
     assert_eq!(cfg.qdsega.ga.generations, 3);
+    let plan = SnakePlan::new(cfg);
+    let figure = plan.figure.get(0).unwrap();
     let cp = qdsega::runset::checkpoint_path(&part.join("snake"), 0);
-    qdsega::snake::repro::run_seed(&cfg, cfg.seed, Some(&cp)).unwrap();
+    figure.run_seed(Some(&cp)).unwrap();
     assert!(cp.exists());
     let mut opts = options(SMALL_SNAKE_SET, &part);
     opts.resume = true;
-    assert!(matches!(
-        qdsega::cli::reproduce_one(Name::Snake, &opts).unwrap(),
-        Outcome::Finished(_)
-    ));
+    assert!(matches!(reproduce("snake", &opts).unwrap(), Outcome::Finished(_)));
     assert_same_files(&part.join("snake"), &root.path().join("whole/snake"));
     assert!(!part.join("snake/work").exists());
 }

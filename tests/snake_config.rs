@@ -1,7 +1,8 @@
 //! The snake reproduction's shipped configs (spec/snake-task.md, spec/snake-study.md).
 
 use qdsega::config;
-use qdsega::snake::repro::{paper_literal_qdsega, SnakeConfig, DEFAULT_CONFIG};
+use qdsega::reproductions::snake::config::paper_literal_qdsega;
+use qdsega::reproductions::snake::{SnakeConfig, DEFAULT_CONFIG};
 
 #[test]
 fn the_embedded_snake_config_is_valid_and_equals_default() {

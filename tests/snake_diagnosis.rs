@@ -2,14 +2,17 @@
 
 use qdsega::engine::{Body, Levels, MoveResult};
 use qdsega::math;
+use qdsega::reproductions::snake::judge::judge_s4;
+use qdsega::reproductions::snake::write::{fig10, fig9};
+use qdsega::reproductions::snake::SnakeConfig;
+use qdsega::runs::snake::replay;
 use qdsega::snake::body::{Execution, Locomotion, SnakeBody};
 use qdsega::snake::diagnosis::{beam_search, repeat, rollout, wave_cycle};
-use qdsega::snake::repro::{self, judge_s4, make_body, SnakeConfig};
 
 fn bodies() -> (SnakeConfig, SnakeBody, SnakeBody, Locomotion) {
     let cfg = SnakeConfig::default();
-    let rest = make_body(&cfg, Execution::RestToRest).unwrap();
-    let cont = make_body(&cfg, Execution::Continuous).unwrap();
+    let rest = cfg.setup().body(Execution::RestToRest).unwrap();
+    let cont = cfg.setup().body(Execution::Continuous).unwrap();
     let task = Locomotion::new(&cfg.goal);
     (cfg, rest, cont, task)
 }
@@ -22,14 +25,14 @@ fn wave(cfg: &SnakeConfig, n: usize) -> Vec<Levels> {
 #[test]
 fn continuous_execution_is_the_judged_replay() {
     // SNT.D4: a sequence executed by the continuous body (as learning then does) reaches
-    // exactly the progress of the judged re-simulation (`repro::replay`), an independent
+    // exactly the progress of the judged re-simulation (`runs::snake::replay`), an independent
     // loop over the lower agents.
     let (cfg, _, mut cont, task) = bodies();
     let seq = wave(&cfg, 6);
     let r = rollout(&mut cont, &task, &seq);
     let mut states = vec![cont.initial().0];
     states.extend(seq);
-    let replay = repro::replay(&cfg, &cont, &states).unwrap();
+    let replay = replay(&cfg.setup(), &cont, &states).unwrap();
     assert!(!r.penalised);
     assert_eq!(r.progress, replay.progress);
 }
@@ -144,9 +147,9 @@ fn a_behaviour_without_moves_still_gets_its_figures() {
     // paper-literal config) leaves no move to re-simulate; Figs. 9 and 10 are still drawn,
     // one (empty) panel per joint, instead of the run failing.
     let (cfg, _, cont, _) = bodies();
-    let r = repro::replay(&cfg, &cont, &[cont.initial().0]).unwrap();
+    let r = replay(&cfg.setup(), &cont, &[cont.initial().0]).unwrap();
     assert!(r.realised.is_empty());
-    let svg = repro::fig9(&cfg, &r).unwrap();
+    let svg = fig9(&cfg, &r).unwrap();
     assert!(svg.contains("joint 1") && svg.contains("joint 4"), "{svg}");
-    repro::fig10(&cfg, &r).unwrap();
+    fig10(&cfg, &r).unwrap();
 }

@@ -1,8 +1,10 @@
 //! The committed snake results are what the shipped config produces (spec/snake-task.md).
 
+mod common;
+
 use std::path::Path;
 
-use qdsega::repro::RunOptions;
+use qdsega::runset::RunOptions;
 
 #[test]
 #[ignore = "a full snake reproduction (about a minute in release)"]
@@ -17,7 +19,7 @@ fn committed_snake_results_regenerate_identically() {
         quiet: true,
         ..Default::default()
     };
-    qdsega::snake::repro::reproduce(&opts).unwrap();
+    common::reproduce("snake", &opts).unwrap();
     let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/snake");
     let mut names: Vec<String> = std::fs::read_dir(out.path().join("snake"))
         .unwrap()

@@ -1,15 +1,18 @@
 //! The handstand study (spec/study.md): seeds split by stage, arms as changes of the
 //! paper-literal config, claims judged from the written rows.
 
+mod common;
+
+use common::{listed, reproduce, verify};
 use qdsega::config;
 use qdsega::engine::{Behaviour, GenerationRecord};
-use qdsega::handstand::repro::{HandstandConfig, DEFAULT_CONFIG as SHIPPED};
-use qdsega::handstand::run::{judge_row, RunRecord, RunRow};
-use qdsega::runset::Plan;
+use qdsega::reproductions::handstand::judge::{judge_row, RunRow};
+use qdsega::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG as SHIPPED};
+use qdsega::reproductions::study::config::Stage;
+use qdsega::reproductions::study::judge::ReducedSummary;
+use qdsega::reproductions::study::{arm_config, StudyConfig, StudyPlan, DEFAULT_CONFIG, PAPER_LITERAL};
+use qdsega::runs::arm::ArmRecord;
 use qdsega::stats::Rate;
-use qdsega::study::{
-    arm_config, ReducedSummary, Stage, StudyConfig, StudyPlan, StudySpec, DEFAULT_CONFIG, PAPER_LITERAL,
-};
 
 const SMALL: &str = r#"(
     dev_seeds: (first: 50, count: 2),
@@ -33,14 +36,13 @@ fn seeds_are_split_by_stage() {
     // only, and overlapping ranges are refused.
     let cfg: StudyConfig = config::parse("small", SMALL).unwrap();
     let plan = StudyPlan::new(cfg.clone()).unwrap();
-    for spec in plan.specs() {
-        if let StudySpec::Arm { arm, seed } = spec {
-            let range = match cfg.arms[arm].stage {
-                Stage::Screening => &cfg.dev_seeds,
-                Stage::Judged => &cfg.heldout_seeds,
-            };
-            assert!(range.seeds().contains(&seed), "{spec:?}");
-        }
+    for (arm, runs) in cfg.arms.iter().zip(&plan.runs) {
+        let range = match arm.stage {
+            Stage::Screening => &cfg.dev_seeds,
+            Stage::Judged => &cfg.heldout_seeds,
+        };
+        let seeds: Vec<u64> = runs.specs().map(|r| r.seed).collect();
+        assert_eq!(seeds, range.seeds(), "{}", arm.name);
     }
     let bad = SMALL.replace("heldout_seeds: (first: 60", "heldout_seeds: (first: 51");
     let err = config::parse::<StudyConfig>("bad", &bad).unwrap_err().to_string();
@@ -111,7 +113,7 @@ fn arms_are_the_paper_literal_config_with_their_changes() {
 
 fn row(role: &str, reached: bool, moves: usize) -> RunRow {
     let arm = qdsega::handstand::arm::Arm::new(&HandstandConfig::default().arm);
-    let record = RunRecord {
+    let record = ArmRecord {
         records: vec![GenerationRecord {
             generation: 1,
             gain: 0.0,
@@ -252,14 +254,14 @@ fn the_claims_are_judged_from_the_rows() {
     let out = tempfile::tempdir().unwrap();
     let cfg_path = out.path().join("study.ron");
     std::fs::write(&cfg_path, SMALL).unwrap();
-    let opts = qdsega::repro::RunOptions {
+    let opts = qdsega::runset::RunOptions {
         out: out.path().to_path_buf(),
         config: Some(cfg_path),
         quiet: true,
         ..Default::default()
     };
-    qdsega::cli::reproduce_one(qdsega::cli::Name::Study, &opts).unwrap();
-    match qdsega::cli::verify_one(qdsega::cli::Name::Study, out.path()) {
+    reproduce("study", &opts).unwrap();
+    match verify("study", out.path()) {
         qdsega::runset::Verified::Claims(c) => {
             assert_eq!(c, qdsega::claims::read(&out.path().join("study/claims.csv")).unwrap())
         }
@@ -273,26 +275,27 @@ fn merged_study_shards_equal_the_unsharded_study() {
     let root = tempfile::tempdir().unwrap();
     let cfg_path = root.path().join("study.ron");
     std::fs::write(&cfg_path, SMALL).unwrap();
-    let opts = |out: std::path::PathBuf, shard: Option<(usize, usize)>| qdsega::repro::RunOptions {
+    let opts = |out: std::path::PathBuf, shard: Option<(usize, usize)>| qdsega::runset::RunOptions {
         out,
         config: Some(cfg_path.clone()),
         shard,
         quiet: true,
         ..Default::default()
     };
-    qdsega::cli::reproduce_one(qdsega::cli::Name::Study, &opts(root.path().join("whole"), None)).unwrap();
+    reproduce("study", &opts(root.path().join("whole"), None)).unwrap();
     let shards: Vec<std::path::PathBuf> = (1..=3)
         .map(|k| {
             let d = root.path().join(format!("s{k}"));
-            qdsega::cli::reproduce_one(qdsega::cli::Name::Study, &opts(d.clone(), Some((k, 3)))).unwrap();
+            reproduce("study", &opts(d.clone(), Some((k, 3)))).unwrap();
             d
         })
         .collect();
     qdsega::cli::merge(&root.path().join("merged"), &shards).unwrap();
-    // Every output the plan declares (the manifest's list), not a list typed here.
-    let plan = StudyPlan::new(config::parse("small", SMALL).unwrap()).unwrap();
-    let outputs = plan.outputs();
+    // Every output the writers wrote (the manifest's list), not a list typed here; the merge
+    // lists the same files.
+    let outputs = listed(&root.path().join("whole/study"));
     assert!(outputs.len() >= 8, "{outputs:?}");
+    assert_eq!(outputs, listed(&root.path().join("merged/study")));
     for f in &outputs {
         let a = std::fs::read(root.path().join("whole/study").join(f)).unwrap();
         let b = std::fs::read(root.path().join("merged/study").join(f)).unwrap();

@@ -4,12 +4,11 @@
 mod arm_strategies;
 
 use proptest::prelude::*;
+use qdsega::crosscheck::lp::{cross_check_move, CrossCheck};
 use qdsega::handstand::arm::{Arm, ArmParams, MoveCheck};
-use qdsega::reachable::graph::{config_count, config_of};
-use qdsega::reachable::lp::{cross_check_move, CrossCheck};
-use qdsega::reachable::witness::{
-    find_witness, lower_bound, merge, mirror, peak_torque, plan, PlannerParams, WitnessParams, LB_BUCKET,
-};
+use qdsega::handstand::critical::{lower_bound, LB_BUCKET};
+use qdsega::handstand::graph::{config_count, config_of};
+use qdsega::handstand::planner::{find_witness, merge, mirror, peak_torque, plan, PlannerParams, WitnessParams};
 
 fn arm(n: usize) -> Arm {
     Arm::new(&ArmParams::with_links(n))
@@ -132,7 +131,7 @@ fn merged_moves_are_never_fewer_than_the_bfs_optimum() {
     // and has at least as many moves as the exhaustive BFS's optimum (computed here, not
     // assumed).
     let a = arm(3);
-    let optimum = qdsega::reachable::graph::explore(&a, 2.5, 1.0)
+    let optimum = qdsega::handstand::graph::explore(&a, 2.5, 1.0)
         .unwrap()
         .optimum
         .expect("the 3-link handstand is reachable at 2.5");

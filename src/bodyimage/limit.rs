@@ -12,7 +12,7 @@
 //! impossible on every arm. The shipped share $s = 0.8$ is the smallest share with one
 //! decimal that keeps the 2-link handstand solvable: its threshold is
 //! $\sqrt{2.5} \approx 1.581\, m g l$ of the peak $2\, m g l$, a share of 0.79
-//! ([`crate::reachable::graph::solvable_threshold`]; test
+//! ([`crate::handstand::graph::solvable_threshold`]; test
 //! `bodyimage::the_limit_rule_keeps_every_arm_weak_and_the_two_link_arm_solvable`).
 //!
 //! This is not the 10-link handstand reproduction's limit (25.5 m g l, a share of 0.51):

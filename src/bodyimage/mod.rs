@@ -1,10 +1,7 @@
-//! `qdsega reproduce bodyimage`: the paper's title claim, measured. Conventional
-//! reinforcement learning is said to fail on redundant robots because the exploration
-//! space grows exponentially with the degrees of freedom, and a body image (lower agents
-//! that realise desired states, so that actions are desired interior states and a closed
-//! subset can be extracted, §3–§5) is said to remove that obstacle. The paper argues this;
-//! here it is measured on the handstand arm as it grows from 2 to 10 links
-//! (`spec/bodyimage.md`).
+//! The learners of the body-image measurement (the paper's title claim; the reproduction
+//! is [`crate::reproductions::bodyimage`]): QDSEGA and the learners it is measured against,
+//! on the handstand arm as it grows from 2 to 10 links, each behind the same [`Learner`]
+//! trait and the same budgeted environment.
 //!
 //! One role per file:
 //!
@@ -18,25 +15,15 @@
 //! * [`random`] — (d) random desired states, the floor;
 //! * [`qdsega`] — (a) QDSEGA as shipped, the engine behind the same trait;
 //! * [`diagnosis`] — what the shared reward pays along a known solution, to the goal or
-//!   ending in a penalty part way;
-//! * [`config`] — the pre-registered configuration;
-//! * [`plan`] — the run set;
-//! * [`judge`] — the claims BI1–BI3, from the written rows alone;
-//! * [`writers`] — the CSV files and figures.
+//!   ending in a penalty part way.
 
-pub mod config;
 pub mod diagnosis;
 pub mod env;
-pub mod judge;
 pub mod learner;
 pub mod limit;
-pub mod plan;
 pub mod qdsega;
 pub mod random;
 pub mod sparse;
 pub mod tabular;
-pub mod writers;
 
-pub use config::BodyImageConfig;
 pub use learner::{Learner, LearnerKind, Outcome};
-pub use plan::{plan_of, reproduce, BodyImagePlan};

@@ -8,9 +8,11 @@
 //! comes first, and at the first generation whose greedy rollout reaches the goal. The
 //! entries stored are the largest dense table N_s × N_a of the generations run.
 
-use super::env::Env;
+use std::rc::Rc;
+
+use super::env::{Env, Tally};
 use super::learner::{Learner, Outcome};
-use crate::engine::{Body, Qdsega, QdsegaParams, Task};
+use crate::engine::{Body, GenerationOutcome, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Task};
 
 /// QDSEGA with `params`.
 #[derive(Debug, Clone)]
@@ -27,30 +29,55 @@ impl QdsegaLearner {
     }
 }
 
+/// The learner's own accounting, as an observer of the engine: what each generation
+/// cost and found, and when to stop (the budget would be overrun by one more generation,
+/// or the greedy rollout reached the goal).
+struct Accounting<'a> {
+    tally: Rc<Tally>,
+    worst: u64,
+    budget: u64,
+    episodes: u64,
+    out: &'a mut Outcome,
+    done: bool,
+}
+
+impl Observer for Accounting<'_> {
+    fn observe(&mut self, g: &GenerationOutcome, _state: &RunState) -> Result<(), ObserverError> {
+        let out = &mut *self.out;
+        out.generations = Some(out.generations.unwrap_or(0) + 1);
+        out.entries = out.entries.max(g.record.q_size as u64);
+        out.episodes += self.episodes;
+        out.penalties += g.record.penalties;
+        if g.record.greedy_goal {
+            out.greedy_success_at = Some(self.tally.steps());
+            out.greedy_moves = Some(g.behaviour.states.len().saturating_sub(1));
+            self.done = true;
+        }
+        Ok(())
+    }
+
+    fn stop(&self, _state: &RunState) -> bool {
+        self.done || self.tally.steps().saturating_add(self.worst) > self.budget
+    }
+}
+
 impl Learner for QdsegaLearner {
     fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> Outcome {
-        let worst = self.worst_generation();
-        let budget = env.budget;
-        let tally = env.tally();
         let mut out = Outcome {
             generations: Some(0),
             ..Outcome::default()
         };
+        let mut accounting = Accounting {
+            tally: env.tally(),
+            worst: self.worst_generation(),
+            budget: env.budget,
+            episodes: self.params.learning.episodes as u64,
+            out: &mut out,
+            done: false,
+        };
         let mut q = Qdsega::new(&mut env.body, &env.task, self.params.clone(), seed);
-        let mut generations = 0;
-        while !q.finished() && tally.steps().saturating_add(worst) <= budget {
-            let g = q.generation();
-            generations += 1;
-            out.entries = out.entries.max(g.record.q_size as u64);
-            out.episodes += self.params.learning.episodes as u64;
-            out.penalties += g.record.penalties;
-            if g.record.greedy_goal {
-                out.greedy_success_at = Some(tally.steps());
-                out.greedy_moves = Some(g.behaviour.states.len().saturating_sub(1));
-                break;
-            }
-        }
-        out.generations = Some(generations);
+        // The accounting observer never fails.
+        let _ = q.run(&mut [&mut accounting]);
         out
     }
 }

@@ -18,6 +18,7 @@ use super::body::{Body, Levels, MoveResult, Task};
 use super::ga;
 use super::lens::{Lens, SubsetDiagnosis};
 use super::params::{Exploration, GaParams, LearningParams, QInit};
+use super::space::{Behaviour, Space};
 use crate::config::{RangeError, Validate};
 use crate::equations::{eq1_update, eq23_normalise, eq4_fit_q, eq5_fit_u, eq6_fitness};
 use crate::math;
@@ -42,51 +43,6 @@ impl Validate for QdsegaParams {
     fn validate(&self) -> Result<(), RangeError> {
         self.learning.validate().map_err(|e| e.within("learning"))?;
         self.ga.validate().map_err(|e| e.within("ga"))
-    }
-}
-
-/// The exploration space of one generation: the Q-table's states and actions (§4.7).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Space {
-    /// States: index 0 is the initial state, then every distinct action state in
-    /// lexicographic order (an action equal to the initial state maps to state 0).
-    pub states: Vec<Levels>,
-    /// Distinct phenotypes of the population, in lexicographic order.
-    pub actions: Vec<Levels>,
-    /// The state each action leads to when realised (position control: its own levels).
-    pub state_of_action: Vec<usize>,
-}
-
-impl Space {
-    /// The space of `population` from the initial interior state `initial`.
-    pub fn new(initial: &[u8], population: &[Levels]) -> Self {
-        let distinct: std::collections::BTreeSet<&Levels> = population.iter().collect();
-        let actions: Vec<Levels> = distinct.into_iter().cloned().collect();
-        let mut states = vec![initial.to_vec()];
-        let mut index: BTreeMap<&[u8], usize> = BTreeMap::new();
-        index.insert(initial, 0);
-        let mut state_of_action = Vec::with_capacity(actions.len());
-        for a in &actions {
-            let s = match index.get(a.as_slice()) {
-                Some(&s) => s,
-                None => {
-                    states.push(a.clone());
-                    index.insert(a.as_slice(), states.len() - 1);
-                    states.len() - 1
-                }
-            };
-            state_of_action.push(s);
-        }
-        Self {
-            states,
-            actions,
-            state_of_action,
-        }
-    }
-
-    /// Index of the action whose phenotype is `levels`.
-    pub fn action_index(&self, levels: &[u8]) -> Option<usize> {
-        self.actions.binary_search_by(|a| a.as_slice().cmp(levels)).ok()
     }
 }
 
@@ -126,20 +82,6 @@ pub struct GenerationRecord {
     pub subset: Option<SubsetDiagnosis>,
 }
 
-/// A greedy rollout of the learned policy from the initial state.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Behaviour {
-    /// Interior states visited, the initial state first.
-    pub states: Vec<Levels>,
-    /// Task reward of each step.
-    pub rewards: Vec<f64>,
-    /// Whether it reached the goal.
-    pub reached_goal: bool,
-    /// Whether it ended in a penalty (the last desired state was not realised; it is not in
-    /// `states`).
-    pub penalised: Option<Levels>,
-}
-
 /// Everything one generation produced, handed to observers.
 #[derive(Debug, Clone)]
 pub struct GenerationOutcome {
@@ -157,11 +99,26 @@ pub struct GenerationOutcome {
     pub behaviour: Behaviour,
 }
 
-/// Watches the generation loop (progress, writers, checkpoints).
+/// Watches the generation loop (writers, budgets, a learner's own accounting), as argmin's
+/// observers watch its executor.
 pub trait Observer {
     /// Called after every generation with its outcome and the run state *after* it (the
     /// next population), from which the run can be resumed.
     fn observe(&mut self, outcome: &GenerationOutcome, state: &RunState) -> Result<(), ObserverError>;
+
+    /// Whether the run should stop before its next generation (a budget spent, a goal
+    /// reached); asked before every generation, the first included. Default: never.
+    fn stop(&self, _state: &RunState) -> bool {
+        false
+    }
+}
+
+/// An observer that also sees the lower agents after every generation: a checkpoint that
+/// keeps the body's memo beside the run state ([`super::observers::Checkpoint`]).
+pub trait BodyObserver<B> {
+    /// Called after every generation, after the plain observers, with the body as the
+    /// generation left it.
+    fn observe(&mut self, outcome: &GenerationOutcome, state: &RunState, body: &B) -> Result<(), ObserverError>;
 }
 
 /// An observer's failure (e.g. a writer's I/O error); it stops the run.
@@ -267,11 +224,24 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
     /// Runs the remaining generations, calling every observer after each; returns the last
     /// generation's outcome (`None` if none was left to run).
     pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Option<GenerationOutcome>, ObserverError> {
+        self.run_with(observers, &mut [])
+    }
+
+    /// [`Qdsega::run`] with observers of the body too; the run stops early when an observer
+    /// asks ([`Observer::stop`]).
+    pub fn run_with(
+        &mut self,
+        observers: &mut [&mut dyn Observer],
+        body_observers: &mut [&mut dyn BodyObserver<B>],
+    ) -> Result<Option<GenerationOutcome>, ObserverError> {
         let mut last = None;
-        while !self.finished() {
+        while !self.finished() && !observers.iter().any(|o| o.stop(&self.state)) {
             let outcome = self.generation();
             for o in observers.iter_mut() {
                 o.observe(&outcome, &self.state)?;
+            }
+            for o in body_observers.iter_mut() {
+                o.observe(&outcome, &self.state, &self.body)?;
             }
             last = Some(outcome);
         }

@@ -1,5 +1,5 @@
-//! The lens: is the generation's closed subset solvable, and did the learner find the
-//! solution?
+//! The closed-subset check (§4.4, Fig. 4), called the lens: is the generation's closed
+//! subset solvable, and did the learner find the solution?
 //!
 //! The paper's mechanism is the closed subset (§4.4, §5, Fig. 4): the actions the GA brings
 //! fix the interior states the upper agent can reach, and Q-learning searches only that
@@ -21,7 +21,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::executor::{Behaviour, Space};
+use super::space::{Behaviour, Space};
 
 /// Realisability and task facts of a position-controlled body, asked by the lens.
 pub trait MoveOracle {

@@ -3,9 +3,11 @@
 //! * [`body`] — the roles: [`Body`] (the lower agents) and [`Task`] (reward and goal);
 //! * [`params`] — Q-learning, fitness and GA parameters;
 //! * [`ga`] — selection and reproduction (§4.10);
-//! * [`lens`] — the per-generation diagnosis of the closed subset;
+//! * [`space`] — the exploration space of one generation and the greedy behaviour on it;
+//! * [`lens`] — the closed-subset check (§4.4): the per-generation diagnosis of the subset;
 //! * [`executor`] — the generation loop of Fig. 3, its records, observers and resumable
-//!   state.
+//!   state;
+//! * [`observers`] — the checkpoint: a run saved after every generation and resumed.
 
 pub mod body;
 pub mod executor;
@@ -13,12 +15,14 @@ pub mod ga;
 pub mod lens;
 pub mod observers;
 pub mod params;
+pub mod space;
 
 /// The weights w_j of eq. (4), a field of [`LearningParams`].
 pub use crate::equations::eq4_fit_q::WeightScheme;
 pub use body::{Body, Levels, MoveResult, Reward, Task};
 pub use executor::{
-    Behaviour, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Space,
+    BodyObserver, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState,
 };
 pub use lens::{Lens, MoveOracle, RunDiagnosis, SubsetDiagnosis};
 pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, QInit, Selection};
+pub use space::{Behaviour, Space};

@@ -1,91 +1,98 @@
-//! Standard observers of the generation loop: progress display and checkpoints.
+//! Checkpoints, as argmin keeps them: an observer saves the resumable [`RunState`] after
+//! every generation, with what the body must keep for the rest of the run to be the same
+//! (the snake's memo of simulated moves, whose size is a result), and the same value loads
+//! it back. A saved run carries a tag (a digest of what it belongs to), so that a resume can
+//! refuse a state of another config or seed.
 
-use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use super::executor::{GenerationOutcome, Observer, ObserverError, RunState};
-use crate::io::write_atomic;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
 
-/// Shows progress: a bar when stderr is a terminal, otherwise one plain line per
-/// generation.
-pub struct Progress {
-    label: String,
-    bar: Option<indicatif::ProgressBar>,
-    quiet: bool,
-}
+use super::executor::{BodyObserver, GenerationOutcome, ObserverError, RunState};
+use crate::io::{read_text, write_atomic};
 
-impl Progress {
-    /// Progress of `generations` generations, labelled `label`; `quiet` prints nothing.
-    pub fn new(label: &str, generations: usize, quiet: bool) -> Self {
-        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
-            let b = indicatif::ProgressBar::new(generations as u64);
-            if let Ok(style) = indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg}") {
-                b.set_style(style);
-            }
-            b.set_prefix(label.to_owned());
-            b
-        });
-        Self {
-            label: label.to_owned(),
-            bar,
-            quiet,
-        }
-    }
-}
-
-impl Observer for Progress {
-    fn observe(&mut self, outcome: &GenerationOutcome, _state: &RunState) -> Result<(), ObserverError> {
-        let r = &outcome.record;
-        let msg = format!(
-            "gain {:.4}  Q-table {}×{} = {}  penalties {}  goal episodes {}",
-            r.gain, r.q_states, r.q_actions, r.q_size, r.penalties, r.goal_episodes
-        );
-        match &self.bar {
-            Some(b) => {
-                b.set_message(msg);
-                b.inc(1);
-            }
-            None if !self.quiet => eprintln!("{} generation {}: {msg}", self.label, r.generation),
-            None => {}
-        }
-        Ok(())
-    }
-}
-
-impl Drop for Progress {
-    fn drop(&mut self) {
-        if let Some(b) = &self.bar {
-            b.finish_and_clear();
-        }
-    }
-}
-
-/// A saved run with the tag of what it belongs to (a digest of the config and the seed).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Tagged {
+/// A saved run: its tag, the state after the last generation saved, and what was kept of
+/// the body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Saved<M> {
     /// What the run belongs to.
     pub tag: String,
-    /// The state after the last generation run.
+    /// The state after the last generation saved.
     pub state: RunState,
+    /// What the body keeps (`()` for a body without a memo worth keeping).
+    pub body: M,
 }
 
-/// Saves the resumable [`RunState`] after every generation, atomically, with `tag` (what it
-/// belongs to), so that a resume can refuse a state of another config or seed.
-pub struct TaggedCheckpoint {
-    /// Where the state is written.
-    pub path: PathBuf,
-    /// What the run belongs to.
-    pub tag: String,
+/// Saves the run to `path` after every generation before generation `until` (a run whose
+/// last generation's outcome is part of its result saves every one but the last, so that a
+/// resume repeats it), keeping `keep(body)`.
+pub struct Checkpoint<F> {
+    path: PathBuf,
+    tag: String,
+    until: usize,
+    keep: F,
 }
 
-impl Observer for TaggedCheckpoint {
-    fn observe(&mut self, _outcome: &GenerationOutcome, state: &RunState) -> Result<(), ObserverError> {
-        let saved = Tagged {
+/// Why a checkpoint could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// The file cannot be read.
+    #[error(transparent)]
+    Io(#[from] crate::io::IoError),
+    /// The file is not a saved run.
+    #[error("{path}: cannot resume: {message}")]
+    Unreadable {
+        /// The checkpoint.
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// It belongs to another config or seed.
+    #[error("{0}: the checkpoint belongs to another config or seed; run without --resume to start over")]
+    Foreign(PathBuf),
+}
+
+impl<F> Checkpoint<F> {
+    /// A checkpoint at `path` of the run tagged `tag`, saved after every generation
+    /// `g < until`, keeping `keep(body)`.
+    pub fn new(path: &Path, tag: &str, until: usize, keep: F) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            tag: tag.to_owned(),
+            until,
+            keep,
+        }
+    }
+
+    /// The saved run, if the file is there; refused if it belongs to another tag.
+    pub fn load<M: DeserializeOwned>(&self) -> Result<Option<Saved<M>>, CheckpointError> {
+        if !self.path.exists() {
+            return Ok(None);
+        }
+        let text = read_text(&self.path)?;
+        let saved: Saved<M> = ron::from_str(&text).map_err(|e| CheckpointError::Unreadable {
+            path: self.path.clone(),
+            message: e.to_string(),
+        })?;
+        if saved.tag != self.tag {
+            return Err(CheckpointError::Foreign(self.path.clone()));
+        }
+        Ok(Some(saved))
+    }
+}
+
+impl<B, M: Serialize, F: Fn(&B) -> M> BodyObserver<B> for Checkpoint<F> {
+    fn observe(&mut self, _outcome: &GenerationOutcome, state: &RunState, body: &B) -> Result<(), ObserverError> {
+        if state.generation >= self.until {
+            return Ok(());
+        }
+        let saved = Saved {
             tag: self.tag.clone(),
             state: state.clone(),
+            body: (self.keep)(body),
         };
-        let text = ron::ser::to_string_pretty(&saved, ron::ser::PrettyConfig::default())
-            .map_err(|e| ObserverError(Box::new(e)))?;
+        let text = ron::ser::to_string(&saved).map_err(|e| ObserverError(Box::new(e)))?;
         write_atomic(&self.path, text.as_bytes()).map_err(|e| ObserverError(Box::new(e)))
     }
 }

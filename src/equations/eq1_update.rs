@@ -19,6 +19,7 @@
 //! EQ1.R3): $\alpha = 0$ returns $Q$ bit for bit, $\alpha = 1$ returns the target, a value
 //! equal to its target stays put, and the result never leaves the interval between them.
 
+use super::lerp::lerp;
 use crate::qtable::QTable;
 
 /// Default learning rate $\alpha$ (our choice; the paper gives none). See
@@ -55,7 +56,7 @@ pub fn q_update(q: f64, target: f64, alpha: f64) -> f64 {
         "q {q} or target {target} is not finite"
     );
     debug_assert!((0.0..=1.0).contains(&alpha), "alpha {alpha} not in [0, 1]");
-    super::lerp(q, target, alpha)
+    lerp(q, target, alpha)
 }
 
 /// Applies eq. (1) to $Q(s, a)$ of `table` in place.

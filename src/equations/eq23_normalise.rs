@@ -28,6 +28,7 @@
 //!   maps to exactly 1, $V_{min} < 0$ to exactly 0, and $Q'$ never leaves $[0, 1]$ by an
 //!   ulp (the literal formula gives $-1.1 \cdot 10^{-16}$ for $p = 0.7$, $Q = V_{min} = -0.3$).
 
+use super::lerp::lerp;
 use crate::qtable::QTable;
 
 /// Default $p$ (our choice; the paper gives none): 0.5 puts "worth nothing" midway, so the
@@ -53,14 +54,14 @@ pub fn normalise_value(q: f64, v_max: f64, v_min: f64, p: f64) -> f64 {
     if q >= 0.0 {
         if v_max > 0.0 {
             // Eq. (2): p + (1 - p) q / V_max, from p (q = 0) to 1 (q = V_max).
-            super::lerp(p, 1.0, q / v_max)
+            lerp(p, 1.0, q / v_max)
         } else {
             // EQ2.R1: V_max = 0, so q = 0; the limit of eq. (2) is p.
             p
         }
     } else {
         // Eq. (3): p (1 - q / V_min), from p (q → 0) down to 0 (q = V_min); V_min ≤ q < 0.
-        let q_norm = super::lerp(p, 0.0, q / v_min);
+        let q_norm = lerp(p, 0.0, q / v_min);
         // EQ2.R4: keep a penalised value strictly below p.
         q_norm.min(just_below(p))
     }

@@ -1,11 +1,12 @@
-//! The handstand's lens: the closed subset of each generation checked with the arm's own
-//! move test, on a memo of its own (engine::lens explains the diagnosis).
+//! The handstand's closed-subset check (§4.4; the lens of [`crate::engine::lens`], which
+//! explains the diagnosis): the closed subset of each generation checked with the arm's own
+//! move test, on a memo of its own.
 
 use super::arm::{Arm, MoveCheck};
 use super::body::{Handstand, IntMap};
 use crate::engine::lens::{closed_subset, Lens, MoveOracle, SubsetDiagnosis};
 use crate::engine::{Behaviour, Space};
-use crate::reachable::witness::pack;
+use crate::handstand::planner::pack;
 
 /// Diagnoses every generation of a handstand run. Its memos persist across generations (the
 /// subsets of consecutive generations share most states) and are used only for lookups. A
@@ -29,7 +30,7 @@ impl ArmLens {
     /// `task`.
     pub fn new(arm: Arm, limit: f64, max_step_deg: f64, task: Handstand) -> Self {
         Self {
-            packs: arm.n_links() <= crate::reachable::witness::MAX_PLANNER_LINKS && arm.levels() <= 32,
+            packs: arm.n_links() <= crate::handstand::planner::MAX_PLANNER_LINKS && arm.levels() <= 32,
             arm,
             limit,
             max_step_deg,

@@ -1,8 +1,8 @@
 //! Rates with their intervals, one row per category (a study's arms).
 
-use super::layout::{colour, Rect, INK, MAIN_FONTS};
-use super::svg::{text_width, Anchor, Font, Stroke, Svg};
-use super::{PlotError, WIDTH};
+use super::data::{PlotError, WIDTH};
+use super::layout::{colour, INK, MAIN_FONTS};
+use super::svg::{text_width, Anchor, Font, Rect, Stroke, Svg};
 
 /// One row of an [`interval_chart`].
 #[derive(Clone, Debug, PartialEq)]

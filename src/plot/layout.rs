@@ -5,8 +5,8 @@
 //! platform's maths library, whose last bits may differ between machines — so tick choices,
 //! and hence the bytes of a figure, are the same everywhere.
 
-use super::svg::{self, Anchor, Fill, Font, Stroke, Svg};
-use super::{Axis, Band, PlotError, Series, Style};
+use super::data::{Axis, Band, PlotError, Series, Style};
+use super::svg::{self, Anchor, Fill, Font, Rect, Stroke, Svg};
 
 /// Colour-blind-safe palette (Okabe & Ito), picked by series index.
 pub(super) const PALETTE: [&str; 7] = [
@@ -22,35 +22,6 @@ const GRID: &str = "#e4e4e4";
 const FRAME: &str = "#555555";
 /// Opacity of interquartile bands (and of their legend swatches).
 const BAND_OPACITY: f64 = 0.22;
-
-/// An axis-aligned rectangle in pixels (y grows downwards).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Rect {
-    pub x0: f64,
-    pub y0: f64,
-    pub x1: f64,
-    pub y1: f64,
-}
-
-impl Rect {
-    pub fn width(&self) -> f64 {
-        self.x1 - self.x0
-    }
-    pub fn height(&self) -> f64 {
-        self.y1 - self.y0
-    }
-    pub fn inset(&self, d: f64) -> Rect {
-        Rect {
-            x0: self.x0 + d,
-            y0: self.y0 + d,
-            x1: self.x1 - d,
-            y1: self.y1 - d,
-        }
-    }
-    fn contains(&self, (x, y): (f64, f64)) -> bool {
-        x >= self.x0 && x <= self.x1 && y >= self.y0 && y <= self.y1
-    }
-}
 
 /// A data interval `lo < hi` shown along one axis.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,6 +7,35 @@
 
 use std::fmt::Write;
 
+/// An axis-aligned rectangle in pixels (y grows downwards).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Rect {
+    pub x0: f64,
+    pub y0: f64,
+    pub x1: f64,
+    pub y1: f64,
+}
+
+impl Rect {
+    pub fn width(&self) -> f64 {
+        self.x1 - self.x0
+    }
+    pub fn height(&self) -> f64 {
+        self.y1 - self.y0
+    }
+    pub fn inset(&self, d: f64) -> Rect {
+        Rect {
+            x0: self.x0 + d,
+            y0: self.y0 + d,
+            x1: self.x1 - d,
+            y1: self.y1 - d,
+        }
+    }
+    pub(super) fn contains(&self, (x, y): (f64, f64)) -> bool {
+        x >= self.x0 && x <= self.x1 && y >= self.y0 && y <= self.y1
+    }
+}
+
 /// How a line is stroked.
 #[derive(Clone, Copy)]
 pub(super) struct Stroke<'a> {
@@ -247,7 +276,7 @@ impl Svg {
         self.buf.push_str("/>\n");
     }
 
-    pub fn rect(&mut self, r: &super::layout::Rect, fill: Option<&Fill>, stroke: Option<&Stroke>) {
+    pub fn rect(&mut self, r: &Rect, fill: Option<&Fill>, stroke: Option<&Stroke>) {
         self.buf.push_str("<rect");
         self.attr_num("x", r.x0);
         self.attr_num("y", r.y0);
@@ -286,7 +315,7 @@ impl Svg {
     }
 
     /// Opens a group clipped to `r`; close it with [`Svg::end_group`].
-    pub fn begin_clip(&mut self, r: &super::layout::Rect) {
+    pub fn begin_clip(&mut self, r: &Rect) {
         let id = self.clips;
         self.clips += 1;
         let _ = write!(self.buf, "<clipPath id=\"clip{id}\"><rect");

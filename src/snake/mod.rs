@@ -5,5 +5,3 @@ pub mod diagnosis;
 pub mod dynamics;
 pub mod gait;
 pub mod lower;
-pub mod repro;
-pub mod study;

@@ -1,0 +1,23 @@
+//! The registry of reproductions: the one list `reproduce all`, `verify` and `merge` walk,
+//! in order, and the command line's names.
+
+use crate::reproductions::bodyimage::BodyImageReproduction;
+use crate::reproductions::handstand::HandstandReproduction;
+use crate::reproductions::reachable::ReachableReproduction;
+use crate::reproductions::snake::SnakeReproduction;
+use crate::reproductions::study::StudyReproduction;
+use crate::runset::{Entry, Registered};
+
+/// Every reproduction, in the order `reproduce all` runs them.
+pub static REPRODUCTIONS: [&dyn Entry; 5] = [
+    &Registered::<HandstandReproduction>::new(),
+    &Registered::<ReachableReproduction>::new(),
+    &Registered::<SnakeReproduction>::new(),
+    &Registered::<StudyReproduction>::new(),
+    &Registered::<BodyImageReproduction>::new(),
+];
+
+/// The reproduction called `name`.
+pub fn find(name: &str) -> Option<&'static dyn Entry> {
+    REPRODUCTIONS.iter().copied().find(|e| e.name() == name)
+}

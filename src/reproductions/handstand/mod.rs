@@ -1,0 +1,58 @@
+//! `qdsega reproduce handstand`: the paper's §6 (Figs. 6–7), on one figure seed, on many
+//! seeds, and over a sweep of the torque limit, as one run set.
+//!
+//! * [`config`] — the configuration;
+//! * [`plan`] — the run set: the figure seed, the seeds of the rates, then per sweep limit
+//!   a feasibility witness and the sweep's seeds;
+//! * [`judge`] — the claims H1–H6 and their rates, from `runs.csv`'s rows alone;
+//! * [`write`](mod@write) — the files and figures.
+
+pub mod config;
+pub mod judge;
+pub mod plan;
+pub mod write;
+
+pub use config::{HandstandConfig, DEFAULT_CONFIG};
+pub use plan::HandstandPlan;
+
+use std::path::Path;
+
+use crate::claims::Claim;
+use crate::runset::{Group, Plan, Records, ReproError, Reproduction, RunOptions, Sink};
+
+/// The handstand reproduction.
+pub struct HandstandReproduction;
+
+impl Reproduction for HandstandReproduction {
+    const NAME: &'static str = "handstand";
+    const ABOUT: &'static str = "§6, Figs. 6–7: the 10-link handstand.";
+    const DEFAULT_CONFIG: &'static str = DEFAULT_CONFIG;
+    type Input = HandstandConfig;
+    type Config = HandstandConfig;
+    type Plan = HandstandPlan;
+
+    fn effective(mut cfg: HandstandConfig, opts: &RunOptions) -> Result<HandstandConfig, ReproError> {
+        opts.apply_seeds(&mut cfg.seed, &mut cfg.seeds);
+        Ok(cfg)
+    }
+
+    fn plan(cfg: HandstandConfig) -> Result<HandstandPlan, ReproError> {
+        Ok(HandstandPlan::new(cfg))
+    }
+}
+
+impl Plan for HandstandPlan {
+    fn groups(&self) -> Vec<&dyn Group> {
+        let mut v: Vec<&dyn Group> = vec![&self.figure, &self.seeds, &self.witnesses];
+        v.extend(self.sweep.iter().map(|r| r as &dyn Group));
+        v
+    }
+
+    fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
+        write::write(self, records, out)
+    }
+
+    fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
+        judge::rejudge(&self.cfg.claims, dir)
+    }
+}

@@ -1,0 +1,109 @@
+//! The handstand's run set: the figure seed (checkpointed after every generation), the
+//! seeds of the rates, then per sweep limit its feasibility witness and its seeds.
+
+use super::config::{reference_label, HandstandConfig};
+use crate::handstand::arm::Arm;
+use crate::runs::arm::ArmRun;
+use crate::runs::witness::WitnessRun;
+use crate::runset::{Order, Runs};
+
+/// The handstand reproduction as a run set.
+pub struct HandstandPlan {
+    /// The effective config.
+    pub cfg: HandstandConfig,
+    /// The figure run (Figs. 6–7).
+    pub figure: Runs<ArmRun>,
+    /// The seeds of the rates.
+    pub seeds: Runs<ArmRun>,
+    /// The witness at each sweep limit, in sweep order.
+    pub witnesses: Runs<WitnessRun>,
+    /// The seeds at each sweep limit, in sweep order.
+    pub sweep: Vec<Runs<ArmRun>>,
+}
+
+impl HandstandPlan {
+    /// The run set of `cfg`.
+    pub fn new(cfg: HandstandConfig) -> Self {
+        let setup = cfg.setup();
+        let arm = |reference: &crate::handstand::arm::ReferencePose, seed: u64, checkpointed: bool| ArmRun {
+            setup: setup.clone(),
+            reference: reference.clone(),
+            seed,
+            checkpointed,
+        };
+        let mut order = Order::default();
+        let mut figure = Runs::new("figure");
+        figure.push(&mut order, arm(&cfg.reference, cfg.seed, true));
+        let mut seeds = Runs::new("seeds of the rates");
+        let all = cfg.seeds.seeds();
+        for &seed in &all {
+            seeds.push(&mut order, arm(&cfg.reference, seed, false));
+        }
+        let mut witnesses = Runs::new("sweep witnesses");
+        let mut sweep = Vec::new();
+        for (k, reference) in cfg.sweep.references.iter().enumerate() {
+            witnesses.push(
+                &mut order,
+                WitnessRun {
+                    arm: cfg.arm.clone(),
+                    limit: Arm::new(&cfg.arm).torque_limit(reference),
+                    max_step_deg: cfg.max_step_deg,
+                    params: cfg.witness.clone(),
+                    lower_bound_tolerance: 1e-3,
+                    recheck: false,
+                },
+            );
+            let mut runs = Runs::new(format!("sweep {k} ({})", reference_label(reference)));
+            for &seed in all.iter().take(cfg.sweep.seeds) {
+                runs.push(&mut order, arm(reference, seed, false));
+            }
+            sweep.push(runs);
+        }
+        Self {
+            cfg,
+            figure,
+            seeds,
+            witnesses,
+            sweep,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runset::Group;
+
+    #[test]
+    fn the_plan_lists_figure_seeds_witnesses_and_sweep() {
+        // HS.R12: run-set order: figure, the seeds of the rates, then per sweep limit its
+        // witness and its seeds; every run of a list is of its kind, with its own seed and
+        // limit.
+        let cfg: HandstandConfig = crate::config::parse(
+            "t",
+            "(seeds: (first: 5, count: 2), sweep: (references: [FirstKHorizontal(k: 2)], seeds: 1))",
+        )
+        .unwrap();
+        let plan = HandstandPlan::new(cfg);
+        assert_eq!(
+            crate::runset::labels(&plan).unwrap(),
+            [
+                "figure, seed 1000",
+                "seeds of the rates, seed 5",
+                "seeds of the rates, seed 6",
+                "sweep witnesses, witness of the 10-link arm at 18 m g l",
+                "sweep 0 (first 2 horizontal), seed 5",
+            ]
+        );
+        let indices = |g: &dyn Group| g.indices();
+        assert_eq!(
+            (indices(&plan.figure), indices(&plan.seeds), indices(&plan.witnesses)),
+            (vec![0], vec![1, 2], vec![3])
+        );
+        assert_eq!(indices(&plan.sweep[0]), vec![4]);
+        assert!(plan.figure.get(0).unwrap().checkpointed && !plan.seeds.get(0).unwrap().checkpointed);
+        let sweep = plan.sweep[0].get(0).unwrap();
+        assert_eq!((sweep.seed, sweep.limit()), (5, 18.0));
+        assert_eq!(plan.witnesses.get(0).unwrap().limit, 18.0);
+    }
+}

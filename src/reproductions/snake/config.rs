@@ -1,0 +1,209 @@
+//! The snake reproduction's configuration (`reproductions/snake/config.ron`): the robot, its
+//! lower agents and levels, the goal, the upper agent (the snake study's best arm; the
+//! paper-literal one ships as a variant), the seeds, the baseline grid, the diagnosis and
+//! the claims' thresholds.
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::{in_closed, non_negative, RangeError, SeedRange, Validate};
+use crate::engine::QdsegaParams;
+use crate::runs::snake::SnakeSetup;
+use crate::runset::Shared;
+use crate::snake::body::{Execution, GoalParams, JointLevels};
+use crate::snake::diagnosis::DiagnosisParams;
+use crate::snake::dynamics::SnakeParams;
+use crate::snake::gait::{GaitGrid, GaitParams};
+use crate::snake::lower::LowerAgentParams;
+
+/// The embedded default configuration.
+pub const DEFAULT_CONFIG: &str = include_str!("../../../reproductions/snake/config.ron");
+
+/// Claim thresholds, fixed before the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SnakeClaims {
+    /// S1: the largest joint error at the end of any move of the re-simulated behaviour,
+    /// degrees.
+    pub s1_max_error_deg: f64,
+    /// S2: the least progress toward the goal over the behaviour, m.
+    pub s2_min_progress: f64,
+    /// S2: winding: every joint's desired angle changes sign at least this often.
+    pub s2_min_sign_changes: usize,
+    /// Rates: pass when the 95% interval's lower end is at least this.
+    pub min_rate: f64,
+    /// S4: the acquired gait's speed (continuous re-simulation) as a fraction of the best
+    /// lateral undulation's under the same lower agents and joint range, as a median over
+    /// the seeds, at least this.
+    pub s4_min_fraction: f64,
+}
+
+impl Default for SnakeClaims {
+    fn default() -> Self {
+        Self {
+            s1_max_error_deg: 1.0,
+            s2_min_progress: 0.1,
+            s2_min_sign_changes: 2,
+            min_rate: 0.5,
+            s4_min_fraction: 0.5,
+        }
+    }
+}
+
+/// The snake reproduction's configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SnakeConfig {
+    /// Figure seed.
+    pub seed: u64,
+    /// The robot.
+    pub robot: SnakeParams,
+    /// The lower agents.
+    pub lower: LowerAgentParams,
+    /// The upper agent's joint levels.
+    pub levels: JointLevels,
+    /// Where a learning move starts. Default rest-to-rest (memoised).
+    pub execution: Execution,
+    /// The far goal.
+    pub goal: GoalParams,
+    /// The upper agent.
+    pub qdsega: QdsegaParams,
+    /// Seeds for the rates.
+    pub seeds: SeedRange,
+    /// Baseline gait search (lateral undulation under the same lower agents).
+    pub baseline: GaitGrid,
+    /// Simulated time of each baseline gait, s.
+    pub baseline_duration: f64,
+    /// Transient excluded from the baseline speed, s.
+    pub baseline_transient: f64,
+    /// What limits the gait (`diagnosis.rs`).
+    pub diagnosis: DiagnosisParams,
+    /// Claim thresholds.
+    pub claims: SnakeClaims,
+}
+
+impl Default for SnakeConfig {
+    fn default() -> Self {
+        Self {
+            seed: 1000,
+            robot: SnakeParams::default(),
+            lower: LowerAgentParams::default(),
+            levels: JointLevels::default(),
+            execution: Execution::RestToRest,
+            goal: GoalParams::default(),
+            qdsega: snake_qdsega(),
+            seeds: SeedRange { first: 1000, count: 20 },
+            baseline: GaitGrid::default(),
+            baseline_duration: 20.0,
+            baseline_transient: 5.0,
+            diagnosis: DiagnosisParams::default(),
+            claims: SnakeClaims::default(),
+        }
+    }
+}
+
+/// Most gaits the baseline grid may hold (each is a run of its own).
+pub const MAX_GAITS: usize = 1_000_000;
+
+/// The snake's upper agent, the study's best arm (`combo-gem`, spec/snake-study.md): a
+/// small subset (population 20 of 2 401 actions), 10 generations of 200 episodes of 20
+/// steps (40 000 learning steps), ε = 0.4 and uniform mutation.
+pub fn snake_qdsega() -> QdsegaParams {
+    use crate::engine::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation};
+    QdsegaParams {
+        learning: LearningParams {
+            episodes: 200,
+            max_steps: 20,
+            exploration: Exploration::EpsilonGreedy { epsilon: 0.4 },
+            ..LearningParams::default()
+        },
+        ga: GaParams {
+            population: 20,
+            generations: 10,
+            initial: InitialPopulation::AroundInitial { gene_rate: 0.3 },
+            mutation_rate: 0.1,
+            mutation: Mutation::Uniform,
+            ..GaParams::default()
+        },
+    }
+}
+
+/// The paper-literal upper agent (before the study): 20 generations of 100 episodes,
+/// ε = 0.2 and step mutations of at most two levels (`variants/paper-literal.ron`).
+pub fn paper_literal_qdsega() -> QdsegaParams {
+    use crate::engine::Mutation;
+    let mut q = snake_qdsega();
+    q.learning.episodes = 100;
+    q.learning.exploration = crate::engine::Exploration::EpsilonGreedy { epsilon: 0.2 };
+    q.ga.generations = 20;
+    q.ga.mutation = Mutation::Step { max: 2 };
+    q
+}
+
+impl Validate for SnakeConfig {
+    fn validate(&self) -> Result<(), RangeError> {
+        self.robot.validate().map_err(|e| e.within("robot"))?;
+        self.lower.validate().map_err(|e| e.within("lower"))?;
+        self.levels.validate().map_err(|e| e.within("levels"))?;
+        self.goal.validate().map_err(|e| e.within("goal"))?;
+        self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
+        self.seeds.validate().map_err(|e| e.within("seeds"))?;
+        self.baseline.validate().map_err(|e| e.within("baseline"))?;
+        crate::config::require(
+            self.baseline.len() <= MAX_GAITS,
+            "baseline",
+            self.baseline.len(),
+            &format!("at most {MAX_GAITS} gaits (amplitude × phase_offset × frequency points), one run each"),
+        )?;
+        crate::config::positive("baseline_duration", self.baseline_duration)?;
+        crate::config::in_closed_open(
+            "baseline_transient",
+            self.baseline_transient,
+            0.0,
+            self.baseline_duration,
+        )?;
+        self.diagnosis.validate().map_err(|e| e.within("diagnosis"))?;
+        non_negative("claims.s1_max_error_deg", self.claims.s1_max_error_deg)?;
+        non_negative("claims.s2_min_progress", self.claims.s2_min_progress)?;
+        non_negative("claims.s4_min_fraction", self.claims.s4_min_fraction)?;
+        in_closed("claims.min_rate", self.claims.min_rate, 0.0, 1.0)
+    }
+}
+
+impl SnakeConfig {
+    /// What every run of this config shares.
+    pub fn setup(&self) -> Shared<SnakeSetup> {
+        Shared::new(SnakeSetup {
+            robot: self.robot.clone(),
+            lower: self.lower.clone(),
+            levels: self.levels.clone(),
+            execution: self.execution,
+            goal: self.goal.clone(),
+            qdsega: self.qdsega.clone(),
+            diagnosis: self.diagnosis.clone(),
+        })
+    }
+
+    /// Moves per behaviour (the horizon of every gait of the diagnosis).
+    pub fn horizon(&self) -> usize {
+        self.qdsega.learning.max_steps
+    }
+
+    /// The judged behaviour's simulated time, s.
+    pub fn duration(&self) -> f64 {
+        self.horizon() as f64 * self.lower.step_time
+    }
+}
+
+/// The settings of every baseline gait but the undulation: `cfg`'s duration, transient,
+/// joint range (the levels' range) and goal direction.
+pub fn baseline_params(cfg: &SnakeConfig) -> GaitParams {
+    let lo = cfg.levels.angle(0);
+    let hi = cfg.levels.angle((cfg.levels.levels - 1) as u8);
+    GaitParams {
+        duration: cfg.baseline_duration,
+        transient: cfg.baseline_transient,
+        joint_range: [lo, hi],
+        goal_direction: cfg.goal.direction_deg.to_radians(),
+        ..Default::default()
+    }
+}

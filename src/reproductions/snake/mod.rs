@@ -1,0 +1,57 @@
+//! `qdsega reproduce snake`: the paper's §7 (Figs. 9–10) in simulation, as one run set.
+//!
+//! * [`config`] — the configuration;
+//! * [`plan`] — the run set: the figure seed, the seeds of the rates, the diagnosis of the
+//!   action set, the baseline gaits;
+//! * [`judge`] — the claims S1–S4, from the written rows alone;
+//! * [`write`](mod@write) — the files and figures;
+//! * [`screening`] — the seed split of the pre-registered snake study (spec/snake-study.md).
+
+pub mod config;
+pub mod judge;
+pub mod plan;
+pub mod screening;
+pub mod write;
+
+pub use config::{SnakeConfig, DEFAULT_CONFIG};
+pub use plan::{baseline, run_seeds, SnakePlan};
+
+use std::path::Path;
+
+use crate::claims::Claim;
+use crate::runset::{Group, Plan, Records, ReproError, Reproduction, RunOptions, Sink};
+
+/// The snake reproduction.
+pub struct SnakeReproduction;
+
+impl Reproduction for SnakeReproduction {
+    const NAME: &'static str = "snake";
+    const ABOUT: &'static str = "§7, Figs. 9–10: the 5-link snake.";
+    const DEFAULT_CONFIG: &'static str = DEFAULT_CONFIG;
+    type Input = SnakeConfig;
+    type Config = SnakeConfig;
+    type Plan = SnakePlan;
+
+    fn effective(mut cfg: SnakeConfig, opts: &RunOptions) -> Result<SnakeConfig, ReproError> {
+        opts.apply_seeds(&mut cfg.seed, &mut cfg.seeds);
+        Ok(cfg)
+    }
+
+    fn plan(cfg: SnakeConfig) -> Result<SnakePlan, ReproError> {
+        Ok(SnakePlan::new(cfg))
+    }
+}
+
+impl Plan for SnakePlan {
+    fn groups(&self) -> Vec<&dyn Group> {
+        vec![&self.figure, &self.seeds, &self.waves, &self.pool, &self.baseline]
+    }
+
+    fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
+        write::write(self, records, out)
+    }
+
+    fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
+        judge::rejudge(&self.cfg, dir)
+    }
+}

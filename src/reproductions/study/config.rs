@@ -1,0 +1,255 @@
+//! The study's configuration (`reproductions/study/config.ron`), pre-registered in
+//! `spec/study.md`: the seeds of each stage, the arms (each the paper-literal handstand
+//! config with the changes it names merged onto it), the curve, the reduced arm, the
+//! planner and the claims' thresholds.
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::{in_closed, require, RangeError, SeedRange, Validate};
+use crate::handstand::planner::WitnessParams;
+use crate::reproductions::handstand::HandstandConfig;
+use crate::runset::ReproError;
+
+/// The embedded study config.
+pub const DEFAULT_CONFIG: &str = include_str!("../../../reproductions/study/config.ron");
+/// The paper-literal handstand config every arm starts from.
+pub const PAPER_LITERAL: &str = include_str!("../../../reproductions/handstand/variants/paper_literal.ron");
+
+/// Where an arm's runs go.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Stage {
+    /// Development seeds; reported, never judged.
+    Screening,
+    /// Held-out seeds; the claims.
+    Judged,
+}
+
+/// One arm: the paper-literal config with `changes` merged onto it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyArm {
+    /// A short unique name.
+    pub name: String,
+    /// The date the arm was added to the protocol (YYYY-MM-DD).
+    pub added: String,
+    /// Development or held-out seeds.
+    pub stage: Stage,
+    /// A partial handstand config (RON), merged onto the paper-literal one.
+    pub changes: String,
+    /// What the arm tests, and why.
+    pub why: String,
+}
+
+/// The best arm's success rate against the limit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Curve {
+    /// The arm (a judged one).
+    pub arm: String,
+    /// Torque limits, m g l, strong to weak.
+    pub limits: Vec<f64>,
+    /// Seeds per limit (held-out).
+    pub seeds: SeedRange,
+}
+
+impl Default for Curve {
+    fn default() -> Self {
+        Self {
+            arm: "best".into(),
+            limits: vec![25.5, 20.0, 15.0, 10.0],
+            seeds: SeedRange { first: 1000, count: 20 },
+        }
+    }
+}
+
+/// The 3-link reduced arm under an arm's learner.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ReducedArmStudy {
+    /// The arm whose `qdsega` and `task` (but the exact-handstand goal) are used.
+    pub arm: String,
+    /// Links.
+    pub n_links: usize,
+    /// Torque limit, m g l; `None` = the reduced-arm rule (2.5 for 3 links).
+    pub limit: Option<f64>,
+    /// Seeds (held-out).
+    pub seeds: SeedRange,
+    /// Claim: success rate at least this (the reachable config's R4 threshold).
+    pub min_success_rate: f64,
+    /// Claim: median moves / BFS optimum at most this (R4's).
+    pub max_median_ratio: f64,
+}
+
+impl Default for ReducedArmStudy {
+    fn default() -> Self {
+        Self {
+            arm: "best".into(),
+            n_links: 3,
+            limit: None,
+            seeds: SeedRange { first: 1000, count: 20 },
+            min_success_rate: 0.5,
+            max_median_ratio: 2.0,
+        }
+    }
+}
+
+/// The study config (`reproductions/study/config.ron`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StudyConfig {
+    /// Development seeds (screening arms).
+    pub dev_seeds: SeedRange,
+    /// Held-out seeds (judged arms).
+    pub heldout_seeds: SeedRange,
+    /// The arms, in order.
+    pub arms: Vec<StudyArm>,
+    /// The paper-literal arm's name.
+    pub literal: String,
+    /// The best arm's name.
+    pub best: String,
+    /// The best arm against the limit.
+    pub curve: Curve,
+    /// The reduced arm.
+    pub reduced: ReducedArmStudy,
+    /// The planner that gives the fewest moves at the handstand's limit (and the curve's
+    /// witnesses).
+    pub witness: WitnessParams,
+    /// Claim: median moves of the best arm's acquired handstand at most this multiple of
+    /// the planner's fewest.
+    pub max_moves_ratio: f64,
+}
+
+impl Default for StudyConfig {
+    fn default() -> Self {
+        Self {
+            dev_seeds: SeedRange { first: 100, count: 20 },
+            heldout_seeds: SeedRange { first: 1000, count: 40 },
+            arms: Vec::new(),
+            literal: "paper-literal".into(),
+            best: "best".into(),
+            curve: Curve::default(),
+            reduced: ReducedArmStudy::default(),
+            witness: WitnessParams::default(),
+            max_moves_ratio: 2.0,
+        }
+    }
+}
+
+impl Validate for StudyConfig {
+    fn validate(&self) -> Result<(), RangeError> {
+        self.dev_seeds.validate().map_err(|e| e.within("dev_seeds"))?;
+        self.heldout_seeds.validate().map_err(|e| e.within("heldout_seeds"))?;
+        let overlap = self.dev_seeds.first < self.heldout_seeds.first + self.heldout_seeds.count as u64
+            && self.heldout_seeds.first < self.dev_seeds.first + self.dev_seeds.count as u64;
+        require(
+            !overlap,
+            "heldout_seeds",
+            &self.heldout_seeds,
+            "disjoint from dev_seeds",
+        )?;
+        let disjoint = |a: &SeedRange, b: &SeedRange| {
+            a.first.saturating_add(a.count as u64) <= b.first || b.first.saturating_add(b.count as u64) <= a.first
+        };
+        require(
+            disjoint(&self.curve.seeds, &self.dev_seeds),
+            "curve.seeds",
+            &self.curve.seeds,
+            "disjoint from dev_seeds (the curve is judged on held-out seeds)",
+        )?;
+        require(
+            disjoint(&self.reduced.seeds, &self.dev_seeds),
+            "reduced.seeds",
+            &self.reduced.seeds,
+            "disjoint from dev_seeds (the reduced arm is judged on held-out seeds)",
+        )?;
+        let base: Option<HandstandConfig> = crate::config::parse("paper_literal.ron", PAPER_LITERAL).ok();
+        for (i, a) in self.arms.iter().enumerate() {
+            require(
+                a.name != "curve",
+                &format!("arms[{i}].name"),
+                &a.name,
+                "not `curve` (the name of the curve's rows)",
+            )?;
+            if let (Some(base), Ok(cfg)) = (&base, arm_config(&a.changes)) {
+                require(
+                    cfg.claims == base.claims,
+                    &format!("arms[{i}].changes"),
+                    &a.changes,
+                    "changes that leave the claim thresholds as pre-registered (no `claims`)",
+                )?;
+            }
+            require(
+                !a.name.is_empty() && self.arms.iter().filter(|b| b.name == a.name).count() == 1,
+                &format!("arms[{i}].name"),
+                &a.name,
+                "a unique, non-empty name",
+            )?;
+            require(
+                a.added.len() == 10 && a.added.as_bytes()[4] == b'-' && a.added.as_bytes()[7] == b'-',
+                &format!("arms[{i}].added"),
+                &a.added,
+                "a date YYYY-MM-DD",
+            )?;
+            if let Err(e) = arm_config(&a.changes) {
+                return Err(RangeError::new(
+                    format!("arms[{i}].changes"),
+                    &a.changes,
+                    format!("a partial handstand config that loads onto the paper-literal one ({e})"),
+                ));
+            }
+        }
+        for (field, name) in [
+            ("literal", &self.literal),
+            ("best", &self.best),
+            ("curve.arm", &self.curve.arm),
+            ("reduced.arm", &self.reduced.arm),
+        ] {
+            require(
+                self.arms.iter().any(|a| &a.name == name && a.stage == Stage::Judged),
+                field,
+                name,
+                "the name of a judged arm",
+            )?;
+        }
+        require(
+            !self.curve.limits.is_empty()
+                && self.curve.limits.iter().all(|l| l.is_finite() && *l > 0.0)
+                && self
+                    .curve
+                    .limits
+                    .iter()
+                    .enumerate()
+                    .all(|(i, l)| !self.curve.limits[..i].contains(l)),
+            "curve.limits",
+            &self.curve.limits,
+            "a non-empty list of distinct limits > 0",
+        )?;
+        self.curve.seeds.validate().map_err(|e| e.within("curve.seeds"))?;
+        require(
+            (2..=4).contains(&self.reduced.n_links),
+            "reduced.n_links",
+            self.reduced.n_links,
+            "in 2..=4",
+        )?;
+        self.reduced.seeds.validate().map_err(|e| e.within("reduced.seeds"))?;
+        in_closed("reduced.min_success_rate", self.reduced.min_success_rate, 0.0, 1.0)?;
+        require(
+            self.reduced.max_median_ratio >= 1.0,
+            "reduced.max_median_ratio",
+            self.reduced.max_median_ratio,
+            ">= 1",
+        )?;
+        self.witness.validate().map_err(|e| e.within("witness"))?;
+        require(
+            self.max_moves_ratio >= 1.0,
+            "max_moves_ratio",
+            self.max_moves_ratio,
+            ">= 1",
+        )
+    }
+}
+
+/// An arm's handstand config: its `changes` merged onto the paper-literal config.
+pub fn arm_config(changes: &str) -> Result<HandstandConfig, ReproError> {
+    Ok(crate::config::parse_onto("an arm's changes", changes, PAPER_LITERAL)?)
+}

@@ -1,0 +1,162 @@
+//! The study's run set: every arm on its stage's seeds (screening arms on the development
+//! seeds, judged arms on the held-out seeds), the curve arm at every limit of the curve with
+//! the planner's witness there, the planner's fewest moves and the bounds on the critical
+//! limit at the paper-literal limit, and the reduced arm (its BFS optimum, then the
+//! reduced study's learner on it).
+
+use super::config::{arm_config, Stage, StudyConfig};
+use crate::handstand::arm::{Arm, ArmParams, ReferencePose};
+use crate::handstand::critical::Bisect;
+use crate::handstand::graph::reduced_limit;
+use crate::reproductions::handstand::config::HandstandConfig;
+use crate::runs::arm::{ArmRun, ArmSetup};
+use crate::runs::reduced::{BfsRun, ReducedArmRun};
+use crate::runs::witness::{CriticalLimitRun, WitnessRun};
+use crate::runset::{Order, ReproError, Runs, Shared};
+
+/// The study as a run set.
+pub struct StudyPlan {
+    /// The effective config.
+    pub cfg: StudyConfig,
+    /// Each arm's handstand config, in arm order.
+    pub arms: Vec<HandstandConfig>,
+    /// Each arm's runs, in arm order.
+    pub runs: Vec<Runs<ArmRun>>,
+    /// The planner's witness at each limit of the curve.
+    pub curve_witness: Runs<WitnessRun>,
+    /// The curve arm's runs at each limit of the curve.
+    pub curve: Vec<Runs<ArmRun>>,
+    /// The planner's fewest moves at the paper-literal limit.
+    pub witness: Runs<WitnessRun>,
+    /// Bounds on the critical limit (for the curve's figure).
+    pub bounds: Runs<CriticalLimitRun>,
+    /// The reduced arm's BFS optimum.
+    pub optimum: Runs<BfsRun>,
+    /// The reduced arm under the reduced study's learner.
+    pub reduced: Runs<ReducedArmRun>,
+}
+
+impl StudyPlan {
+    /// The plan of a config (loads every arm's config).
+    pub fn new(cfg: StudyConfig) -> Result<Self, ReproError> {
+        let arms: Vec<HandstandConfig> = cfg
+            .arms
+            .iter()
+            .map(|a| arm_config(&a.changes))
+            .collect::<Result<_, _>>()?;
+        let index = |name: &str| cfg.arms.iter().position(|a| a.name == name).unwrap_or(0);
+        let mut order = Order::default();
+        let setups: Vec<Shared<ArmSetup>> = arms.iter().map(HandstandConfig::setup).collect();
+        let run = |a: usize, reference: ReferencePose, seed: u64| ArmRun {
+            setup: setups[a].clone(),
+            reference,
+            seed,
+            checkpointed: false,
+        };
+        let mut runs = Vec::new();
+        for (k, (arm, a)) in cfg.arms.iter().zip(&arms).enumerate() {
+            let seeds = match arm.stage {
+                Stage::Screening => cfg.dev_seeds.seeds(),
+                Stage::Judged => cfg.heldout_seeds.seeds(),
+            };
+            let mut list = Runs::new(format!("arm {}", arm.name));
+            for seed in seeds {
+                list.push(&mut order, run(k, a.reference.clone(), seed));
+            }
+            runs.push(list);
+        }
+        let curve_index = index(&cfg.curve.arm);
+        let curve_arm = &arms[curve_index];
+        let mut curve_witness = Runs::new("curve witnesses");
+        let mut curve = Vec::new();
+        for &limit in &cfg.curve.limits {
+            curve_witness.push(
+                &mut order,
+                WitnessRun {
+                    arm: curve_arm.arm.clone(),
+                    limit,
+                    max_step_deg: curve_arm.max_step_deg,
+                    params: cfg.witness.clone(),
+                    lower_bound_tolerance: 1e-3,
+                    recheck: false,
+                },
+            );
+            let mut list = Runs::new(format!("curve at {limit}"));
+            for seed in cfg.curve.seeds.seeds() {
+                list.push(&mut order, run(curve_index, ReferencePose::Limit(limit), seed));
+            }
+            curve.push(list);
+        }
+        let literal = &arms[index(&cfg.literal)];
+        let literal_limit = Arm::new(&literal.arm).torque_limit(&literal.reference);
+        let mut witness = Runs::new("witness at the handstand's limit");
+        witness.push(
+            &mut order,
+            WitnessRun {
+                arm: literal.arm.clone(),
+                limit: literal_limit,
+                max_step_deg: literal.max_step_deg,
+                params: cfg.witness.clone(),
+                lower_bound_tolerance: 1e-3,
+                recheck: false,
+            },
+        );
+        let mut bounds = Runs::new("critical limit");
+        bounds.push(
+            &mut order,
+            CriticalLimitRun {
+                arm: literal.arm.clone(),
+                limit: literal_limit,
+                max_step_deg: literal.max_step_deg,
+                lower_bound_tolerance: 1e-3,
+                bisect: Bisect::default(),
+            },
+        );
+        let r = &cfg.reduced;
+        let learner = &arms[index(&r.arm)];
+        let limit = r
+            .limit
+            .unwrap_or_else(|| reduced_limit(&Arm::new(&ArmParams::with_links(r.n_links))));
+        let mut optimum = Runs::new("reduced arm");
+        optimum.push(
+            &mut order,
+            BfsRun {
+                n_links: r.n_links,
+                limit,
+                max_step_deg: learner.max_step_deg,
+                full: false,
+            },
+        );
+        let mut reduced = Runs::new("reduced arm");
+        for seed in r.seeds.seeds() {
+            reduced.push(
+                &mut order,
+                ReducedArmRun {
+                    n_links: r.n_links,
+                    limit,
+                    max_step_deg: learner.max_step_deg,
+                    task: learner.task.clone(),
+                    qdsega: learner.qdsega.clone(),
+                    seed,
+                },
+            );
+        }
+        Ok(Self {
+            cfg,
+            arms,
+            runs,
+            curve_witness,
+            curve,
+            witness,
+            bounds,
+            optimum,
+            reduced,
+        })
+    }
+
+    /// The index of the arm called `name` (the first arm if none is: the config's validation
+    /// refuses that).
+    pub fn arm_index(&self, name: &str) -> usize {
+        self.cfg.arms.iter().position(|a| a.name == name).unwrap_or(0)
+    }
+}

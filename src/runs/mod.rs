@@ -1,0 +1,23 @@
+//! Run kinds: the typed runs the reproductions are made of, each a spec ([`crate::runset::Run`]:
+//! everything one run needs) with its own record.
+//!
+//! | kind | what one run does | used by |
+//! |---|---|---|
+//! | [`arm::ArmRun`] | QDSEGA on the handstand arm (§6), diagnosed by the lens | handstand, study |
+//! | [`witness::WitnessRun`] | the planner's feasibility witness at a limit (§6.1) | handstand, reachable, study, bodyimage |
+//! | [`witness::CriticalLimitRun`] | bounds on the critical limit | reachable, study |
+//! | [`reduced::BfsRun`] | the exact fewest moves of a reduced arm | reachable, study, bodyimage |
+//! | [`reduced::ReducedArmRun`] | QDSEGA on a reduced arm, against that optimum | reachable, study |
+//! | [`crosscheck::CrossCheckRun`] | a handstand run checked by the LP and the SOCP bound | reachable |
+//! | [`crosscheck::OneMoveRun`] | one-move stepping stones among random configurations | reachable |
+//! | [`snake::SnakeSeedRun`] | QDSEGA on the snake (§7) and where its gait stands | snake |
+//! | [`snake::WaveRun`], [`snake::PoolBeamRun`] | the best gaits the action set allows | snake |
+//! | [`snake::GaitRun`] | one lateral undulation of the baseline grid | snake |
+//! | [`learner::LearnerRun`] | one learner of the body-image measurement | bodyimage |
+
+pub mod arm;
+pub mod crosscheck;
+pub mod learner;
+pub mod reduced;
+pub mod snake;
+pub mod witness;

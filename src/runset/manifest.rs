@@ -1,0 +1,154 @@
+//! What a run set leaves on disk besides its outputs: the manifest `run.ron` of a finished
+//! reproduction, the shard manifest `shard.ron`, and the work directory's plan and records.
+
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use super::error::ReproError;
+use crate::io::{read_text, IoError};
+
+/// The manifest's file name.
+pub const MANIFEST: &str = "run.ron";
+/// The shard manifest's file name.
+pub const SHARD_MANIFEST: &str = "shard.ron";
+/// The work directory's name.
+pub const WORK: &str = "work";
+
+/// The manifest of a finished reproduction (`run.ron`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// The reproduction.
+    pub reproduction: String,
+    /// Crate version that wrote it.
+    pub version: String,
+    /// Git commit of the working tree, when known.
+    pub commit: Option<String>,
+    /// SHA-256 of `config`.
+    pub config_sha256: String,
+    /// The effective config, as RON.
+    pub config: String,
+    /// Runs in the run set.
+    pub runs: usize,
+    /// Start of the run (RFC 3339, UTC).
+    pub started: String,
+    /// End of the run.
+    pub finished: String,
+    /// Wall time, seconds (of the run that wrote the outputs; a merge's own).
+    pub wall_seconds: f64,
+    /// Every output file (relative path) with its SHA-256, in name order: what the writers
+    /// wrote ([`super::Sink`]).
+    pub files: Vec<(String, String)>,
+}
+
+/// The manifest of one shard (`shard.ron`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShardManifest {
+    /// The reproduction.
+    pub reproduction: String,
+    /// SHA-256 of `config`.
+    pub config_sha256: String,
+    /// The effective config, as RON.
+    pub config: String,
+    /// This shard, 1-based.
+    pub shard: usize,
+    /// Shards in all.
+    pub shards: usize,
+    /// Runs in the whole run set.
+    pub runs: usize,
+    /// The run indices of this shard with the SHA-256 of each record file.
+    pub records: Vec<(usize, String)>,
+}
+
+/// What the work directory says it belongs to (`work/plan.ron`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct WorkPlan {
+    pub reproduction: String,
+    pub config_sha256: String,
+    pub runs: usize,
+}
+
+/// One stored record (`work/runs/NNNNN.ron`).
+#[derive(Debug, Serialize, Deserialize)]
+pub(crate) struct Stored<S, R> {
+    pub config_sha256: String,
+    pub index: usize,
+    pub spec: S,
+    pub record: R,
+}
+
+/// Hex SHA-256 of `bytes`.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    format!("{:x}", Sha256::digest(bytes))
+}
+
+pub(crate) fn now_rfc3339() -> String {
+    humantime::format_rfc3339_seconds(SystemTime::now()).to_string()
+}
+
+/// The git commit of the current directory's checkout, if `git` answers.
+pub fn git_commit() -> Option<String> {
+    let out = std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()?;
+    if !out.status.success() {
+        return None;
+    }
+    let s = String::from_utf8(out.stdout).ok()?.trim().to_owned();
+    if s.is_empty() {
+        return None;
+    }
+    // Only the code and the built-in configs count: the results a run rewrites are tracked
+    // files too, and would mark every regenerated manifest dirty.
+    let dirty = std::process::Command::new("git")
+        .args([
+            "status",
+            "--porcelain",
+            "--untracked-files=no",
+            "--",
+            ":/src",
+            ":/Cargo.toml",
+            ":/Cargo.lock",
+            ":/reproductions/*/config.ron",
+        ])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()
+        .is_some_and(|o| !o.stdout.is_empty());
+    Some(if dirty {
+        format!("{s} (with uncommitted changes)")
+    } else {
+        s
+    })
+}
+
+/// Pretty RON of `value`.
+pub(crate) fn ron_text<T: Serialize>(value: &T) -> Result<String, ReproError> {
+    ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default()).map_err(|e| ReproError::Other(e.to_string()))
+}
+
+/// A RON file read back.
+pub(crate) fn read_ron<T: DeserializeOwned>(path: &Path) -> Result<T, ReproError> {
+    let text = read_text(path)?;
+    ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: unreadable: {e}", path.display())))
+}
+
+/// An I/O error naming `path`.
+pub(crate) fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> ReproError + '_ {
+    move |e| ReproError::Io(IoError::new(path, e))
+}
+
+/// Path of run `index`'s record in the work directory `work`.
+pub(crate) fn record_path(work: &Path, index: usize) -> PathBuf {
+    work.join("runs").join(format!("{index:05}.ron"))
+}
+
+/// Path of run `index`'s checkpoint in the work directory of `dir`.
+pub fn checkpoint_path(dir: &Path, index: usize) -> PathBuf {
+    dir.join(WORK).join(format!("checkpoint-{index:05}.ron"))
+}
