@@ -232,3 +232,54 @@ fn the_lens_changes_no_learning_result() {
         (&b.population, &b.rng_ga, &b.rng_learning)
     );
 }
+
+/// Stops the run once `after` generations are done.
+struct StopAfter {
+    after: usize,
+}
+
+impl qdsega::engine::Observer for StopAfter {
+    fn observe(
+        &mut self,
+        _outcome: &qdsega::engine::GenerationOutcome,
+        _state: &RunState,
+    ) -> Result<(), qdsega::engine::ObserverError> {
+        Ok(())
+    }
+
+    fn stop(&self, state: &RunState) -> bool {
+        state.generation >= self.after
+    }
+}
+
+#[test]
+fn observers_stop_a_run_and_a_checkpoint_resumes_it() {
+    // ENG.R16: an observer that asks to stop ends the run before its next generation; the
+    // checkpoint observer saves the state after every generation before its `until` with
+    // what it keeps of the body, and loading it (refused under another tag) and resuming
+    // gives the uninterrupted run's final state.
+    use qdsega::engine::observers::Checkpoint;
+    let mut stopped = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    stopped.run(&mut [&mut StopAfter { after: 2 }]).unwrap();
+    assert_eq!((stopped.state().generation, stopped.state().records.len()), (2, 2));
+
+    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    straight.run(&mut []).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cp.ron");
+    let mut saver = Checkpoint::new(&path, "tag", 5, |_: &Grid| 42u32);
+    let mut saved_run = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    saved_run.run_with(&mut [], &mut [&mut saver]).unwrap();
+    assert_eq!(saved_run.state(), straight.state());
+    let saved = saver.load::<u32>().unwrap().expect("a checkpoint");
+    assert_eq!((saved.state.generation, saved.body), (4, 42));
+    let other = Checkpoint::new(&path, "another", 5, |_: &Grid| 0u32);
+    assert!(other
+        .load::<u32>()
+        .unwrap_err()
+        .to_string()
+        .contains("another config or seed"));
+    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, params(7), saved.state);
+    resumed.run(&mut []).unwrap();
+    assert_eq!(resumed.state(), straight.state());
+}
