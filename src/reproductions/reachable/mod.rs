@@ -1,5 +1,7 @@
-//! `qdsega reproduce reachable`: the lower agents' torque rule checked independently
-//! ([`crate::crosscheck`]), and whether the handstand is possible at all — one run set.
+//! `qdsega reproduce reachable`: the lower agents' rule (§4.3: a desired state the
+//! actuators cannot hold is refused) checked independently ([`crate::crosscheck`]), and
+//! whether the handstand is possible at all under the paper's weak actuators (§6.1) — one
+//! run set. (The name is the set of configurations reachable under the torque limit.)
 //!
 //! 1. Reduced arms (2 and 3 links by default): every configuration, its holdability and the
 //!    graph of realisable stepping-motor moves; BFS gives the exact fewest moves from
