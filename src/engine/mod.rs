@@ -7,7 +7,8 @@
 //! * [`lens`] — the closed-subset check (§4.4): the per-generation diagnosis of the subset;
 //! * [`executor`] — the generation loop of Fig. 3, its records, observers and resumable
 //!   state;
-//! * [`observers`] — the checkpoint: a run saved after every generation and resumed.
+//! * [`observers`] — observers the engine ships: [`Progress`] (a log line per generation)
+//!   and [`Checkpoint`] (a run saved after every generation and resumed).
 
 pub mod body;
 pub mod executor;
@@ -24,5 +25,6 @@ pub use executor::{
     BodyObserver, GenerationOutcome, GenerationRecord, Observer, ObserverError, Qdsega, QdsegaParams, RunState,
 };
 pub use lens::{Lens, MoveOracle, RunDiagnosis, SubsetDiagnosis};
+pub use observers::{Checkpoint, CheckpointError, Progress, Saved};
 pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, QInit, Selection};
 pub use space::{Behaviour, Space};

@@ -1,16 +1,62 @@
+//! Observers the engine ships: [`Progress`], a log line per generation, and [`Checkpoint`].
+//!
 //! Checkpoints, as argmin keeps them: an observer saves the resumable [`RunState`] after
 //! every generation, with what the body must keep for the rest of the run to be the same
 //! (the snake's memo of simulated moves, whose size is a result), and the same value loads
 //! it back. A saved run carries a tag (a digest of what it belongs to), so that a resume can
 //! refuse a state of another config or seed.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::executor::{BodyObserver, GenerationOutcome, ObserverError, RunState};
+use super::executor::{BodyObserver, GenerationOutcome, Observer, ObserverError, RunState};
 use crate::io::{read_text, write_atomic};
+
+/// Logging: one line per generation written to `out` (e.g. [`std::io::stderr`]): the
+/// generation, its gain (task reward per learning step, §6.3), the Q-table's size
+/// N_s × N_a, the penalties of its learning episodes and whether the greedy rollout reached
+/// the goal. It reads the record only, so it changes no result.
+///
+/// ```text
+/// generation   3: gain 0.0123  Q-table 12 × 11 = 132  penalties 40  greedy goal: yes
+/// ```
+#[derive(Debug)]
+pub struct Progress<W> {
+    out: W,
+}
+
+impl<W: Write> Progress<W> {
+    /// A log written to `out`.
+    pub fn new(out: W) -> Self {
+        Self { out }
+    }
+
+    /// The writer back (e.g. the `Vec<u8>` a test logged into).
+    pub fn into_inner(self) -> W {
+        self.out
+    }
+}
+
+impl<W: Write> Observer for Progress<W> {
+    fn observe(&mut self, outcome: &GenerationOutcome, _state: &RunState) -> Result<(), ObserverError> {
+        let r = &outcome.record;
+        writeln!(
+            self.out,
+            "generation {:3}: gain {:.4}  Q-table {} × {} = {}  penalties {}  greedy goal: {}",
+            r.generation,
+            r.gain,
+            r.q_states,
+            r.q_actions,
+            r.q_size,
+            r.penalties,
+            if r.greedy_goal { "yes" } else { "no" }
+        )
+        .map_err(|e| ObserverError(Box::new(e)))
+    }
+}
 
 /// A saved run: its tag, the state after the last generation saved, and what was kept of
 /// the body.
