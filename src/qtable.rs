@@ -156,12 +156,12 @@ impl QTable {
         &self.values[s * self.n_actions..(s + 1) * self.n_actions]
     }
 
-    /// $V_{max}(s) = \max_{a'} Q(s, a')$ (§4.9.1; also the $\max_{a'} Q(s', a')$ of eq. (1)).
+    /// $V_{max}(s) = \max_{a^\prime} Q(s, a^\prime)$ (§4.9.1; also the $\max_{a^\prime} Q(s^\prime, a^\prime)$ of eq. (1)).
     pub fn v_max(&self, s: usize) -> f64 {
         self.row(s).iter().copied().fold(f64::NEG_INFINITY, f64::max)
     }
 
-    /// $V_{min}(s) = \min_{a'} Q(s, a')$ (§4.9.1).
+    /// $V_{min}(s) = \min_{a^\prime} Q(s, a^\prime)$ (§4.9.1).
     pub fn v_min(&self, s: usize) -> f64 {
         self.row(s).iter().copied().fold(f64::INFINITY, f64::min)
     }

@@ -4,8 +4,8 @@
 //! The paper's mechanism is the closed subset (§4.4, §5, Fig. 4): the actions the GA brings
 //! fix the interior states the upper agent can reach, and Q-learning searches only that
 //! subset. For a generation with space $(S, A)$ the subset is the graph on the Q-table's
-//! states $S$ with an edge $s \to s'$ wherever the lower agents realise the move from $s$ to
-//! the state of an action leading to $s'$. Breadth-first search from the initial state
+//! states $S$ with an edge $s \to s^\prime $ wherever the lower agents realise the move from $s$ to
+//! the state of an action leading to $s^\prime $. Breadth-first search from the initial state
 //! (state 0) gives
 //!
 //! * whether the subset holds a path to a goal state (*solvable*), and the fewest moves of

@@ -1,8 +1,8 @@
 //! Eq. (1): the learning dynamics of the upper agent, conventional Q-learning (§4.8).
 //!
-//! $$ Q(s, a) \leftarrow (1 - \alpha)\,Q(s, a) + \alpha \left\{ r(s, a) + \gamma \max_{a'} Q(s', a') \right\} $$
+//! $$ Q(s, a) \leftarrow (1 - \alpha)\thinspace Q(s, a) + \alpha \left\lbrace r(s, a) + \gamma \max_{a^\prime} Q(s^\prime, a^\prime) \right\rbrace $$
 //!
-//! * $s$ — the state, $a$ — the action taken in it, $s'$ — the state it led to;
+//! * $s$ — the state, $a$ — the action taken in it, $s^\prime $ — the state it led to;
 //! * $r(s, a)$ — the reward (finite; negative for the penalty of an unrealisable move);
 //! * $\alpha \in [0, 1]$ — the learning rate (the configuration admits $(0, 1]$);
 //! * $\gamma \in [0, 1]$ — the discount rate (the configuration admits $[0, 1)$).
@@ -12,7 +12,7 @@
 //!
 //! **Terminal transitions.** When the trial ends — the penalty (the lower agents could not
 //! realise the desired state and the trial restarts from the initial state, §4.3–4.4) or
-//! the goal — there is no $s'$ to bootstrap from, and the target is $r$ alone
+//! the goal — there is no $s^\prime $ to bootstrap from, and the target is $r$ alone
 //! (`max_next = None` / `next_state = None`).
 //!
 //! The blend is computed as an exactly-rounded interpolation (see `spec/equations.md`,
@@ -30,7 +30,7 @@ pub const DEFAULT_ALPHA: f64 = 0.5;
 /// `spec/equations.md` §Eq. (1) for the reasons.
 pub const DEFAULT_GAMMA: f64 = 0.9;
 
-/// The target $r + \gamma \max_{a'} Q(s', a')$; with `max_next = None` (terminal: penalty
+/// The target $r + \gamma \max_{a^\prime} Q(s^\prime, a^\prime)$; with `max_next = None` (terminal: penalty
 /// or goal) it is $r$.
 ///
 /// Domain: `reward` and `max_next` finite, `gamma` ∈ [0, 1] (`debug_assert!`).
@@ -46,7 +46,7 @@ pub fn q_target(reward: f64, max_next: Option<f64>, gamma: f64) -> f64 {
     }
 }
 
-/// $(1 - \alpha)\,q + \alpha\,\mathit{target}$, exact at $\alpha \in \{0, 1\}$ and for
+/// $(1 - \alpha)\thinspace q + \alpha\thinspace\mathit{target}$, exact at $\alpha \in \lbrace 0, 1\rbrace $ and for
 /// $q = \mathit{target}$, and always between $q$ and the target.
 ///
 /// Domain: `q`, `target` finite, `alpha` ∈ [0, 1] (`debug_assert!`).
@@ -62,7 +62,7 @@ pub fn q_update(q: f64, target: f64, alpha: f64) -> f64 {
 /// Applies eq. (1) to $Q(s, a)$ of `table` in place.
 ///
 /// `next_state = None` marks a terminal transition (target $= r$). The maximum over
-/// $Q(s', \cdot)$ is read **before** $Q(s, a)$ is written, so a self-loop ($s' = s$) uses
+/// $Q(s^\prime, \cdot)$ is read **before** $Q(s, a)$ is written, so a self-loop ($s^\prime = s$) uses
 /// the old value, as eq. (1) reads.
 ///
 /// # Panics

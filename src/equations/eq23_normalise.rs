@@ -1,31 +1,31 @@
 //! Eqs. (2)–(3): regulation of the Q-table (§4.9.1, first step).
 //!
-//! With $V_{max}(s) = \max_{a'} Q(s, a')$ and $V_{min}(s) = \min_{a'} Q(s, a')$,
+//! With $V_{max}(s) = \max_{a^\prime} Q(s, a^\prime)$ and $V_{min}(s) = \min_{a^\prime} Q(s, a^\prime)$,
 //!
-//! $$ Q'(s, a) = \begin{cases} \dfrac{1 - p}{V_{max}(s)}\, Q(s, a) + p & \text{if } Q(s, a) \ge 0 \quad (2) \\\\ -\dfrac{p}{V_{min}(s)}\, Q(s, a) + p & \text{else} \quad (3) \end{cases} $$
+//! $$ Q^\prime(s, a) = \begin{cases} \dfrac{1 - p}{V_{max}(s)}\thinspace Q(s, a) + p & \text{if } Q(s, a) \ge 0 \quad (2) \\\\ -\dfrac{p}{V_{min}(s)}\thinspace Q(s, a) + p & \text{else} \quad (3) \end{cases} $$
 //!
 //! * $Q(s, a)$ — the learnt value (finite);
 //! * $V_{max}(s)$, $V_{min}(s)$ — the largest and smallest value of state $s$'s row;
 //! * $p \in (0, 1)$ — "the ratio of reward to penalty": where $Q = 0$ lands. Rewarded
 //!   values spread over $[p, 1]$, penalised ones over $[0, p)$. Default [`DEFAULT_P`].
 //!
-//! Each state is scaled on its own, so $Q'$ compares actions *within* a state: its best
+//! Each state is scaled on its own, so $Q^\prime $ compares actions *within* a state: its best
 //! rewarded action scores 1, its worst penalised one 0, an action worth nothing $p$.
 //!
 //! # Edge cases (the paper leaves them open; rules in `spec/equations.md`)
 //!
 //! * **EQ2.R1** $V_{max}(s) = 0$: eq. (2) divides by zero, but then $Q = 0$ and eq. (2)
-//!   equals $p$ for every $V_{max} > 0$; we take that limit, $Q' = p$.
+//!   equals $p$ for every $V_{max} > 0$; we take that limit, $Q^\prime = p$.
 //! * **EQ2.R2** a row with every value negative: eq. (2) never applies; the row maps into
-//!   $[0, p)$ with $V_{min} \mapsto 0$ and $V_{max} \mapsto p\,(1 - V_{max}/V_{min})$ — no
+//!   $[0, p)$ with $V_{min} \mapsto 0$ and $V_{max} \mapsto p\thinspace(1 - V_{max}/V_{min})$ — no
 //!   action of that state reaches $p$.
 //! * **EQ2.R3** eq. (3) is used only when $Q < 0$, hence $V_{min}(s) \le Q < 0$: it never
 //!   divides by zero.
-//! * **EQ2.R4** $Q < 0$ gives $Q' < p$ strictly, even where $Q / V_{min}$ is so small
+//! * **EQ2.R4** $Q < 0$ gives $Q^\prime < p$ strictly, even where $Q / V_{min}$ is so small
 //!   that the formula rounds to $p$ (the result is then the float just below $p$): a
 //!   penalised action never ties with one worth nothing.
 //! * **EQ2.R5** both maps are computed as exactly-rounded interpolations, so $V_{max}$
-//!   maps to exactly 1, $V_{min} < 0$ to exactly 0, and $Q'$ never leaves $[0, 1]$ by an
+//!   maps to exactly 1, $V_{min} < 0$ to exactly 0, and $Q^\prime $ never leaves $[0, 1]$ by an
 //!   ulp (the literal formula gives $-1.1 \cdot 10^{-16}$ for $p = 0.7$, $Q = V_{min} = -0.3$).
 
 use super::lerp::lerp;
@@ -36,7 +36,7 @@ use crate::qtable::QTable;
 /// `spec/equations.md` §Eqs. (2)–(3).
 pub const DEFAULT_P: f64 = 0.5;
 
-/// $Q'$ for one entry: eq. (2) if $q \ge 0$, eq. (3) otherwise, with the edge-case rules
+/// $Q^\prime $ for one entry: eq. (2) if $q \ge 0$, eq. (3) otherwise, with the edge-case rules
 /// EQ2.R1–R5 of the module doc.
 ///
 /// Domain (`debug_assert!`): all finite, $v_{min} \le q \le v_{max}$ (they are the
@@ -67,7 +67,7 @@ pub fn normalise_value(q: f64, v_max: f64, v_min: f64, p: f64) -> f64 {
     }
 }
 
-/// $Q'$ for the whole table: every entry through [`normalise_value`] with its own row's
+/// $Q^\prime $ for the whole table: every entry through [`normalise_value`] with its own row's
 /// $V_{max}(s)$ and $V_{min}(s)$. Same shape as `table`, values in $[0, 1]$.
 ///
 /// Domain: $p \in (0, 1)$ (`debug_assert!`).

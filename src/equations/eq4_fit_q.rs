@@ -1,11 +1,11 @@
 //! Eq. (4): the fitness of Q-table, $fit_Q$ (§4.9.1, second step).
 //!
-//! For each action $a_i$, sort the regulated values $Q'(s, a_i)$ of all states from high to
-//! low into $Q'_s(1, a_i) \ge Q'_s(2, a_i) \ge \dots \ge Q'_s(N_s, a_i)$; then
+//! For each action $a_i$, sort the regulated values $Q^\prime(s, a_i)$ of all states from high to
+//! low into $Q^\prime_s(1, a_i) \ge Q^\prime_s(2, a_i) \ge \dots \ge Q^\prime_s(N_s, a_i)$; then
 //!
-//! $$ fit_Q(a_i) = \sum_{j=1}^{N_s} \left( w_j \, \frac{\sum_{k=1}^{j} Q'_s(k, a_i)}{j} \right) \quad (4) $$
+//! $$ fit_Q(a_i) = \sum_{j=1}^{N_s} \left( w_j \thinspace \frac{\sum_{k=1}^{j} Q^\prime_s(k, a_i)}{j} \right) \quad (4) $$
 //!
-//! * $Q'$ — the regulated table of eqs. (2)–(3), values in $[0, 1]$;
+//! * $Q^\prime $ — the regulated table of eqs. (2)–(3), values in $[0, 1]$;
 //! * $N_s \ge 1$ — the number of states of the Q-table;
 //! * $w_j \ge 0$, $\sum_j w_j = 1$ — the weights, "which decide the ratio of special actions
 //!   to general actions". The inner fraction is the mean of the action's $j$ best states,
@@ -14,16 +14,16 @@
 //!   everywhere). [`WeightScheme`] names the choices; [`weights`] builds $w$.
 //!
 //! With $w \ge 0$ and $\sum w = 1$, $fit_Q(a_i)$ is a convex combination of the action's
-//! top-$j$ means, so it lies between its worst and best $Q'$, in $[0, 1]$, and never falls
-//! when one $Q'$ rises.
+//! top-$j$ means, so it lies between its worst and best $Q^\prime $, in $[0, 1]$, and never falls
+//! when one $Q^\prime $ rises.
 //!
 //! **Sorting** uses the total order [`f64::total_cmp`], descending. Values equal in that
-//! order have the same bits, so how ties are ordered cannot change $Q'_s$ or the result
+//! order have the same bits, so how ties are ordered cannot change $Q^\prime_s$ or the result
 //! (EQ4.R1).
 //!
 //! **Evaluation.** The sum runs over $j$ in order, as written, with the running top-$j$ sum
 //! added up in sorted order; terms with $w_j = 0$ are skipped. That changes no bit: such a
-//! term is $\pm 0$ (when every mean is finite, which holds when $N_s \max|Q'|$ cannot
+//! term is $\pm 0$ (when every mean is finite, which holds when $N_s \max|Q^\prime|$ cannot
 //! overflow; otherwise the terms are all evaluated), and a sum that starts at $+0$ never
 //! becomes $-0$, so adding $\pm 0$ leaves it unchanged. Only the $J$ largest values are
 //! needed, $J$ the last $j$ with $w_j \neq 0$: the column is partially sorted (select the
@@ -42,11 +42,11 @@ use crate::qtable::QTable;
 /// (reasons in `spec/equations.md` §Eq. (4)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum WeightScheme {
-    /// $w = e_1$: $fit_Q(a_i) = \max_s Q'(s, a_i)$, the action's best state.
+    /// $w = e_1$: $fit_Q(a_i) = \max_s Q^\prime(s, a_i)$, the action's best state.
     Special,
-    /// $w = e_{N_s}$: $fit_Q(a_i) = \frac{1}{N_s} \sum_s Q'(s, a_i)$, its mean over states.
+    /// $w = e_{N_s}$: $fit_Q(a_i) = \frac{1}{N_s} \sum_s Q^\prime(s, a_i)$, its mean over states.
     General,
-    /// $w = \text{special}\, e_1 + (1 - \text{special})\, e_{N_s}$, $\text{special} \in [0, 1]$.
+    /// $w = \text{special}\thinspace e_1 + (1 - \text{special})\thinspace e_{N_s}$, $\text{special} \in [0, 1]$.
     Blend {
         /// The share of the special reading, in $[0, 1]$.
         special: f64,

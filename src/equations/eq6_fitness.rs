@@ -3,7 +3,7 @@
 //! $$ fit(a_i) = fit_Q(a_i) + k_f \cdot fit_u(a_i) \quad (6) $$
 //!
 //! * $fit_Q(a_i) \in [0, 1]$ — eq. (4);
-//! * $fit_u(a_i) \in [0, 1]$, $\sum_i fit_u(a_i) \in \{0, 1\}$ — eq. (5);
+//! * $fit_u(a_i) \in [0, 1]$, $\sum_i fit_u(a_i) \in \lbrace 0, 1\rbrace $ — eq. (5);
 //! * $k_f \ge 0$ — "a constant value to determine the rate of $fit_Q$ and $fit_u$".
 //!   Default [`DEFAULT_K_F`].
 //!
@@ -15,7 +15,7 @@
 /// series, while fit_Q still ranks the rest. Reasons in `spec/equations.md` §Eq. (6).
 pub const DEFAULT_K_F: f64 = 1.0;
 
-/// $fit(a_i) = fit_Q(a_i) + k_f\, fit_u(a_i)$ for every action.
+/// $fit(a_i) = fit_Q(a_i) + k_f\thinspace fit_u(a_i)$ for every action.
 ///
 /// Domain: `k_f` finite and $\ge 0$ (`debug_assert!`; validated in the configuration).
 ///

@@ -1,6 +1,6 @@
 //! The interpolation eqs. (1) and (2)–(3) share.
 
-/// $(1 - t)\,a + t\,b$ for $t \in [0, 1]$, rounded so that it is exact at $t = 0$ ($a$),
+/// $(1 - t)\thinspace a + t\thinspace b$ for $t \in [0, 1]$, rounded so that it is exact at $t = 0$ ($a$),
 /// at $t = 1$ ($b$) and when $a = b$, and never leaves $[\min(a, b), \max(a, b)]$.
 ///
 /// This is the scheme of C++20 `std::lerp`. Both eq. (1) (a blend of old value and target)

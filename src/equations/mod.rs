@@ -3,10 +3,10 @@
 //! | module | equation | what |
 //! |---|---|---|
 //! | [`eq1_update`] | (1) | Q-learning, the upper agent's learning dynamics |
-//! | [`eq23_normalise`] | (2)–(3) | regulation of the Q-table to $Q' \in [0, 1]$ |
+//! | [`eq23_normalise`] | (2)–(3) | regulation of the Q-table to $Q^\prime \in [0, 1]$ |
 //! | [`eq4_fit_q`] | (4) | fitness of Q-table, $fit_Q$, with weights $w_j$ |
 //! | [`eq5_fit_u`] | (5) | fitness of frequency of use, $fit_u$ |
-//! | [`eq6_fitness`] | (6) | the gene's fitness, $fit = fit_Q + k_f\, fit_u$ |
+//! | [`eq6_fitness`] | (6) | the gene's fitness, $fit = fit_Q + k_f\thinspace fit_u$ |
 //!
 //! [`fitness_of_table`] chains (2)–(6) the way the generation loop uses them. The
 //! contract — symbols, domains, defaults, edge-case rules and the tests that check them —
