@@ -5,20 +5,18 @@
 //! cargo run --release --example custom_body -- [--seed N] [--generations G] [OUT.csv]
 //! ```
 //!
-//! A body needs two things from you: a [`Body`] (the lower agents: try to reach a desired
+//! The crate guide (`cargo doc --open`, module `guide`) explains every step; in short, a
+//! body needs two things from you: a [`Body`] (the lower agents: try to reach a desired
 //! joint state, answer `Realised` or `Penalty`) and a [`Task`] (reward and goal). The
 //! engine [`Qdsega`] does the rest: the GA picks a few desired states as actions, Q-learning
 //! learns on the closed subset they span, and the fitness (eqs. 2–6) chooses the next ones.
 //! The arm starts straight along the table; swinging it over straight hits the obstacle, so
 //! it has to fold, swing under the obstacle and unfold: a detour the upper agent must find.
 
-use anyhow::Context as _;
-use qdsega::config::Validate;
-use qdsega::engine::{
-    Behaviour, Body, GaParams, GenerationOutcome, GenerationRecord, LearningParams, Levels, MoveResult, Observer,
-    ObserverError, Qdsega, QdsegaParams, Reward, RunState, Task,
-};
-use qdsega::math;
+use std::error::Error;
+
+// Everything a body of your own needs (the crate guide: `cargo doc --open`).
+use qdsega::prelude::*;
 
 /// The target box the tip must reach: x in [−2.6, −1.6], y in [0, 0.8].
 pub const TARGET: [f64; 4] = [-2.6, -1.6, 0.0, 0.8];
@@ -168,7 +166,7 @@ pub struct Outcome {
 }
 
 /// Runs QDSEGA on the arm for `generations` generations from `seed`.
-pub fn run(generations: usize, seed: u64) -> anyhow::Result<Outcome> {
+pub fn run(generations: usize, seed: u64) -> Result<Outcome, Box<dyn Error>> {
     let params = params(generations);
     params.validate()?; // a bad value names its field and allowed range
     let task = ReachBox {
@@ -177,9 +175,7 @@ pub fn run(generations: usize, seed: u64) -> anyhow::Result<Outcome> {
     // Every random draw comes from ChaCha streams of `seed` (`qdsega::rng`): same seed, same run.
     let mut qdsega = Qdsega::new(PlanarArm, task, params, seed);
     qdsega.run(&mut [&mut Log])?;
-    let behaviour = qdsega
-        .final_behaviour()
-        .ok_or_else(|| anyhow::anyhow!("no generation ran"))?;
+    let behaviour = qdsega.final_behaviour().ok_or("no generation ran")?;
     Ok(Outcome {
         records: qdsega.state().records.clone(),
         behaviour,
@@ -198,14 +194,18 @@ pub fn behaviour_csv(b: &Behaviour) -> String {
     out
 }
 
-fn main() -> anyhow::Result<()> {
+fn main() -> Result<(), Box<dyn Error>> {
     let (mut seed, mut generations, mut out) = (100, 30, None);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
-        let mut value = |name: &str| args.next().ok_or_else(|| anyhow::anyhow!("{name} needs a value"));
+        let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
         match a.as_str() {
-            "--seed" => seed = value("--seed")?.parse().context("--seed")?,
-            "--generations" => generations = value("--generations")?.parse().context("--generations")?,
+            "--seed" => seed = value("--seed")?.parse().map_err(|e| format!("--seed: {e}"))?,
+            "--generations" => {
+                generations = value("--generations")?
+                    .parse()
+                    .map_err(|e| format!("--generations: {e}"))?
+            }
             _ => out = Some(std::path::PathBuf::from(a)),
         }
     }
