@@ -27,7 +27,7 @@
 //! | the first population, "structured randomly" | §4.5 | [`GaParams::initial`] ([`InitialPopulation`]), drawn in [`Qdsega::new`] |
 //! | the Q-table of the phenotypes: actions = distinct phenotypes, states = the initial state and the states the actions lead to | §4.7 | [`Space::new`], [`QTable`] |
 //! | the lower agents realise a desired state, or the upper agent is penalised and the trial ends | §4.3 | [`Body::try_move`] → [`MoveResult::Realised`] / [`MoveResult::Penalty`]; [`LearningParams::penalty`] |
-//! | reward and goal | §6.3 | [`Task::reward`] → [`Reward`] (`task` + `shaping`), [`Task::is_goal`] |
+//! | reward and goal (the task's own) | §6.1, §7.1 | [`Task::reward`] → [`Reward`] (`task` + `shaping`), [`Task::is_goal`] |
 //! | Q-learning on the subset, eq. (1) | §4.8 | [`LearningParams`]: `alpha`, `gamma`, `exploration`, `episodes`, `max_steps` |
 //! | fitness of every action, eqs. (2)–(6) | §4.9 | [`LearningParams`]: `p`, `weights`, `k_f`; [`fitness_of_table`] |
 //! | selection and reproduction: the next population | §4.10 | [`GaParams`]: `selection`, `elite`, `crossover`, `mutation_rate`, `mutation`, `keep_greedy`, `immigrants` |
@@ -37,12 +37,15 @@
 //! A state of the Q-table is a level vector too: an action realised from any state leads
 //! to the state of its own levels (position control), so the table has at most one state
 //! more than it has actions. The physical state ([`Body::Physical`]) carries what the
-//! levels do not (velocities, the exterior pose); the learner never sees it, the task does.
+//! levels do not (velocities, the exterior state of §4.2); the upper agent never sees it,
+//! the lower agents and the task do.
 //!
 //! # The equations
 //!
-//! The engine evaluates the paper's six equations and nothing else; each is its own module
-//! of [`equations`](crate::equations), with its edge cases and tests (`spec/equations.md`).
+//! The learning and the fitness are the paper's six equations, each its own module of
+//! [`equations`](crate::equations) with its edge cases and tests (`spec/equations.md`); the
+//! exploration rule and the GA operators, which the paper leaves open ("conventional",
+//! §4.10), are [`LearningParams::exploration`] and the fields of [`GaParams`].
 //!
 //! **Eq. (1), Q-learning** ([`eq1_update`]): after action $a$ in state $s$ led to $s^\prime$
 //! with reward $r$,
@@ -87,9 +90,11 @@
 //! # Which parameters the paper fixes and which are ours
 //!
 //! The paper fixes the algorithm: the loop of Fig. 3, the penalty that ends a trial, and
-//! the form of eqs. (1)–(6). It gives **no numeric value** for any parameter: $\alpha$,
-//! $\gamma$, the exploration, the episodes and their length, the penalty, $p$, the weights
-//! $w_j$, $k_f$, the population, the number of generations and every GA operator are ours.
+//! the form of eqs. (1)–(6), and its robots (link counts, joint levels). It states **no
+//! value** for any parameter of the learner or the GA: $\alpha$, $\gamma$, the exploration,
+//! the episodes and their length, the penalty, $p$, the weights $w_j$, $k_f$, the number of
+//! generations and every GA operator are ours, and the handstand's population of 100 is
+//! our reading of its Q-table size (Fig. 7).
 //! [`LearningParams`] and [`GaParams`] document each field's meaning, range and default;
 //! the defaults and the reason for each are the table *Defaults* of `spec/engine.md` and
 //! the modules of [`equations`](crate::equations) (`DEFAULT_ALPHA`, …). Where our choices
@@ -279,9 +284,10 @@
 //! let done = run.state().records.len();
 //! assert!(done < 30, "stopped early, after {done} generations");
 //!
-//! // Checkpoints: save after every generation (here before generation 4 of 10), keeping
-//! // what the body must keep for the rest of the run to be the same (nothing here: `()`),
-//! // under a tag naming the config and seed, so that a resume refuses another run's file.
+//! // Checkpoints: save after every generation before `until` (here 4: after generations
+//! // 1, 2 and 3 of 10), with what the body must keep for the rest of the run to be the
+//! // same (nothing here: `()`), under a tag naming the config and seed, so that a resume
+//! // refuses another run's file.
 //! let dir = tempfile::tempdir()?;
 //! let path = dir.path().join("checkpoint.ron");
 //! let mut save = Checkpoint::new(&path, "pan-tilt seed 7", 4, |_: &PanTilt| ());
@@ -496,6 +502,7 @@
 //! [`MoveResult::Penalty`]: crate::engine::MoveResult::Penalty
 //! [`LearningParams`]: crate::engine::LearningParams
 //! [`LearningParams::penalty`]: crate::engine::LearningParams::penalty
+//! [`LearningParams::exploration`]: crate::engine::LearningParams::exploration
 //! [`LearningParams::alpha`]: crate::engine::LearningParams::alpha
 //! [`LearningParams::gamma`]: crate::engine::LearningParams::gamma
 //! [`LearningParams::p`]: crate::engine::LearningParams::p
