@@ -3,7 +3,7 @@
 //! penalty.
 //!
 //! The reward is the handstand task's: goal reward 1, potential shaping
-//! $F = k(\gamma\Phi(s') - \Phi(s))$, and a penalty that ends the trial with reward $-1$ and
+//! $F = k(\gamma\Phi(s^\prime) - \Phi(s))$, and a penalty that ends the trial with reward $-1$ and
 //! no shaping term. Shaping is policy-invariant (Ng, Harada & Russell 1999) only if every
 //! terminal transition is shaped alike; the penalty is not, so after $t$ moves a penalty
 //! returns $\gamma^t (k\Phi_t - 1) - k\Phi_0$ while the goal after $T$ moves returns

@@ -5,13 +5,13 @@
 //! An $n$-link arm of the handstand's statics and stepping motors ([`Arm`], [`ArmBody`]) gets
 //! the torque limit
 //!
-//! $$ \tau_{\max}(n) = s \cdot \tfrac12 n^2\, m g l , $$
+//! $$ \tau_{\max}(n) = s \cdot \tfrac12 n^2\thinspace m g l , $$
 //!
 //! the same share $s$ of the straight swing-up's peak torque (the straight horizontal arm
-//! needs $\tau_1 = \tfrac12 n^2\, m g l$) for every $n$. With $s < 1$ the straight swing-up is
+//! needs $\tau_1 = \tfrac12 n^2\thinspace m g l$) for every $n$. With $s < 1$ the straight swing-up is
 //! impossible on every arm. The shipped share $s = 0.8$ is the smallest share with one
 //! decimal that keeps the 2-link handstand solvable: its threshold is
-//! $\sqrt{2.5} \approx 1.581\, m g l$ of the peak $2\, m g l$, a share of 0.79
+//! $\sqrt{2.5} \approx 1.581\thinspace m g l$ of the peak $2\thinspace m g l$, a share of 0.79
 //! ([`crate::handstand::graph::solvable_threshold`]; test
 //! `bodyimage::the_limit_rule_keeps_every_arm_weak_and_the_two_link_arm_solvable`).
 //!

@@ -120,7 +120,7 @@ impl SparseQ {
     }
 
     /// Eq. (1) on $Q(s, a)$; `next = None` is a terminal transition (penalty or goal). The
-    /// maximum over $Q(s', \cdot)$ is read before $Q(s, a)$ is written.
+    /// maximum over $Q(s^\prime, \cdot)$ is read before $Q(s, a)$ is written.
     pub fn update(&mut self, s: u64, a: u64, reward: f64, next: Option<u64>, alpha: f64, gamma: f64) {
         let max_next = next.map(|s2| self.v_max(s2));
         let target = q_target(reward, max_next, gamma);

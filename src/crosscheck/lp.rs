@@ -11,13 +11,13 @@
 //! midpoint and the torques $\tau_i$, $-\tau_{i+1}$:
 //!
 //! $$ F_{i,x} - F_{i+1,x} = 0, \qquad F_{i,y} - F_{i+1,y} = m g, $$
-//! $$ \tau_i - \tau_{i+1} - d_{i,x} F_{i+1,y} + d_{i,y} F_{i+1,x} = \tfrac12 m g\, d_{i,x} $$
+//! $$ \tau_i - \tau_{i+1} - d_{i,x} F_{i+1,y} + d_{i,y} F_{i+1,x} = \tfrac12 m g\thinspace d_{i,x} $$
 //!
 //! (moment balance about joint $i$; $a \times b = a_x b_y - a_y b_x$). The LP is
 //!
 //! $$ \min\ t \quad \text{s.t. the } 3n \text{ equalities above}, \quad \tau_i - t \le 0,\ -\tau_i - t \le 0 \ (i = 1..n), $$
 //!
-//! in Clarabel's form $A x + s = b$, $s \in \{0\}^{3n} \times \mathbb{R}_+^{2n}$, $P = 0$,
+//! in Clarabel's form $A x + s = b$, $s \in \lbrace0\rbrace^{3n} \times \mathbb{R}\_+^{2n}$, $P = 0$,
 //! $q = e_t$. The chain is statically determinate, so the equalities fix every $\tau_i$ and
 //! the optimum is $t^\star = \max_i |\tau_i|$, which must equal
 //! [`Arm::max_abs_torque`](crate::handstand::arm::Arm::max_abs_torque): the two share only the
@@ -33,7 +33,7 @@
 //! `Unresolved("non-finite pose")` without calling the solver.
 //!
 //! * Value agreement ([`T_REL_TOL`]): $|t^\star - \max_i|\tau_i|| \le 10^{-6} \max(\max_i|\tau_i|, mgl)$
-//!   — a relative test with an absolute floor of $10^{-6}\,mgl$ for poses that need almost no
+//!   — a relative test with an absolute floor of $10^{-6}\thinspace mgl$ for poses that need almost no
 //!   torque. Clarabel's $10^{-8}$ tolerances are on scaled residuals; $10^{-6}$ leaves two
 //!   orders of margin.
 //! * Verdict band ([`VERDICT_REL_BAND`]): with $\beta = 10^{-6}\max(\tau_{\max}, mgl)$ the LP
@@ -54,7 +54,7 @@ use crate::handstand::arm::{max_abs, Arm};
 use crate::handstand::graph::{config_count, config_of, GraphError, CHUNK};
 use crate::math;
 
-/// Relative tolerance (with absolute floor $10^{-6}\,mgl$) for LP $t^\star$ vs closed form.
+/// Relative tolerance (with absolute floor $10^{-6}\thinspace mgl$) for LP $t^\star$ vs closed form.
 pub const T_REL_TOL: f64 = 1e-6;
 
 /// Half-width of the verdict band around the limit, relative to $\max(\tau_{\max}, mgl)$.

@@ -2,10 +2,10 @@
 //!
 //! # Formulation
 //!
-//! Write link $k$ (0-based) as $l\,u_k$ with a direction variable $u_k \in \mathbb{R}^2$. The
+//! Write link $k$ (0-based) as $l\thinspace u_k$ with a direction variable $u_k \in \mathbb{R}^2$. The
 //! static torques ([`crate::handstand::arm`]) are linear in $u$,
 //!
-//! $$ \tau_i(u) = \sum_{k \ge i} w_k\, u_{k,x}, \qquad w_k = m g l\,(n - k - \tfrac12), $$
+//! $$ \tau_i(u) = \sum_{k \ge i} w_k\thinspace u_{k,x}, \qquad w_k = m g l\thinspace(n - k - \tfrac12), $$
 //!
 //! and so is the tip, $p_n = l \sum_k u_k$. For a direction $d$ the support value is
 //!
@@ -13,9 +13,9 @@
 //!
 //! with $\varepsilon$ = [`LIMIT_REL_TOL`] (the closed form's acceptance rule, so every pose
 //! it accepts is feasible here). In Clarabel's form $A x + s = b$ with
-//! $x = (u_{0,x}, u_{0,y}, \dots)$: $2n$ rows in $\mathbb{R}_+$ ($\pm\tau_i \le \tau_{\max}$),
+//! $x = (u_{0,x}, u_{0,y}, \dots)$: $2n$ rows in $\mathbb{R}\_+$ ($\pm\tau_i \le \tau_{\max}$),
 //! then for each link a 3-dimensional second-order cone $s = (1, u_{k,x}, u_{k,y})$;
-//! objective $q = -l\,(d, d, \dots, d)$, $P = 0$.
+//! objective $q = -l\thinspace(d, d, \dots, d)$, $P = 0$.
 //!
 //! # A relaxation
 //!
@@ -23,7 +23,7 @@
 //! $\lVert u_k\rVert = 1$ (unit links) is relaxed to $\le 1$, and the joint-range limits
 //! ($\pm 90°$ relative) and the 19-level discretisation are dropped. Every holdable pose
 //! $q$ gives a feasible $u_k = (\cos\theta_k, \sin\theta_k)$, hence $d\cdot p_n(q) \le h(d)$
-//! for every $d$: the tip lies in the polygon $\{p : d_j\cdot p \le h(d_j)\ \forall j\}$
+//! for every $d$: the tip lies in the polygon $\lbrace p : d_j\cdot p \le h(d_j)\ \forall j\rbrace$
 //! ([`inside`]). The problem is always feasible ($u = 0$) and bounded ($\lVert u\rVert\le 1$);
 //! any Clarabel status other than `Solved` is an error naming the direction and status.
 

@@ -3,12 +3,12 @@
 //! # Model
 //!
 //! A planar serial arm of $n$ identical links (length $l$, mass $m$, centre of mass at
-//! mid-link) in a vertical plane with gravity $-g\,\hat y$; the base (joint 1) is fixed at
+//! mid-link) in a vertical plane with gravity $-g\thinspace\hat y$; the base (joint 1) is fixed at
 //! the origin. Joint 1 is measured from the horizontal ($+x$), joints $2..n$ relative to the
 //! previous link, counter-clockwise positive. The absolute angle of link $k$ and the joint
 //! positions are
 //!
-//! $$ \theta_k = \sum_{j \le k} q_j, \qquad p_0 = 0, \quad p_k = p_{k-1} + l\,(\cos\theta_k, \sin\theta_k). $$
+//! $$ \theta_k = \sum_{j \le k} q_j, \qquad p_0 = 0, \quad p_k = p_{k-1} + l\thinspace(\cos\theta_k, \sin\theta_k). $$
 //!
 //! Joint $i$ sits at $p_{i-1}$; link $k$'s centre of mass is $c_k = p_{k-1} + \tfrac{l}{2}(\cos\theta_k, \sin\theta_k)$.
 //!
@@ -18,9 +18,9 @@
 //! hold it still against gravity, **counter-clockwise positive** (the direction of increasing
 //! $q_i$). Moment balance of the outer chain about joint $i$ gives
 //!
-//! $$ \tau_i = \sum_{j \ge i} m g\,(x_{c_j} - x_{p_{i-1}}) = m g l \sum_{k \ge i} \left(n - k + \tfrac12\right) \cos\theta_k , $$
+//! $$ \tau_i = \sum_{j \ge i} m g\thinspace(x_{c_j} - x_{p_{i-1}}) = m g l \sum_{k \ge i} \left(n - k + \tfrac12\right) \cos\theta_k , $$
 //!
-//! which is also $\tau_i = \partial U / \partial q_i$ with $U = \sum_j m g\, y_{c_j}$ (the
+//! which is also $\tau_i = \partial U / \partial q_i$ with $U = \sum_j m g\thinspace y_{c_j}$ (the
 //! generalised force that balances gravity). The second form is a suffix sum, so all $n$
 //! torques cost $O(n)$: $\tau_n = \tfrac12 m g l\cos\theta_n$, $\tau_i = \tau_{i+1} + m g l (n - i + \tfrac12)\cos\theta_i$.
 //! Units: torques are in units of $m g l$ times the configured values (with the default
@@ -53,7 +53,7 @@
 //! Most of a move check's time went into one `cos` per link per sample. The exact samples
 //! sum the joint angles in radians, so their absolute angles are rounded sums that no table
 //! can reproduce bit for bit. Instead, every sample is first screened with a table: in
-//! exact arithmetic link $k$'s absolute angle is $(k+1)\,\text{min} + A\,\delta/M$ degrees
+//! exact arithmetic link $k$'s absolute angle is $(k+1)\thinspace\text{min} + A\thinspace\delta/M$ degrees
 //! for an integer $A \in [0, (k+1) M (L-1)]$ (each joint sits $M \cdot \text{level} \pm r$
 //! substeps up the grid), so its cosine is a table entry, and consecutive samples change
 //! $A$ by a fixed integer between joint stops. The screened torques differ from the exact
@@ -65,7 +65,7 @@
 //! sample is recomputed with the exact formulas, which alone decide and report a blocked
 //! sample. So [`Arm::check_move`] and [`Arm::check_step`] return exactly what the formulas
 //! of [`Arm::move_samples`] and [`Arm::static_torques`] give. On the default arm
-//! $E \approx 4.9 \cdot 10^{-11}\,mgl$, 500 times inside the tie tolerance
+//! $E \approx 4.9 \cdot 10^{-11}\thinspace mgl$, 500 times inside the tie tolerance
 //! ($2.6 \cdot 10^{-8}$ at 25.5), so ties are decided by the table too. The table (9 910
 //! entries for 10 links, 19 levels, $M = 10$) is built once per arm for the first $M$ asked
 //! (see [`Arm::prepare`]); other $M$, levels outside the grid, more than

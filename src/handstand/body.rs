@@ -12,7 +12,7 @@
 //! **Task.** Reach the handstand: the goal is any configuration whose tip height is at least
 //! `goal_height` times the arm's length. The task reward is `goal_reward` on reaching it,
 //! 0 otherwise; the learner also receives the potential-based shaping
-//! $F = k_\Phi\,(\gamma\,\Phi(s') - \Phi(s))$ with $\Phi = (y_\mathrm{tip} + L)/(2L) \in [0, 1]$
+//! $F = k_\Phi\thinspace(\gamma\thinspace\Phi(s^\prime) - \Phi(s))$ with $\Phi = (y_\mathrm{tip} + L)/(2L) \in [0, 1]$
 //! (Ng, Harada & Russell 1999: it leaves the optimal policy unchanged), which the gain does
 //! not count. Tip heights are memoised per configuration (the same formula, computed once).
 

@@ -7,7 +7,7 @@
 //! and within a unit step all moving joints reach their next level together. So every
 //! behaviour passes through a *grid* configuration with $q_1 = 0°$ (the first link
 //! horizontal), and that configuration must be held. Hence the critical limit is at least
-//! $\tau_0 = \min \{\max_i |\tau_i(c)| : c \text{ on the grid}, q_1(c) = 0°\}$.
+//! $\tau_0 = \min \lbrace\max_i |\tau_i(c)| : c \text{ on the grid}, q_1(c) = 0°\rbrace$.
 //! [`lower_bound`] proves a number below $\tau_0$ by dynamic programming from the tip over
 //! (absolute angle of link $i$, interval of achievable $\tau_i$), with $\tau_i$ rounded
 //! outward to buckets of width [`LB_BUCKET`]: the bucket sets over-approximate the

@@ -4,7 +4,7 @@
 //! # Graph
 //!
 //! Nodes are all $L^n$ configurations ($L$ levels, $n$ links; $19^3 = 6859$ for 3 links).
-//! There is an edge $c \to c'$ ($c \ne c'$) iff
+//! There is an edge $c \to c^\prime$ ($c \ne c^\prime$) iff
 //! [`Arm::check_move`]`(c, c', limit, h)` is `Realised` — as in the 10-link task, an action
 //! is any target configuration, reached by one stepping-motor move. Breadth-first search from
 //! the hanging pose gives the fewest moves to every configuration, hence the exact optimum
@@ -23,15 +23,15 @@
 //! # Torque rule for reduced arms
 //!
 //! The 10-link limit is the joint-1 torque of the reference pose "first $k$ links
-//! horizontal, the rest hanging", $\tau(k) = m g l\,k\,(n - k/2)$, with $k = 3$ chosen so that
-//! the straight swing-up (one move, peak $\tfrac12 n^2\,mgl$ at the horizontal) is impossible
+//! horizontal, the rest hanging", $\tau(k) = m g l\thinspace k\thinspace(n - k/2)$, with $k = 3$ chosen so that
+//! the straight swing-up (one move, peak $\tfrac12 n^2\thinspace mgl$ at the horizontal) is impossible
 //! while the task stays solvable. Reduced arms keep the reference family and the fraction of
 //! links: $k = \operatorname{round}(3n/10)$ ([`reduced_k`]), i.e. $k = 1$ for 2–4 links, and
 //! [`reduced_limit`] $= \tau(k)$: 1.5, 2.5, 3.5 $mgl$ on 2, 3, 4 links. For 3 and 4 links this
 //! is also the $k$ the 10-link criterion picks (the smallest $k < n$ that keeps the task
 //! solvable, [`smallest_solvable_k`]; optimum 2 moves on both). On 2 links no integer $k$ meets
 //! the criterion: $k = 1$ is impossible, $k = 2$ trivial; the task is solvable and non-trivial
-//! only for limits in $[\sqrt{2.5}, 2)\,mgl$ ([`solvable_threshold`]). Scaling the limit as
+//! only for limits in $[\sqrt{2.5}, 2)\thinspace mgl$ ([`solvable_threshold`]). Scaling the limit as
 //! the 10-link ratio $25.5/50$ of $\tfrac12 n^2$ instead would make the 3-link task impossible
 //! ($2.295 < 2.5$), so that rule is rejected. Measured sweeps are in `spec/reachable.md`.
 //!
@@ -163,7 +163,7 @@ pub struct ReachableSet {
     pub optimum: Option<usize>,
     /// One optimal sequence of configurations, hanging first, handstand last (empty if none).
     pub optimal_path: Vec<Vec<u8>>,
-    /// Realisable moves $c \to c'$, $c \ne c'$, in the whole graph (if counted).
+    /// Realisable moves $c \to c^\prime$, $c \ne c^\prime$, in the whole graph (if counted).
     pub edges: Option<u64>,
     /// Move tests the BFS made.
     pub moves_checked: u64,
@@ -478,7 +478,7 @@ pub fn sweep_k(arm: &Arm, max_step_deg: f64) -> Result<Vec<(usize, f64, Option<u
 
 /// The 10-link criterion on a reduced arm: the smallest $k < n$ whose first-$k$ limit makes
 /// the handstand reachable (the straight swing-up is then impossible, since its peak
-/// $\tfrac12 n^2\,mgl$ exceeds $\tau(k)$ for $k < n$), with that limit and the BFS optimum;
+/// $\tfrac12 n^2\thinspace mgl$ exceeds $\tau(k)$ for $k < n$), with that limit and the BFS optimum;
 /// `None` if no $k < n$ does (2 links).
 pub fn smallest_solvable_k(arm: &Arm, max_step_deg: f64) -> Result<Option<(usize, f64, usize)>, GraphError> {
     for k in 0..arm.n_links() {

@@ -9,7 +9,7 @@
 //! A *unit step* changes every joint by $-1$, $0$ or $+1$ level. Its samples are the start,
 //! the end and $M - 1$ interior poses, all joints moving together ([`Arm::check_step`]); the
 //! reverse step samples the same poses in reverse order (the interior poses of
-//! $c \to c'$ at $r$ are those of $c' \to c$ at $M - r$), so unit-step feasibility is
+//! $c \to c^\prime$ at $r$ are those of $c^\prime \to c$ at $M - r$), so unit-step feasibility is
 //! symmetric and the unit-step graph is undirected (test `unit_steps_are_reversible`). A
 //! stepping-motor move $a \to b$ is the chain of the unit steps through the grid
 //! configurations at integer path parameter $s$ ([`Arm::move_samples`]); so it is realised iff

@@ -1,7 +1,7 @@
 //! The snake robot as a QDSEGA body and its locomotion task (paper §7, MODEL.md §3).
 //!
 //! **Body.** An action is a vector of desired joint levels; level $k$ of a joint is the
-//! angle $\phi_{\min} + k\,\Delta\phi$. The lower agents ([`execute_move`]) track a ramp
+//! angle $\phi_{\min} + k\thinspace\Delta\phi$. The lower agents ([`execute_move`]) track a ramp
 //! from the current angles to the desired ones for one step time and report the move
 //! realised (every joint within tolerance and at rest) or a penalty.
 //!

@@ -8,7 +8,7 @@
 //! goal over the sequence, the sum of the learning rewards in rest-to-rest execution.
 //!
 //! * **Wave cycles** ([`wave_cycle`], [`wave_search`]): the travelling wave
-//!   $\phi_i(m) = \Delta\phi\,\operatorname{round}\!\big(A \sin(2\pi s m / K + i\delta)\big)$
+//!   $\phi_i(m) = \Delta\phi\thinspace\operatorname{round}\negthinspace\big(A \sin(2\pi s m / K + i\delta)\big)$
 //!   (level units, clamped to the levels), $m = 0, 1, \dots$ the move, $K$ moves per period,
 //!   $A$ the amplitude in levels, $\delta$ the phase offset, $s = \pm 1$ the direction:
 //!   the lateral undulation written in the action set. Each cycle is repeated over the

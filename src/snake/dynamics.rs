@@ -22,9 +22,9 @@
 //! $$ V = A^\top (DD^\top)^{-1} A, \qquad K = A^\top (DD^\top)^{-1} D, $$
 //! $S_\theta = \operatorname{diag}(\sin\theta)$ and $C_\theta = \operatorname{diag}(\cos\theta)$,
 //! the link centres and their velocities are
-//! $$ X = -l K^\top \cos\theta + e\,p_x, \quad Y = -l K^\top \sin\theta + e\,p_y, $$
-//! $$ \dot X = l K^\top S_\theta \dot\theta + e\,\dot p_x, \quad
-//!    \dot Y = -l K^\top C_\theta \dot\theta + e\,\dot p_y . $$
+//! $$ X = -l K^\top \cos\theta + e\thinspace p_x, \quad Y = -l K^\top \sin\theta + e\thinspace p_y, $$
+//! $$ \dot X = l K^\top S_\theta \dot\theta + e\thinspace\dot p_x, \quad
+//!    \dot Y = -l K^\top C_\theta \dot\theta + e\thinspace\dot p_y . $$
 //!
 //! **Friction.** Each link feels a viscous force opposing its velocity, with coefficient
 //! $c_t$ along the link and $c_n$ across it ($c_n > c_t$ makes undulation propel the
@@ -38,8 +38,8 @@
 //! $$ N m \ddot p_x = e^\top f_{R,x}, \qquad N m \ddot p_y = e^\top f_{R,y}, $$
 //! $$ M_\theta = J I_N + m l^2 (S_\theta V S_\theta + C_\theta V C_\theta), \qquad
 //!    W_\theta = m l^2 (S_\theta V C_\theta - C_\theta V S_\theta), $$
-//! with $\dot\theta^2$ taken element-wise. Entry-wise, $(M_\theta)_{ij} = J\delta_{ij} + m l^2
-//! V_{ij}\cos(\theta_i - \theta_j)$ and $(W_\theta)_{ij} = m l^2 V_{ij} \sin(\theta_i -
+//! with $\dot\theta^2$ taken element-wise. Entry-wise, $(M_\theta)\_{ij} = J\delta_{ij} + m l^2
+//! V_{ij}\cos(\theta_i - \theta_j)$ and $(W_\theta)\_{ij} = m l^2 V_{ij} \sin(\theta_i -
 //! \theta_j)$, which is how they are assembled here. $M_\theta$ is symmetric positive definite
 //! ($V \succeq 0$, $J > 0$), so each evaluation solves it by a Cholesky factorisation.
 //!
@@ -58,7 +58,7 @@
 //! Classical fixed-step Runge–Kutta of order 4, the input $u$ held constant over the step
 //! (zero-order hold, as a sampled controller delivers it). See `spec/snake.md` for why the
 //! default step of 1 ms is safe: with the default parameters and the default PD gains of
-//! the lower agents, the stiffest mode of the closed loop has $|\lambda|\,h \approx 0.3$,
+//! the lower agents, the stiffest mode of the closed loop has $|\lambda|\thinspace h \approx 0.3$,
 //! far inside RK4's stability region ($|\lambda h| \lesssim 2.8$ on both axes) and in its
 //! accurate range; friction alone is much slower ($c_n/m = 3\ \mathrm{s}^{-1}$).
 
@@ -143,7 +143,7 @@ impl SnakeState {
     ///
     /// Solves $D\theta = \phi$, $e^\top\theta / N = \bar\theta$:
     /// $\theta_i = \theta_N + \sum_{k \ge i} \phi_k$ and
-    /// $\theta_N = \bar\theta - \frac1N \sum_k k\,\phi_k$.
+    /// $\theta_N = \bar\theta - \frac1N \sum_k k\thinspace\phi_k$.
     pub fn at_rest(phi: &[f64], heading: f64, position: [f64; 2]) -> Self {
         let n = phi.len() + 1;
         let weighted: f64 = phi.iter().enumerate().map(|(k, f)| (k + 1) as f64 * f).sum();

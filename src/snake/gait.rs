@@ -1,7 +1,7 @@
 //! Baseline gait: lateral undulation under the lower agents' PD control.
 //!
 //! The reference of joint $i = 1, \dots, N-1$ is the travelling wave
-//! $$ \phi^{\mathrm{ref}}_i(t) = \operatorname{clip}_{[\phi_{\min}, \phi_{\max}]}
+//! $$ \phi^{\mathrm{ref}}\_i(t) = \operatorname{clip}\_{[\phi_{\min}, \phi_{\max}]}
 //!    \big(\alpha \sin(\omega t + (i-1)\delta)\big), $$
 //! clipped to the joint range the upper agent uses (a parameter). With link 1 the tail,
 //! joint $i+1$ leads joint $i$ by $\delta$, so the wave runs from head to tail and pushes
@@ -150,7 +150,7 @@ pub struct GaitResult {
     pub undulation: Undulation,
     /// Speed toward the goal direction after the transient \[m/s\] (module docs).
     pub speed: f64,
-    /// Largest $|\phi^{\mathrm{ref}}_i - \phi_i|$ over joints and samples after the transient
+    /// Largest $|\phi^{\mathrm{ref}}\_i - \phi_i|$ over joints and samples after the transient
     /// \[rad\].
     pub max_tracking_error: f64,
     /// Root mean square of the same \[rad\].

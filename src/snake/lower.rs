@@ -5,12 +5,12 @@
 //! follow a **reference** that moves from one to the other over the ramp time $T_r$ (the
 //! paper's dotted line in Fig. 9):
 //! $$ \phi^{\mathrm{ref}}(\tau) = \phi^{\mathrm{from}} + \big(\phi^{\mathrm{to}} -
-//!    \phi^{\mathrm{from}}\big)\, r(\tau / T_r), $$
+//!    \phi^{\mathrm{from}}\big)\thinspace r(\tau / T_r), $$
 //! with $r(s) = \tfrac12\big(1 - \cos(\pi s)\big)$ for the cosine ramp (default) or
 //! $r(s) = s$ for the linear one, $s$ clamped to $[0, 1]$ ($T_r = 0$: a step),
 //! and $\tau$ the time since the start of the move. Each joint $i$ is driven by
-//! $$ u_i = \operatorname{sat}_{u_{\max}}\!\big(k_p(\phi^{\mathrm{ref}}_i - \phi_i) - k_d
-//!    \dot\phi_i\big), \qquad \operatorname{sat}_{u_{\max}}(x) = \max(-u_{\max},
+//! $$ u_i = \operatorname{sat}\_{u_{\max}}\negthinspace\big(k_p(\phi^{\mathrm{ref}}\_i - \phi_i) - k_d
+//!    \dot\phi_i\big), \qquad \operatorname{sat}\_{u_{\max}}(x) = \max(-u_{\max},
 //!    \min(u_{\max}, x)), $$
 //! a PD law on the measured joint velocity, **without** reference-velocity feed-forward
 //! (our choice: it is the law whose tracking MODEL.md §3 quotes, and the damping then
@@ -22,7 +22,7 @@
 //! The move lasts exactly `step_time` $T_s$, simulated in $n = \lceil T_s / h_{\max}\rceil$
 //! steps of $h = T_s / n \le$ `dt`. It is **realised** when, at the end of the step
 //! ($\tau = T_s$), every joint is within `angle_tolerance` of its target,
-//! $|\phi_i - \phi^{\mathrm{to}}_i| \le \varepsilon_\phi$, and at rest,
+//! $|\phi_i - \phi^{\mathrm{to}}\_i| \le \varepsilon_\phi$, and at rest,
 //! $|\dot\phi_i| \le \varepsilon_{\dot\phi}$. Its `duration` is then the settling time: the
 //! start of the last unbroken run of samples ($\tau = 0, h, \dots, T_s$) at which that
 //! criterion holds. Otherwise the lower agents return a **penalty** (the incomplete body
@@ -151,7 +151,7 @@ impl LowerAgentParams {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum PenaltyReason {
     /// At the end of the step, joint `joint` (0-based) was `error_rad` = $\phi_i -
-    /// \phi^{\mathrm{to}}_i$ from its target, the largest error and beyond the tolerance.
+    /// \phi^{\mathrm{to}}\_i$ from its target, the largest error and beyond the tolerance.
     NotConverged {
         /// 0-based joint index.
         joint: usize,

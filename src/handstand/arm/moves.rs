@@ -82,7 +82,7 @@ impl Arm {
     }
 
     /// Checks the interior samples $r = 1..M-1$ of one level step that starts at the grid
-    /// configuration `grid` and moves joint $i$ by `dir[i]` $\in \{-1, 0, 1\}$ levels
+    /// configuration `grid` and moves joint $i$ by `dir[i]` $\in \lbrace-1, 0, 1\rbrace$ levels
     /// (missing entries: 0). Returns the first violation `(r, joint, torque)`.
     ///
     /// A move is realised iff every grid configuration along it is held

@@ -15,7 +15,7 @@ pub(super) struct CosTable {
     pub(super) m: usize,
     /// Where link $k$'s entries start in `cos`.
     pub(super) offset: Vec<usize>,
-    /// Link $k$, index $A$: $\cos$ of $(k+1)\,\text{min} + A\,\delta/M$ degrees.
+    /// Link $k$, index $A$: $\cos$ of $(k+1)\thinspace\text{min} + A\thinspace\delta/M$ degrees.
     pub(super) cos: Vec<f64>,
     /// $E$: bound on |screened torque − exact torque| (see [`CosTable::new`]).
     pub(super) err: f64,
@@ -139,7 +139,7 @@ impl CosTable {
     ///
     /// Along the step, link $k$'s exact angle is linear in the path parameter
     /// $\sigma \in [0, 1]$ with slope $D_k \delta$ ($D_k$ = `step[k]`, $\delta$ the level
-    /// step), so $|\tau_i''(\sigma)| \le C_i = \sum_{k \ge i} w_k D_k^2 \delta^2$ and $\tau_i$
+    /// step), so $|\tau_i^{\prime\prime}(\sigma)| \le C_i = \sum_{k \ge i} w_k D_k^2 \delta^2$ and $\tau_i$
     /// stays within $C_i / 8$ of the chord between its ends. If
     /// $\max(|\tilde\tau_i(0)|, |\tilde\tau_i(1)|) + C_i/8 \le$ `fast_bound` for every joint,
     /// every exact sample in between is within the limit (the screened ends are within $E$

@@ -13,9 +13,9 @@
 //! Ordinary least squares of $y = \ln(\text{steps})$ on $x = n$ over every run of a learner
 //! (one point per run): slope $b$ with standard error $\mathrm{se}(b) =
 //! \sqrt{\hat\sigma^2 / S_{xx}}$, $\hat\sigma^2 = \sum r^2/(N - 2)$, and the 95% interval
-//! $b \pm 1.96\,\mathrm{se}$. BI2 compares $D = b_c - k\,b_a$ with
-//! $\mathrm{se}(D) = \sqrt{\mathrm{se}_c^2 + k^2 \mathrm{se}_a^2}$ (independent runs) and
-//! passes iff $D - 1.96\,\mathrm{se}(D) > 0$.
+//! $b \pm 1.96\thinspace\mathrm{se}$. BI2 compares $D = b_c - k\thinspace b_a$ with
+//! $\mathrm{se}(D) = \sqrt{\mathrm{se}\_c^2 + k^2 \mathrm{se}\_a^2}$ (independent runs) and
+//! passes iff $D - 1.96\thinspace\mathrm{se}(D) > 0$.
 //!
 //! The logarithm is [`crate::math::ln`] (pure Rust), so the written numbers do not depend
 //! on a platform's `log`.

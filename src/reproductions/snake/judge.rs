@@ -194,12 +194,19 @@ pub fn seed_claims(r: &SeedResult, c: &SnakeClaims) -> Vec<Claim> {
 /// The row of `baseline.csv`: the best undulation and the figure run against it.
 #[derive(Debug, Serialize, Deserialize)]
 pub struct BaselineRow {
+    /// Amplitude of the best undulation of the grid, degrees.
     pub amplitude_deg: f64,
+    /// Its phase offset between neighbouring joints, degrees.
     pub phase_offset_deg: f64,
+    /// Its angular frequency, rad/s.
     pub frequency_rad_s: f64,
+    /// Its speed toward the goal direction after the transient, m/s.
     pub speed_m_per_s: f64,
+    /// Its largest joint tracking error after the transient, degrees.
     pub max_tracking_error_deg: f64,
+    /// Speed of the figure run's acquired behaviour, re-simulated continuously, m/s.
     pub qdsega_speed_m_per_s: f64,
+    /// That speed as a share of the best undulation's.
     pub qdsega_fraction_of_best: f64,
 }
 
