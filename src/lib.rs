@@ -61,6 +61,9 @@
 //!    bodyimage, each a folder of `config`, `plan`, `judge` and `write`.
 //! 8. **Registry and command line** — [`registry`] (the list of reproductions), [`cli`].
 
+// Every public item says what it is (CI denies warnings, so a missing doc comment fails it).
+#![warn(missing_docs)]
+
 pub mod bodyimage;
 pub mod claims;
 pub mod cli;
