@@ -115,6 +115,17 @@
 //! agent does not know in advance which moves its body can make, it learns that from the
 //! penalties.
 //!
+//! The trait's contract, in short: [`Body::initial`] gives the levels and the physical
+//! state every trial starts from (the two must agree, with one level per joint);
+//! [`Body::try_move`] gets the levels the trial is at, its physical state and the desired
+//! levels (one per joint, each below [`Body::levels`], at most 256 since a level is a
+//! `u8`), and returns the physical state reached or a penalty. For a run to repeat from its
+//! seed, a move may depend only on its arguments and on what the body holds: a body with
+//! noise draws it from a seeded stream of its own ([`rng::stream`]), which a checkpoint
+//! must then keep. [`Task::reward`] gets the physical states before and after a realised
+//! move; its `task` part is what the paper's gain counts ([`GenerationRecord::gain`]), its
+//! `shaping` part only steers the learner. [`Task::is_goal`] ends the trial when it holds.
+//!
 //! The body below is a pan–tilt camera head: two joints of five levels each, whose servos
 //! turn at most two levels per move; asked for more, they refuse. The task is to look at a
 //! target at levels `[4, 4]` from the rest pose `[0, 0]`, which takes two moves at least
@@ -498,6 +509,9 @@
 //! [`Body`]: crate::engine::Body
 //! [`Body::try_move`]: crate::engine::Body::try_move
 //! [`Body::Physical`]: crate::engine::Body::Physical
+//! [`Body::initial`]: crate::engine::Body::initial
+//! [`Body::levels`]: crate::engine::Body::levels
+//! [`GenerationRecord::gain`]: crate::engine::GenerationRecord::gain
 //! [`MoveResult::Realised`]: crate::engine::MoveResult::Realised
 //! [`MoveResult::Penalty`]: crate::engine::MoveResult::Penalty
 //! [`LearningParams`]: crate::engine::LearningParams
