@@ -335,8 +335,10 @@
 //! exactly the files of an unsharded run, and last a manifest `run.ron` with the effective
 //! config, the git commit and the SHA-256 of every output, which `verify` checks before it
 //! re-judges the claims. The runner and the manifest are described in
-//! [`runset`](crate::runset). Your `Cargo.toml` needs `serde` (feature `derive`) for the
-//! config and record types.
+//! [`runset`](crate::runset). A long run can also save itself as it goes: a [`Run`] whose
+//! `checkpointed()` is true is handed a checkpoint path, where a [`Checkpoint`] observer
+//! saves it after every generation and from which `--resume` continues it. Your
+//! `Cargo.toml` needs `serde` (feature `derive`) for the config and record types.
 //!
 //! ```
 //! # use qdsega::prelude::*;
