@@ -119,7 +119,7 @@
 //! state every trial starts from (the two must agree, with one level per joint);
 //! [`Body::try_move`] gets the levels the trial is at, its physical state and the desired
 //! levels (one per joint, each below [`Body::levels`], at most 256 since a level is a
-//! `u8`), and returns the physical state reached or a penalty. For a run to repeat from its
+//! `u8`; [`Qdsega::new`] refuses a body that breaks this), and returns the physical state reached or a penalty. For a run to repeat from its
 //! seed, a move may depend only on its arguments and on what the body holds: a body with
 //! noise draws it from a seeded stream of its own ([`rng::stream`]), which a checkpoint
 //! must then keep. [`Task::reward`] gets the physical states before and after a realised

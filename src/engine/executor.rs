@@ -161,9 +161,27 @@ pub struct Qdsega<B: Body, T: Task<B>> {
 
 impl<B: Body, T: Task<B>> Qdsega<B, T> {
     /// A new run from `seed`: the first population is drawn from the GA stream.
+    ///
+    /// # Panics
+    /// If the body breaks the [`Body`] contract: `levels()` outside 1..=256 (a level is a
+    /// `u8`, so more levels would wrap silently) or an initial state whose length is not
+    /// `n_joints()` or whose levels are not below `levels()`.
     pub fn new(body: B, task: T, params: QdsegaParams, seed: u64) -> Self {
         let mut rng_ga = rng::stream(seed, STREAM_GA);
         let (initial, _) = body.initial();
+        assert!(
+            (1..=256).contains(&body.levels()),
+            "Body::levels() is {}, outside 1..=256: a level is a u8",
+            body.levels()
+        );
+        assert!(
+            initial.len() == body.n_joints() && initial.iter().all(|&l| usize::from(l) < body.levels()),
+            "Body::initial() gives {} levels {:?}; the body has {} joints with levels 0..{}",
+            initial.len(),
+            initial,
+            body.n_joints(),
+            body.levels()
+        );
         let population = ga::initial_population(&params.ga, &initial, body.levels(), &mut rng_ga);
         let state = RunState {
             generation: 0,
@@ -656,5 +674,53 @@ mod tests {
             "goal row updated: {:?}",
             out.q.row(goal_state)
         );
+    }
+
+    /// A body with more levels than a `u8` holds.
+    struct Wide(usize);
+    impl Body for Wide {
+        type Physical = ();
+        fn n_joints(&self) -> usize {
+            1
+        }
+        fn levels(&self) -> usize {
+            self.0
+        }
+        fn initial(&self) -> (Levels, ()) {
+            (vec![0], ())
+        }
+        fn try_move(&mut self, _c: &[u8], _p: &(), _d: &[u8]) -> MoveResult<()> {
+            MoveResult::Realised(())
+        }
+    }
+    impl Task<Wide> for ToTwo {
+        fn reward(&self, _f: &(), _t: &(), _to: &[u8]) -> Reward {
+            Reward {
+                task: 0.0,
+                shaping: 0.0,
+            }
+        }
+        fn is_goal(&self, _levels: &[u8], _p: &()) -> bool {
+            false
+        }
+    }
+
+    #[test]
+    fn a_body_beyond_256_levels_is_refused() {
+        // ENG.R19: 256 levels is the most a level (a u8) holds; 257 would wrap silently.
+        let run = |n| {
+            std::panic::catch_unwind(|| {
+                Qdsega::new(Wide(n), ToTwo, QdsegaParams::default(), 1)
+                    .state
+                    .population
+                    .len()
+            })
+        };
+        assert!(run(256).is_ok());
+        for n in [0, 257, 1000] {
+            let err = run(n).expect_err("refused");
+            let msg = err.downcast_ref::<String>().expect("a formatted message");
+            assert!(msg.contains("outside 1..=256"), "{msg}");
+        }
     }
 }
