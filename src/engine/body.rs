@@ -66,4 +66,11 @@ pub trait Task<B: Body + ?Sized> {
 
     /// Whether the trial has reached the goal (it then ends).
     fn is_goal(&self, levels: &[u8], physical: &B::Physical) -> bool;
+
+    /// A shaping term added to the learner's penalty when a move from `from` (at interior
+    /// state `from_levels`) is penalised. Default 0: the penalty alone, as the paper's
+    /// §4.3 has it (a task may shape every terminal transition alike, audit item 23).
+    fn penalty_shaping(&self, _from: &B::Physical, _from_levels: &[u8]) -> f64 {
+        0.0
+    }
 }

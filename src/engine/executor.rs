@@ -303,7 +303,9 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
                 steps += 1;
                 match self.body.try_move(&space.states[s], &physical, &space.actions[a]) {
                     MoveResult::Penalty => {
-                        eq1_update::update(&mut q, s, a, lp.penalty, None, lp.alpha, lp.gamma);
+                        // `+ 0.0` for a task without penalty shaping: the penalty bit for bit.
+                        let r = lp.penalty + self.task.penalty_shaping(&physical, &space.states[s]);
+                        eq1_update::update(&mut q, s, a, r, None, lp.alpha, lp.gamma);
                         penalties += 1;
                         break;
                     }
