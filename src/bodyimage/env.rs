@@ -144,6 +144,10 @@ impl<B: Body, T: Task<B>> Task<Meter<B>> for Watch<T> {
         self.seen(levels, g);
         g
     }
+
+    fn penalty_shaping(&self, from: &B::Physical, from_levels: &[u8]) -> f64 {
+        self.inner.penalty_shaping(from, from_levels)
+    }
 }
 
 /// Lets the engine use a borrowed watch on a borrowed meter.
@@ -156,6 +160,10 @@ impl<B: Body, T: Task<B>> Task<&mut Meter<B>> for &Watch<T> {
         let g = self.inner.is_goal(levels, physical);
         self.seen(levels, g);
         g
+    }
+
+    fn penalty_shaping(&self, from: &B::Physical, from_levels: &[u8]) -> f64 {
+        self.inner.penalty_shaping(from, from_levels)
     }
 }
 
@@ -234,6 +242,12 @@ impl<B: Body, T: Task<B>> Env<B, T> {
     /// The task's reward for a realised move.
     pub fn reward(&self, from: &B::Physical, to: &B::Physical, to_levels: &[u8]) -> Reward {
         self.task.inner.reward(from, to, to_levels)
+    }
+
+    /// The task's shaping of a penalty from (`from`, `from_levels`) (0 for the shipped
+    /// tasks).
+    pub fn penalty_shaping(&self, from: &B::Physical, from_levels: &[u8]) -> f64 {
+        self.task.inner.penalty_shaping(from, from_levels)
     }
 
     /// The task's goal test, watched.

@@ -16,7 +16,14 @@
 //! * [`tabular`] — tabular Q-learning over an action space: (b) all desired states (body
 //!   image, no structuring) and (c) unit joint steps (no body image);
 //! * [`random`] — (d) random desired states, the floor;
+//! * [`torque`] — (e) the snake with no lower agents: tabular Q-learning over joint torques;
+//! * [`torque_ga`] — (f) the same with QDSEGA's GA structuring its torque actions;
+//! * [`snake`] — the round-2 snake runs: QDSEGA with its PD agents and (e), (f) on N-link
+//!   snakes under one per-N rule;
 //! * [`qdsega`] — (a) QDSEGA as shipped, the engine behind the same trait;
+//! * [`confounds`] — opt-in variants that remove round 1's confounds: (b) exploring with
+//!   QDSEGA's first-population distribution, QDSEGA with a uniform one, every terminal
+//!   transition shaped alike;
 //! * [`diagnosis`] — what the shared reward pays along a known solution, to the goal or
 //!   ending in a penalty part way;
 //! * [`config`] — the pre-registered configuration;
@@ -25,6 +32,7 @@
 //! * [`writers`] — the CSV files and figures.
 
 pub mod config;
+pub mod confounds;
 pub mod diagnosis;
 pub mod env;
 pub mod judge;
@@ -33,8 +41,11 @@ pub mod limit;
 pub mod plan;
 pub mod qdsega;
 pub mod random;
+pub mod snake;
 pub mod sparse;
 pub mod tabular;
+pub mod torque;
+pub mod torque_ga;
 pub mod writers;
 
 pub use config::BodyImageConfig;

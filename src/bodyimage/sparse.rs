@@ -26,6 +26,10 @@ use crate::equations::eq1_update::{q_target, q_update};
 use crate::handstand::body::IntMap;
 use crate::rng::Rng;
 
+/// Draws from a prior before [`SparseQ::explore_greedy_with`] falls back to the uniform
+/// choice among the unvisited actions.
+pub const PRIOR_TRIES: usize = 1000;
+
 /// A Q-value ordered by `f64::total_cmp`.
 #[derive(Debug, Clone, Copy)]
 struct Key(f64);
@@ -152,7 +156,12 @@ impl SparseQ {
         if k < tied.len() as u64 {
             return tied[k as usize];
         }
-        let k = k - tied.len() as u64;
+        self.uniform_unvisited(row, k - tied.len() as u64, rng)
+    }
+
+    /// An unvisited action of `row` uniformly at random (`k` is the uniform index already
+    /// drawn among them, used on a row more than half full).
+    fn uniform_unvisited(&self, row: &Row, k: u64, rng: &mut Rng) -> u64 {
         if 2 * (row.q.len() as u64) <= self.actions {
             // At least half the actions are unvisited: rejection sampling is uniform over
             // them and takes at most two draws on average.
@@ -165,6 +174,34 @@ impl SparseQ {
         }
         // A row more than half full (only on small arms): the k-th unvisited action.
         nth_unvisited(row, k).unwrap_or(0)
+    }
+
+    /// As [`Self::explore_greedy`], but the unvisited action, when the choice falls on one,
+    /// is drawn from `prior` (restricted to the unvisited actions by rejection; after
+    /// [`PRIOR_TRIES`] draws that all hit visited actions, uniformly). The split between
+    /// stored maximal actions and unvisited ones is the same as [`Self::explore_greedy`]'s.
+    pub fn explore_greedy_with(&self, s: u64, rng: &mut Rng, prior: &mut dyn FnMut(&mut Rng) -> u64) -> u64 {
+        let Some(row) = self.rows.get(&s) else {
+            return prior(rng);
+        };
+        let best = self.v_max(s);
+        let tied: Vec<u64> = row.with_value(best).collect();
+        let unvisited = if best == 0.0 {
+            self.actions - row.q.len() as u64
+        } else {
+            0
+        };
+        let k = rng.random_range(0..tied.len() as u64 + unvisited);
+        if k < tied.len() as u64 {
+            return tied[k as usize];
+        }
+        for _ in 0..PRIOR_TRIES {
+            let a = prior(rng);
+            if !row.q.contains_key(&a) {
+                return a;
+            }
+        }
+        self.uniform_unvisited(row, k - tied.len() as u64, rng)
     }
 
     /// The evaluated policy's choice: the lowest action index among the maximal actions.

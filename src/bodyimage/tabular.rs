@@ -149,6 +149,24 @@ impl<S: ActionSpace> Tabular<S> {
 
 impl<S: ActionSpace> Learner for Tabular<S> {
     fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> Outcome {
+        self.learn_exploring(env, seed, None)
+    }
+}
+
+/// Draws one action code from a distribution over the actions (an exploration prior).
+pub type Prior<'a> = &'a mut dyn FnMut(&mut Rng) -> u64;
+
+impl<S: ActionSpace> Tabular<S> {
+    /// Learns as [`Learner::learn`]; with a `prior`, every exploring draw — the ε-random
+    /// action and the choice among the unvisited actions of a greedy tie — comes from it
+    /// instead of the uniform distribution ([`SparseQ::explore_greedy_with`]). Without one
+    /// the draws, and so the run, are exactly [`Learner::learn`]'s.
+    pub fn learn_exploring<B: Body, T: Task<B>>(
+        &self,
+        env: &mut Env<B, T>,
+        seed: u64,
+        mut prior: Option<Prior<'_>>,
+    ) -> Outcome {
         let mut rng: Rng = rng::stream(seed, self.stream);
         let levels = env.body.levels() as u64;
         let mut q = SparseQ::new(self.space.count());
@@ -167,15 +185,28 @@ impl<S: ActionSpace> Learner for Tabular<S> {
                 if env.remaining() == 0 {
                     break;
                 }
-                let a = if rng.random_bool(self.q.epsilon) {
-                    rng.random_range(0..q.actions())
-                } else {
-                    q.explore_greedy(s, &mut rng)
+                let a = match prior.as_mut() {
+                    None => {
+                        if rng.random_bool(self.q.epsilon) {
+                            rng.random_range(0..q.actions())
+                        } else {
+                            q.explore_greedy(s, &mut rng)
+                        }
+                    }
+                    Some(draw) => {
+                        if rng.random_bool(self.q.epsilon) {
+                            draw(&mut rng)
+                        } else {
+                            q.explore_greedy_with(s, &mut rng, &mut **draw)
+                        }
+                    }
                 };
                 self.space.target(&s_levels, a, &mut desired);
                 match env.try_move(&s_levels, &phys, &desired) {
                     MoveResult::Penalty => {
-                        q.update(s, a, self.q.penalty, None, self.q.alpha, self.q.gamma);
+                        // `+ 0.0` for the shipped tasks: the penalty bit for bit.
+                        let r = self.q.penalty + env.penalty_shaping(&phys, &s_levels);
+                        q.update(s, a, r, None, self.q.alpha, self.q.gamma);
                         out.penalties += 1;
                         break;
                     }
