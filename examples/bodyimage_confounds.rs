@@ -16,10 +16,11 @@ use anyhow::bail;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use qdsega::bodyimage::config::{BodyImageConfig, Stage};
-use qdsega::bodyimage::confounds::{run_arm, ArmVariant};
+use qdsega::bodyimage::confounds::ArmVariant;
 use qdsega::bodyimage::learner::LearnerKind;
-use qdsega::bodyimage::plan::{BodyImagePlan, DEFAULT_CONFIG};
+use qdsega::reproductions::bodyimage::config::Stage;
+use qdsega::reproductions::bodyimage::{BodyImageConfig, BodyImagePlan, DEFAULT_CONFIG};
+use qdsega::runset::Run;
 
 /// What to run.
 #[derive(Debug, Deserialize)]
@@ -74,7 +75,7 @@ fn main() -> anyhow::Result<()> {
     let plan = BodyImagePlan::new(base)?;
     let mut runs = Vec::new();
     for name in &cfg.tasks {
-        let Some(task) = plan.cfg.task_index(name) else {
+        let Some(task) = plan.cfg.tasks.iter().position(|t| &t.name == name) else {
             bail!("{config}: no task {name}");
         };
         for &n in &cfg.links {
@@ -93,7 +94,9 @@ fn main() -> anyhow::Result<()> {
         .par_iter()
         .map(|&(task, n, learner, variant, seed)| {
             let t = Instant::now();
-            let r = run_arm(&plan, task, n, learner, seed, variant);
+            let mut run = plan.learner_run(task, n, learner, seed);
+            run.variant = variant;
+            let r = run.run(None).expect("an arm learning run cannot fail");
             Row {
                 variant: variant.label().into(),
                 task: r.task,

@@ -23,7 +23,8 @@ use rand::Rng as _;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use qdsega::bodyimage::snake::{run_one, shipped_snake, SnakeDevConfig, SnakeRunRow};
+use qdsega::bodyimage::snake::{run_one, SnakeDevConfig, SnakeRunRow};
+use qdsega::reproductions::bodyimage::snake::shipped_snake;
 use qdsega::snake::body::{GoalParams, JointLevels};
 use qdsega::snake::dynamics::{SnakeModel, SnakeParams, SnakeState};
 use qdsega::snake::gait::Undulation;
@@ -734,7 +735,8 @@ fn policies(out: &Path) -> anyhow::Result<()> {
 
 /// The learners' development runs of `config` (seeds 100–199 only), one row per run.
 fn learn(config: &Path, out: &Path) -> anyhow::Result<()> {
-    let cfg: SnakeDevConfig = qdsega::config::load(config)?;
+    let mut cfg: SnakeDevConfig = qdsega::config::load(config)?;
+    cfg.base.get_or_insert_with(shipped_snake);
     for &s in &cfg.seeds {
         if !(100..200).contains(&s) {
             bail!(

@@ -6,16 +6,18 @@ use qdsega::bodyimage::confounds::{
     first_population_draw, first_population_prior, uniform_first_population, ArmVariant, TerminalShaped,
 };
 use qdsega::bodyimage::learner::LearnerKind;
-use qdsega::bodyimage::plan::{BodyImagePlan, DEFAULT_CONFIG};
-use qdsega::bodyimage::snake::{run_one, shipped_snake, SnakeDevConfig, SnakeLearner, SnakeRunRow};
+use qdsega::bodyimage::limit;
+use qdsega::bodyimage::snake::{run_one, SnakeDevConfig, SnakeLearner, SnakeRunRow};
 use qdsega::bodyimage::sparse::SparseQ;
 use qdsega::bodyimage::torque::{TorqueLearning, TorqueQ};
 use qdsega::bodyimage::torque_ga::TorqueGa;
-use qdsega::bodyimage::{config::BodyImageConfig, limit};
 use qdsega::engine::{ga, Body, GaParams, InitialPopulation, Levels, MoveResult, Qdsega, QdsegaParams, Reward, Task};
 use qdsega::equations::{eq1_update, fitness_of_table};
 use qdsega::handstand::body::Pose;
 use qdsega::qtable::QTable;
+use qdsega::reproductions::bodyimage::snake::shipped_snake;
+use qdsega::reproductions::bodyimage::{BodyImageConfig, BodyImagePlan, DEFAULT_CONFIG};
+use qdsega::runset::Run;
 use qdsega::snake::body::GoalParams;
 use qdsega::snake::dynamics::{SnakeModel, SnakeParams};
 use qdsega::snake::links::{torque_limit, SnakeSetup};
@@ -390,8 +392,7 @@ fn small_arm_plan() -> BodyImagePlan {
 fn terminal_shaping_telescopes_to_the_start_potential() {
     // BI.R26: with every terminal state at potential 0, the discounted shaping of a trial
     // that ends at the goal and of one that ends in a penalty both sum to −k Φ(s₀); a
-    // non-terminal move is shaped as shipped; the shipped variant of a run equals the plan's
-    // own run (so the variants change nothing else).
+    // non-terminal move is shaped as shipped.
     let plan = small_arm_plan();
     let arm = limit::arm(2);
     let hs = plan.task(0, &arm);
@@ -420,10 +421,16 @@ fn terminal_shaping_telescopes_to_the_start_potential() {
     let penalty = shaped.penalty_shaping(&pose(&path[1]), &path[1]);
     assert!((first + gamma * penalty + start).abs() < 1e-12);
     assert_eq!(Task::penalty_shaping(&hs, &pose(&path[1]), &path[1]), 0.0);
-    for learner in LearnerKind::ALL {
-        let shipped = qdsega::bodyimage::confounds::run_arm(&plan, 0, 2, learner, 100, ArmVariant::Shipped);
-        assert_eq!(shipped, plan.run_one(0, 2, learner, 100), "{learner:?}");
-    }
+    // A shipped run's spec does not name a variant (so it is written as before variants
+    // existed); a variant's row is labelled with it; a variant that does not apply is refused.
+    let shipped = plan.learner_run(0, 2, LearnerKind::BodyImage, 100);
+    assert!(!ron::to_string(&shipped).unwrap().contains("variant"));
+    let mut run = shipped.clone();
+    run.variant = ArmVariant::TerminalShaping;
+    assert!(ron::to_string(&run).unwrap().contains("variant:TerminalShaping"));
+    assert_eq!(run.run(None).unwrap().learner, "body-image/terminal-shaping");
+    run.variant = ArmVariant::QdsegaUniformFirst;
+    assert!(run.run(None).is_err());
 }
 
 /// One joint, three levels: every move is penalised.

@@ -22,22 +22,17 @@
 
 use rand::Rng as _;
 
-use super::env::{Env, Progress};
-use super::learner::{Learner, LearnerKind, Outcome};
-use super::limit;
-use super::plan::BodyImagePlan;
-use super::qdsega::QdsegaLearner;
-use super::random::RandomSearch;
-use super::tabular::{code, DesiredStates, Tabular, UnitSteps};
-use super::writers::{round9, RunRow};
-use crate::engine::{ga, Body, GaParams, InitialPopulation, Levels, QdsegaParams, Reward, Task};
+use super::learner::LearnerKind;
+use super::tabular::code;
+use crate::engine::{ga, GaParams, InitialPopulation, Levels, QdsegaParams, Reward, Task};
 use crate::handstand::body::{ArmBody, Handstand, Pose};
 use crate::rng::Rng;
 
-/// A variant of an arm learner.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+/// A variant of an arm learner (a learning run carries one: `runs::learner::LearnerRun`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
 pub enum ArmVariant {
     /// As shipped.
+    #[default]
     Shipped,
     /// (b) exploring with QDSEGA's first-population distribution.
     BodyImageQdsegaPrior,
@@ -56,6 +51,11 @@ impl ArmVariant {
             Self::QdsegaUniformFirst => "uniform-first",
             Self::TerminalShaping => "terminal-shaping",
         }
+    }
+
+    /// Whether this is the shipped learner (no variant).
+    pub fn is_shipped(&self) -> bool {
+        *self == Self::Shipped
     }
 
     /// Whether the variant applies to `learner`.
@@ -145,132 +145,5 @@ impl Task<ArmBody> for TerminalShaped {
 
     fn penalty_shaping(&self, _from: &Pose, from_levels: &[u8]) -> f64 {
         -self.weight * self.inner.potential(from_levels)
-    }
-}
-
-/// One learning run of `learner` on the `n`-link arm, task `task` of `plan`'s config, as
-/// [`BodyImagePlan::run_one`] runs it but in `variant` (which must apply to the learner).
-///
-/// # Panics
-/// If `variant` does not apply to `learner` (a programming error of the caller).
-pub fn run_arm(
-    plan: &BodyImagePlan,
-    task: usize,
-    n: usize,
-    learner: LearnerKind,
-    seed: u64,
-    variant: ArmVariant,
-) -> RunRow {
-    assert!(variant.applies_to(learner), "{variant:?} does not apply to {learner:?}");
-    let handstand = plan.task(task, &limit::arm(n));
-    if variant == ArmVariant::TerminalShaping {
-        let shaped = TerminalShaped {
-            inner: handstand.clone(),
-            weight: plan.hs.task.shaping,
-        };
-        run_with(plan, task, n, learner, seed, variant, handstand, shaped)
-    } else {
-        run_with(plan, task, n, learner, seed, variant, handstand.clone(), handstand)
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn run_with<T: Task<ArmBody>>(
-    plan: &BodyImagePlan,
-    task: usize,
-    n: usize,
-    learner: LearnerKind,
-    seed: u64,
-    variant: ArmVariant,
-    handstand: Handstand,
-    learned_task: T,
-) -> RunRow {
-    let body = limit::body(n, plan.cfg.limit_share, plan.hs.max_step_deg);
-    let arm = body.arm.clone();
-    let lim = body.limit;
-    let length = n as f64 * arm.params().link_length;
-    let progress: Progress = Box::new(move |l: &[u8]| handstand.tip_height(l) / length);
-    let mut env = Env::new(body, learned_task, progress, plan.cfg.budget);
-    let out = learn(plan, learner, variant, n, arm.levels(), &mut env, seed);
-    let inner = env.body.inner();
-    RunRow {
-        task: plan.cfg.tasks[task].name.clone(),
-        goal_height: plan.cfg.tasks[task].goal_height,
-        n_links: n,
-        limit: round9(lim),
-        learner: learner.label().into(),
-        seed,
-        success: env.first_goal().is_some(),
-        steps_to_success: env.first_goal(),
-        greedy_success: out.greedy_success_at.is_some(),
-        steps_to_greedy: out.greedy_success_at,
-        greedy_moves: out.greedy_moves,
-        steps: env.steps(),
-        eval_moves: env.eval_moves(),
-        episodes: out.episodes,
-        penalties: out.penalties,
-        entries: out.entries,
-        move_checks: inner.visited().len() as u64,
-        moves_asked: inner.asked,
-        generations: out.generations,
-        eval_end: out.last_eval.map(|e| e.end.label().to_owned()),
-        eval_untried: out.last_eval.map(|e| e.untried),
-        best_tip: round9(env.best_progress()),
-    }
-}
-
-fn learn<B: Body, T: Task<B>>(
-    plan: &BodyImagePlan,
-    learner: LearnerKind,
-    variant: ArmVariant,
-    n: usize,
-    levels: usize,
-    env: &mut Env<B, T>,
-    seed: u64,
-) -> Outcome {
-    let q = plan.qparams();
-    let c = &plan.cfg;
-    match (learner, variant) {
-        (LearnerKind::Qdsega, ArmVariant::QdsegaUniformFirst) => QdsegaLearner {
-            params: uniform_first_population(&plan.hs.qdsega),
-        }
-        .learn(env, seed),
-        (LearnerKind::BodyImage, ArmVariant::BodyImageQdsegaPrior) => {
-            let (initial, _) = env.body.initial();
-            let mut prior = first_population_prior(&plan.hs.qdsega.ga, &initial, levels);
-            Tabular {
-                space: DesiredStates { n, levels },
-                q,
-                episode_steps: c.body_image.episode_steps,
-                eval_every: c.eval_every,
-                stream: learner.stream(),
-            }
-            .learn_exploring(env, seed, Some(&mut prior))
-        }
-        (LearnerKind::Qdsega, _) => QdsegaLearner {
-            params: plan.hs.qdsega.clone(),
-        }
-        .learn(env, seed),
-        (LearnerKind::BodyImage, _) => Tabular {
-            space: DesiredStates { n, levels },
-            q,
-            episode_steps: c.body_image.episode_steps,
-            eval_every: c.eval_every,
-            stream: learner.stream(),
-        }
-        .learn(env, seed),
-        (LearnerKind::RawJoints, _) => Tabular {
-            space: UnitSteps { n, levels },
-            q,
-            episode_steps: c.raw_joints.episode_steps,
-            eval_every: c.eval_every,
-            stream: learner.stream(),
-        }
-        .learn(env, seed),
-        (LearnerKind::Random, _) => RandomSearch {
-            episode_steps: c.random.episode_steps,
-            stream: learner.stream(),
-        }
-        .learn(env, seed),
     }
 }

@@ -137,7 +137,8 @@ pub struct SnakeDevConfig {
     pub learners: Vec<SnakeLearner>,
     /// Seeds.
     pub seeds: Vec<u64>,
-    /// The shipped snake set-up every N starts from (`None`: [`shipped_snake`]).
+    /// The snake set-up every N starts from. `None` in a file: the caller fills in the
+    /// shipped snake (`reproductions::bodyimage::snake::shipped_snake`) before any run.
     pub base: Option<SnakeSetup>,
     /// The torque learners' settings.
     pub torque: TorqueSettings,
@@ -203,8 +204,17 @@ impl SnakeDevConfig {
     }
 
     /// The base set-up.
-    pub fn base(&self) -> SnakeSetup {
-        self.base.clone().unwrap_or_else(shipped_snake)
+    ///
+    /// # Errors
+    /// A [`RangeError`] naming `base` when it was not filled in.
+    pub fn base(&self) -> Result<SnakeSetup, RangeError> {
+        self.base.clone().ok_or_else(|| {
+            RangeError::new(
+                "base",
+                "None",
+                "the snake set-up (the shipped snake: filled in by the caller)",
+            )
+        })
     }
 
     /// The torque-driven snake of `setup`: the rule's torque limit, QDSEGA's episode.
@@ -228,20 +238,6 @@ impl SnakeDevConfig {
         }
         l.validate()?;
         Ok(l)
-    }
-}
-
-/// The shipped snake (`reproductions/snake/config.ron`): its robot, lower agents, levels,
-/// execution, goal and upper agent.
-pub fn shipped_snake() -> SnakeSetup {
-    let c = crate::snake::repro::SnakeConfig::default();
-    SnakeSetup {
-        robot: c.robot,
-        lower: c.lower,
-        levels: c.levels,
-        execution: c.execution,
-        goal: c.goal,
-        qdsega: c.qdsega,
     }
 }
 
@@ -301,7 +297,7 @@ pub struct SnakeRunRow {
 /// One run of `learner` on the `n`-link snake with `seed`.
 pub fn run_one(cfg: &SnakeDevConfig, n: usize, learner: SnakeLearner, seed: u64) -> Result<SnakeRunRow, RangeError> {
     cfg.validate()?;
-    let setup = SnakeSetup::for_links(&cfg.base(), n)?;
+    let setup = SnakeSetup::for_links(&cfg.base()?, n)?;
     let episode = setup.episode_seconds();
     let mut row = SnakeRunRow {
         learner: learner.label().to_owned(),

@@ -6,7 +6,5 @@ pub mod dynamics;
 pub mod gait;
 pub mod links;
 pub mod lower;
-pub mod repro;
-pub mod study;
 pub mod torque_env;
 pub mod torque_patterns;
