@@ -485,3 +485,117 @@ fn the_engine_adds_the_tasks_penalty_shaping() {
         assert!(tried.iter().all(|&v| v == expected), "{tried:?}");
     }
 }
+
+mod common;
+
+/// A small round-2 run set: the 2-link arm, 2 development seeds, every variant, every snake
+/// arm on the 3-link snake with a sliver of the budget.
+const SMALL_ROUND2: &str = r#"(links: [2], budget: 2000, stage: Development, dev_seeds: (first: 100, count: 2),
+    tasks: [(name: "handstand", goal_height: 0.95)],
+    claims: (bi3_links: 2, steps_tasks: ["handstand"]),
+    witness: (planner: (max_expansions: 2000), joints: [2], margins: [1.0]),
+    round2: Some((
+        snake_links: [3],
+        snake_arms: [
+            (name: "snake-qdsega", learner: Qdsega),
+            (name: "torque", learner: Torque),
+            (name: "torque-tuned", learner: Torque, alpha: Some(0.02), epsilon: Some(0.1)),
+            (name: "torque-ga", learner: TorqueGa),
+            (name: "torque-random", learner: TorqueRandom),
+        ],
+        torque: (interval: 0.05, dt: 0.005, angle_bins: (count: 3, limit: 90.0), rate_bins: (count: 2, limit: 1.0)),
+        success_progress: 0.1,
+        budget_factor: 0.002,
+        variants: [(BodyImage, BodyImageQdsegaPrior), (Qdsega, QdsegaUniformFirst), (RawJoints, TerminalShaping)],
+        claims: (rate: 0.5, by_links: 9, qdsega: "snake-qdsega", torque: "torque", torque_tuned: "torque-tuned", torque_ga: "torque-ga"),
+    )),
+)"#;
+
+#[test]
+#[ignore = "runs QDSEGA on the 3-link snake for its full 10 generations (about 10 s in release, minutes in a debug build); cargo test --release --test bodyimage_torque -- --ignored round_two"]
+fn round_two_is_wired_verified_and_sharded() {
+    // BI.R28: with a `round2` section, `reproduce bodyimage` writes snake.csv (one row per
+    // snake arm, N and seed, the arm's name in the learner column), snake_summary.csv and the
+    // variants' rows in bodyimage.csv; it judges exactly BI4, BI4-tuned, BI5, BI3-prior and
+    // BI3-uniform; `verify` re-judges them from the files; two shards merge to the whole run.
+    let root = tempfile::tempdir().unwrap();
+    let whole = root.path().join("whole");
+    common::reproduce("bodyimage", &common::options(SMALL_ROUND2, &whole)).unwrap();
+    let dir = whole.join("bodyimage");
+    let snake: Vec<SnakeRunRow> = qdsega::runset::read_csv(&dir.join("snake.csv")).unwrap();
+    assert_eq!(snake.len(), 5 * 2);
+    assert!(snake.iter().all(|r| r.wall_s == 0.0 && r.n_links == 3));
+    assert_eq!(snake.iter().filter(|r| r.learner == "torque-tuned").count(), 2);
+    let rows: Vec<qdsega::runs::learner::LearnerRow> = qdsega::runset::read_csv(&dir.join("bodyimage.csv")).unwrap();
+    for label in [
+        "qdsega",
+        "body-image/qdsega-prior",
+        "qdsega/uniform-first",
+        "raw-joints/terminal-shaping",
+    ] {
+        assert_eq!(rows.iter().filter(|r| r.learner == label).count(), 2, "{label}");
+    }
+    assert!(dir.join("snake_summary.csv").exists());
+    let written = qdsega::claims::read(&dir.join("claims.csv")).unwrap();
+    let ids: Vec<&str> = written.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids, ["BI4", "BI4-tuned", "BI5", "BI3-prior", "BI3-uniform"]);
+    match common::verify("bodyimage", &whole) {
+        qdsega::runset::Verified::Claims(c) => assert_eq!(c, written),
+        qdsega::runset::Verified::Broken(why) => panic!("{why}"),
+    }
+    let shards = common::shards("bodyimage", root.path(), 2, SMALL_ROUND2);
+    let merged = root.path().join("merged");
+    qdsega::cli::merge(&merged, &shards).unwrap();
+    assert_eq!(common::files(&merged.join("bodyimage")), common::files(&dir));
+}
+
+#[test]
+fn the_round_two_config_is_the_pre_registered_one() {
+    // BI.R29: reproductions/bodyimage/variants/round2.ron, laid onto the shipped config,
+    // holds what spec/bodyimage.md *Round 2* registers: held-out seeds 2000–2019, N = 3, 5,
+    // 7, 9, the five snake arms, Δt 0.05 s, 5-ms steps, 3 × ±90° and 2 × ±1 rad/s bins, γ
+    // per second, success at 0.1 m, the full budget, the five variants and the claims'
+    // thresholds; it plans 20 × 4 × 5 snake runs.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/reproductions/bodyimage/variants/round2.ron"
+    ))
+    .unwrap();
+    let cfg: BodyImageConfig = qdsega::config::parse_onto("round2.ron", &text, DEFAULT_CONFIG).unwrap();
+    assert_eq!(cfg.seeds(), (2000..2020).collect::<Vec<u64>>());
+    let r2 = cfg.round2.clone().unwrap();
+    assert_eq!(r2.snake_links, [3, 5, 7, 9]);
+    let arms: Vec<(&str, SnakeLearner, Option<f64>, Option<f64>)> = r2
+        .snake_arms
+        .iter()
+        .map(|a| (a.name.as_str(), a.learner, a.alpha, a.epsilon))
+        .collect();
+    assert_eq!(
+        arms,
+        [
+            ("snake-qdsega", SnakeLearner::Qdsega, None, None),
+            ("torque", SnakeLearner::Torque, None, None),
+            ("torque-tuned", SnakeLearner::Torque, Some(0.02), Some(0.1)),
+            ("torque-ga", SnakeLearner::TorqueGa, None, None),
+            ("torque-random", SnakeLearner::TorqueRandom, None, None),
+        ]
+    );
+    let t = &r2.torque;
+    assert_eq!((t.interval, t.dt), (0.05, 0.005));
+    assert_eq!(
+        (t.angle_bins, t.rate_bins),
+        (Bins { count: 3, limit: 90.0 }, Bins { count: 2, limit: 1.0 })
+    );
+    assert_eq!(t.discount, qdsega::bodyimage::snake::Discount::SamePerSecond);
+    assert_eq!((r2.success_progress, r2.budget_factor), (0.1, 1.0));
+    assert_eq!(r2.variants.len(), 5);
+    assert_eq!((r2.claims.rate, r2.claims.by_links), (0.5, 9));
+    assert_eq!((cfg.claims.bi3_gap, cfg.claims.bi3_links), (0.3, 10));
+    let plan = BodyImagePlan::new(cfg).unwrap();
+    assert_eq!(plan.snake.len(), 20 * 4 * 5);
+    assert_eq!(plan.runs.len(), 7 * 20 * (4 + 5));
+    assert!(plan
+        .snake
+        .specs()
+        .all(|r| r.setup.base == shipped_snake() && r.setup.budget_factor == 1.0));
+}

@@ -14,10 +14,12 @@
 //! | [`snake::WaveRun`], [`snake::PoolBeamRun`] | the best gaits the action set allows | snake |
 //! | [`snake::GaitRun`] | one lateral undulation of the baseline grid | snake |
 //! | [`learner::LearnerRun`] | one learner of the body-image measurement | bodyimage |
+//! | [`snake_learner::SnakeLearnerRun`] | one snake learner of the body-image measurement's round 2 | bodyimage |
 
 pub mod arm;
 pub mod crosscheck;
 pub mod learner;
 pub mod reduced;
 pub mod snake;
+pub mod snake_learner;
 pub mod witness;

@@ -122,6 +122,10 @@ pub struct BodyImageConfig {
     pub stage: Stage,
     /// The claims' thresholds.
     pub claims: Thresholds,
+    /// Round 2 (spec/bodyimage.md, *Round 2*): the snake runs, the arm variants and their
+    /// claims. `None` (the shipped config): round 1 only, not written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub round2: Option<super::round2::Round2Config>,
 }
 
 impl Default for BodyImageConfig {
@@ -151,6 +155,7 @@ impl Default for BodyImageConfig {
             heldout_seeds: SeedRange { first: 1000, count: 20 },
             stage: Stage::Heldout,
             claims: Thresholds::default(),
+            round2: None,
         }
     }
 }
@@ -272,6 +277,10 @@ impl Validate for BodyImageConfig {
             "claims.bi3_links",
             c.bi3_links,
             "one of `links`",
-        )
+        )?;
+        if let Some(r) = &self.round2 {
+            r.validate()?;
+        }
+        Ok(())
     }
 }

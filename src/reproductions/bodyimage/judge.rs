@@ -240,7 +240,27 @@ pub fn claims(cfg: &BodyImageConfig, rows: &[LearnerRow]) -> Vec<Claim> {
 /// The claims again, from `bodyimage.csv` in `dir` alone.
 pub fn rejudge(cfg: &BodyImageConfig, dir: &Path) -> Result<Vec<Claim>, ReproError> {
     let rows: Vec<LearnerRow> = read_csv(&dir.join("bodyimage.csv"))?;
+    if let Some(r2) = &cfg.round2 {
+        let snake: Vec<crate::bodyimage::snake::SnakeRunRow> = read_csv(&dir.join("snake.csv"))?;
+        return Ok(round2_claims(cfg, r2, &rows, &snake));
+    }
     Ok(claims(cfg, &rows))
+}
+
+/// Round 2's claims (a run set with a `round2` section judges only these: round 1's stand
+/// as judged on their own seeds).
+pub fn round2_claims(
+    cfg: &BodyImageConfig,
+    r2: &super::round2::Round2Config,
+    rows: &[LearnerRow],
+    snake: &[crate::bodyimage::snake::SnakeRunRow],
+) -> Vec<Claim> {
+    let seeds = match cfg.stage {
+        super::config::Stage::Heldout => "held-out seeds",
+        super::config::Stage::Development => "DEVELOPMENT seeds (not a verdict)",
+    };
+    let c = &cfg.claims;
+    super::round2::claims(r2, seeds, &c.handstand_task, c.bi3_links, c.bi3_gap, rows, snake)
 }
 
 #[cfg(test)]

@@ -9,12 +9,14 @@
 //! * [`config`] — the pre-registered configuration;
 //! * [`plan`] — the run set;
 //! * [`judge`] — the claims BI1–BI3, from the written rows alone;
+//! * [`round2`] — round 2: the snake runs, the arm variants, their claims;
 //! * [`snake`] — the shipped snake the round-2 snake runs start from;
 //! * [`write`](mod@write) — the CSV files and figures.
 
 pub mod config;
 pub mod judge;
 pub mod plan;
+pub mod round2;
 pub mod snake;
 pub mod write;
 
@@ -61,7 +63,11 @@ impl Reproduction for BodyImageReproduction {
 
 impl Plan for BodyImagePlan {
     fn groups(&self) -> Vec<&dyn Group> {
-        vec![&self.witness, &self.bfs, &self.runs]
+        let mut groups: Vec<&dyn Group> = vec![&self.witness, &self.bfs, &self.runs];
+        if !self.snake.is_empty() {
+            groups.push(&self.snake);
+        }
+        groups
     }
 
     fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {

@@ -3,6 +3,7 @@
 //! seed, one learning run. Every run is seeded from its own spec.
 
 use super::config::BodyImageConfig;
+use super::snake::shipped_snake;
 use crate::bodyimage::confounds::ArmVariant;
 use crate::bodyimage::learner::LearnerKind;
 use crate::bodyimage::limit;
@@ -12,6 +13,7 @@ use crate::handstand::body::{Handstand, TaskParams};
 use crate::reproductions::handstand::config::HandstandConfig;
 use crate::runs::learner::{LearnerRun, LearnerSetup};
 use crate::runs::reduced::BfsRun;
+use crate::runs::snake_learner::{SnakeLearnerRun, SnakeLearnerSetup};
 use crate::runs::witness::WitnessRun;
 use crate::runset::{Order, ReproError, Runs, Shared};
 
@@ -25,8 +27,11 @@ pub struct BodyImagePlan {
     pub witness: Runs<WitnessRun>,
     /// The BFS of each arm of at most `bfs_max_links` links, in `links` order.
     pub bfs: Runs<BfsRun>,
-    /// The learning runs: per task, arm, learner and seed.
+    /// The learning runs: per task, arm, learner and seed; then round 2's variants, per
+    /// task, arm, (learner, variant) and seed.
     pub runs: Runs<LearnerRun>,
+    /// Round 2's snake runs: per snake arm, N and seed (empty without `round2`).
+    pub snake: Runs<SnakeLearnerRun>,
 }
 
 impl BodyImagePlan {
@@ -81,6 +86,7 @@ impl BodyImagePlan {
             witness,
             bfs,
             runs: Runs::new("learning"),
+            snake: Runs::new("snake"),
         };
         let setup = plan.learner_setup();
         let mut runs = Runs::new("learning");
@@ -90,6 +96,43 @@ impl BodyImagePlan {
                 for &learner in &plan.cfg.learners {
                     for &seed in &seeds {
                         runs.push(&mut order, plan.learner_run_on(&setup, task, n, learner, seed));
+                    }
+                }
+            }
+        }
+        if let Some(r2) = plan.cfg.round2.clone() {
+            for task in 0..plan.cfg.tasks.len() {
+                for &n in &plan.cfg.links {
+                    for &(learner, variant) in &r2.variants {
+                        for &seed in &seeds {
+                            let mut run = plan.learner_run_on(&setup, task, n, learner, seed);
+                            run.variant = variant;
+                            runs.push(&mut order, run);
+                        }
+                    }
+                }
+            }
+            let shared = Shared::new(SnakeLearnerSetup {
+                base: shipped_snake(),
+                torque: r2.torque.clone(),
+                success_progress: r2.success_progress,
+                budget_factor: r2.budget_factor,
+            });
+            for arm in &r2.snake_arms {
+                for &n in &r2.snake_links {
+                    for &seed in &seeds {
+                        plan.snake.push(
+                            &mut order,
+                            SnakeLearnerRun {
+                                setup: shared.clone(),
+                                arm: arm.name.clone(),
+                                learner: arm.learner,
+                                alpha: arm.alpha,
+                                epsilon: arm.epsilon,
+                                n_links: n,
+                                seed,
+                            },
+                        );
                     }
                 }
             }

@@ -10,9 +10,11 @@
 use serde::{Deserialize, Serialize};
 
 use super::config::BodyImageConfig;
-use super::judge::{claims, steps_fit, Z95};
+use super::judge::{claims, round2_claims, steps_fit, Z95};
 use super::plan::BodyImagePlan;
+use super::round2;
 use crate::bodyimage::learner::LearnerKind;
+use crate::bodyimage::snake::SnakeRunRow;
 use crate::bodyimage::{diagnosis, limit};
 use crate::claims::Claim;
 use crate::math::log10;
@@ -124,7 +126,13 @@ pub fn write(plan: &BodyImagePlan, records: &Records, out: &mut Sink) -> Result<
             out.text(&name, &svg)?;
         }
     }
-    out.claims(claims(cfg, &rows))
+    let Some(r2) = &cfg.round2 else {
+        return out.claims(claims(cfg, &rows));
+    };
+    let snake: Vec<SnakeRunRow> = records.of(&plan.snake)?.into_iter().map(|r| r.record).collect();
+    out.csv("snake.csv", &snake)?;
+    out.csv("snake_summary.csv", &round2::snake_summary(r2, &snake))?;
+    out.claims(round2_claims(cfg, r2, &rows, &snake))
 }
 
 /// One row of `summary.csv`.
