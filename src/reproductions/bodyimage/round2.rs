@@ -4,7 +4,7 @@
 //! `round2` section of the config (`reproductions/bodyimage/round2/config.ron`); the shipped
 //! config has none, so round 1's run set and files are unchanged.
 //!
-//! * the snake runs ([`SnakeLearnerRun`]) are written to `snake.csv`, one row per arm, N and
+//! * the snake runs ([`SnakeLearnerRun`](crate::runs::snake_learner::SnakeLearnerRun)) are written to `snake.csv`, one row per arm, N and
 //!   seed (their columns differ from `bodyimage.csv`'s), and summarised per (arm, N) in
 //!   `snake_summary.csv`;
 //! * the arm variants ([`ArmVariant`]) are rows of `bodyimage.csv` labelled
