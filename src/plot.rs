@@ -14,6 +14,7 @@
 //! | --- | --- |
 //! | [`two_axis_chart`] | Fig. 7: gain (left axis) and Q-table size (right axis) against generation, with median + IQR bands |
 //! | [`xy_chart`] | any single-axis chart, e.g. success rate against torque limit |
+//! | [`log_y_chart`] | the same with a logarithmic vertical axis (ticks at decades), e.g. steps against links |
 //! | [`panels`] | Fig. 9: one small chart per joint, sharing one legend |
 //! | [`stick_figures`] | Fig. 6: poses of the manipulator at one common scale |
 //! | [`plane`] | Fig. 10: body outlines and CoM path in the plane; also the reachable-tip figure |
@@ -26,7 +27,7 @@ mod layout;
 mod plane;
 mod svg;
 
-pub use charts::{panels, two_axis_chart, xy_chart};
+pub use charts::{log_y_chart, panels, two_axis_chart, xy_chart};
 pub use data::{Axis, Band, Frame, Panel, PlotError, Series, Style, HEIGHT, WIDTH};
 pub use intervals::{interval_chart, IntervalRow};
 pub use plane::{plane, stick_figures};

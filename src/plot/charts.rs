@@ -4,12 +4,15 @@
 use super::data::{check_bands, check_columns, check_series, Axis, Band, Panel, PlotError, Series, HEIGHT, WIDTH};
 use super::layout::{self, Fonts, Plot, Range, VAxis, MAIN_FONTS, PANEL_FONTS};
 use super::svg::{Rect, Svg};
+use crate::math::log10;
 
 /// The data of one vertical axis.
 struct Layer<'a> {
     axis: &'a Axis,
     series: &'a [Series],
     bands: &'a [Band],
+    /// A logarithmic axis ([`log_y_chart`]): values placed by log₁₀, ticks at decades.
+    log: bool,
 }
 
 impl Layer<'_> {
@@ -29,8 +32,62 @@ impl Layer<'_> {
     }
 
     fn range(&self) -> Result<Range, PlotError> {
-        Range::for_axis(self.axis, self.ys())
+        if !self.log {
+            return Range::for_axis(self.axis, self.ys());
+        }
+        // The layer's values are already log₁₀ ([`log_layer`]): whole decades around them.
+        let (lo, hi) = match self.axis.range {
+            Some((lo, hi)) => {
+                let r = Range::for_axis(&Axis::fixed(self.axis.label.clone(), log10(lo), log10(hi)), [])?;
+                (r.lo, r.hi)
+            }
+            None => self
+                .ys()
+                .fold(None, |acc: Option<(f64, f64)>, y| match acc {
+                    None => Some((y, y)),
+                    Some((lo, hi)) => Some((lo.min(y), hi.max(y))),
+                })
+                .unwrap_or((0.0, 1.0)),
+        };
+        let lo = (lo + 1e-9).floor();
+        let hi = (hi - 1e-9).ceil().max(lo + 1.0);
+        Ok(Range { lo, hi })
     }
+}
+
+/// The series and bands of a logarithmic axis in log₁₀ units (every value must be > 0).
+fn log_layer(axis: &Axis, series: &[Series], bands: &[Band]) -> Result<(Vec<Series>, Vec<Band>), PlotError> {
+    let lg = |v: f64| -> Result<f64, PlotError> {
+        if v > 0.0 && v.is_finite() {
+            Ok(log10(v))
+        } else {
+            Err(PlotError::Invalid {
+                what: format!("axis `{}` is logarithmic: value {v} is not finite and > 0", axis.label),
+            })
+        }
+    };
+    let series = series
+        .iter()
+        .map(|s| {
+            let points = s
+                .points
+                .iter()
+                .map(|p| Ok([p[0], lg(p[1])?]))
+                .collect::<Result<_, PlotError>>()?;
+            Ok(Series { points, ..s.clone() })
+        })
+        .collect::<Result<_, PlotError>>()?;
+    let bands = bands
+        .iter()
+        .map(|b| {
+            Ok(Band {
+                lo: b.lo.iter().map(|&v| lg(v)).collect::<Result<_, _>>()?,
+                hi: b.hi.iter().map(|&v| lg(v)).collect::<Result<_, _>>()?,
+                ..b.clone()
+            })
+        })
+        .collect::<Result<_, PlotError>>()?;
+    Ok((series, bands))
 }
 
 /// How a chart's legend is shown.
@@ -62,6 +119,18 @@ impl Chart<'_> {
         } = self;
         let right = right.as_ref();
         left.check()?;
+        let logged;
+        let left = if left.log {
+            logged = log_layer(left.axis, left.series, left.bands)?;
+            &Layer {
+                axis: left.axis,
+                series: &logged.0,
+                bands: &logged.1,
+                log: true,
+            }
+        } else {
+            left
+        };
         if let Some(r) = right {
             r.check()?;
         }
@@ -70,6 +139,7 @@ impl Chart<'_> {
             rect: layout::plot_rect(cell, fonts, true, right.is_some()),
             x: Range::for_axis(x, xs)?,
             y: left.range()?,
+            ylog: left.log,
         };
         let right_axis = match right {
             Some(r) => Some((
@@ -95,7 +165,11 @@ impl Chart<'_> {
         let mut entries = layout::entries(left.series, left.bands, 0, "");
         if let Some((layer, axis)) = &right_axis {
             let first = left.series.len();
-            let rplot = Plot { y: axis.range, ..plot };
+            let rplot = Plot {
+                y: axis.range,
+                ylog: false,
+                ..plot
+            };
             drawn.extend(layout::draw_data(svg, &rplot, layer.series, layer.bands, first));
             entries.extend(layout::entries(layer.series, layer.bands, first, " (right axis)"));
         }
@@ -138,11 +212,13 @@ pub fn two_axis_chart(
             axis: left,
             series: left_series,
             bands: left_bands,
+            log: false,
         },
         right: Some(Layer {
             axis: right,
             series: right_series,
             bands: right_bands,
+            log: false,
         }),
         legend: LegendAt::Inside,
     };
@@ -153,10 +229,37 @@ pub fn two_axis_chart(
 
 /// A single-axis chart of series over optional shaded bands.
 pub fn xy_chart(title: &str, x: &Axis, y: &Axis, series: &[Series], bands: &[Band]) -> Result<String, PlotError> {
+    single_axis_chart(title, x, y, series, bands, false)
+}
+
+/// [`xy_chart`] with a **logarithmic** vertical axis: every value (> 0) is placed by its
+/// log₁₀ ([`crate::math::log10`], pure Rust), the axis spans whole decades (of the data, or
+/// of `y`'s fixed range given in data units) and its ticks sit at the decades, labelled
+/// with their values (`1`, `10`, `100`, …).
+///
+/// # Errors
+/// [`PlotError::Invalid`] naming the axis when a value is not > 0; else as [`xy_chart`].
+pub fn log_y_chart(title: &str, x: &Axis, y: &Axis, series: &[Series], bands: &[Band]) -> Result<String, PlotError> {
+    single_axis_chart(title, x, y, series, bands, true)
+}
+
+fn single_axis_chart(
+    title: &str,
+    x: &Axis,
+    y: &Axis,
+    series: &[Series],
+    bands: &[Band],
+    log: bool,
+) -> Result<String, PlotError> {
     let chart = Chart {
         title,
         x,
-        left: Layer { axis: y, series, bands },
+        left: Layer {
+            axis: y,
+            series,
+            bands,
+            log,
+        },
         right: None,
         legend: LegendAt::Inside,
     };
@@ -213,6 +316,7 @@ pub fn panels(title: &str, panels: &[Panel], columns: usize) -> Result<String, P
                 axis: &p.y,
                 series: &p.series,
                 bands: &[],
+                log: false,
             },
             right: None,
             legend: LegendAt::Outside,
@@ -313,5 +417,25 @@ mod tests {
         let s = line("far", vec![[0.0, 0.0], [1.0, 1.0e200]]);
         let svg = xy_chart("t", &Axis::auto("x"), &Axis::fixed("y", 0.0, 1.0), &[s], &[]).expect("valid chart");
         assert!(svg.len() < 20_000);
+    }
+
+    #[test]
+    fn a_log_axis_places_values_by_log10_with_ticks_at_decades() {
+        // PLOT.LOG: values 3 … 40 000 on a log axis span the decades 1 … 100 000, with one
+        // tick per decade labelled with its value; a value ≤ 0 is refused, naming the axis.
+        let s = [Series::new(
+            "a",
+            vec![[1.0, 3.0], [2.0, 40_000.0]],
+            Style::LineWithCircles,
+        )];
+        let svg = log_y_chart("t", &Axis::auto("x"), &Axis::auto("y"), &s, &[]).unwrap();
+        for label in [">1<", ">10<", ">100<", ">1000<", ">10000<", ">100000<"] {
+            assert!(svg.contains(label), "{label} missing");
+        }
+        let linear = xy_chart("t", &Axis::auto("x"), &Axis::auto("y"), &s, &[]).unwrap();
+        assert_ne!(svg, linear);
+        let bad = [Series::new("a", vec![[1.0, 0.0]], Style::LineWithCircles)];
+        let e = log_y_chart("t", &Axis::auto("x"), &Axis::auto("y"), &bad, &[]).unwrap_err();
+        assert!(e.to_string().contains("axis `y` is logarithmic"), "{e}");
     }
 }

@@ -102,6 +102,8 @@ pub(super) struct Plot {
     pub rect: Rect,
     pub x: Range,
     pub y: Range,
+    /// The left axis is logarithmic: `y` is in log₁₀ units and its ticks are decades.
+    pub ylog: bool,
 }
 
 impl Plot {
@@ -177,6 +179,17 @@ pub(super) fn ticks(range: &Range, target: f64) -> Vec<(f64, String)> {
         }
         mk = smaller_step(mk);
     }
+}
+
+/// The ticks of a logarithmic axis whose `range` is in log₁₀ units: one at every whole
+/// decade k inside it, labelled with the value 10^k (`1`, `10`, `100`, …, `1e6`, `0.1`).
+pub(super) fn decade_ticks(range: &Range) -> Vec<(f64, String)> {
+    let first = (range.lo - 1e-9).ceil() as i32;
+    let last = (range.hi + 1e-9).floor() as i32;
+    (first..=last)
+        .take(100)
+        .map(|k| (f64::from(k), tick_label(pow10(k), (-k).max(0) as usize)))
+        .collect()
 }
 
 /// The ticks of `range` at the step `m·10^k`.
@@ -291,7 +304,11 @@ pub(super) fn axes(svg: &mut Svg, plot: &Plot, x_label: &str, y_label: &str, rig
     let tick_stroke = Stroke::solid(FRAME, 1.0);
     let tick_font = |anchor| Font::new(fonts.tick, anchor);
     let xt = ticks(&plot.x, r.width() / 85.0);
-    let yt = ticks(&plot.y, r.height() / 55.0);
+    let yt = if plot.ylog {
+        decade_ticks(&plot.y)
+    } else {
+        ticks(&plot.y, r.height() / 55.0)
+    };
     for (v, _) in &xt {
         let x = plot.px_x(*v);
         svg.line((x, r.y0), (x, r.y1), &grid);
@@ -334,7 +351,11 @@ pub(super) fn axes(svg: &mut Svg, plot: &Plot, x_label: &str, y_label: &str, rig
     };
     vertical(&yt, &|v| plot.px_y(v), y_label, true);
     if let Some(axis) = right {
-        let rp = Plot { y: axis.range, ..*plot };
+        let rp = Plot {
+            y: axis.range,
+            ylog: false,
+            ..*plot
+        };
         let rt = ticks(&axis.range, r.height() / 55.0);
         vertical(&rt, &|v| rp.px_y(v), axis.label, false);
     }

@@ -60,6 +60,7 @@ pub fn stick_figures(title: &str, frames: &[Frame], columns: usize) -> Result<St
         rect: unit,
         x: xr,
         y: yr,
+        ylog: false,
     };
     for (i, f) in frames.iter().enumerate() {
         let (row, col) = (i / columns, i % columns);
@@ -181,7 +182,12 @@ pub fn plane(
     let rect = layout::plot_rect(&cell, &MAIN_FONTS, true, false);
     let (mut x, mut y) = (Range::auto(all().map(|p| p[0])), Range::auto(all().map(|p| p[1])));
     layout::equal_aspect(&mut x, &mut y, &rect);
-    let plot = Plot { rect, x, y };
+    let plot = Plot {
+        rect,
+        x,
+        y,
+        ylog: false,
+    };
 
     let mut svg = Svg::new(WIDTH, HEIGHT);
     layout::title(&mut svg, &cell, title, MAIN_FONTS.title);

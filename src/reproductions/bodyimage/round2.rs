@@ -6,7 +6,8 @@
 //!
 //! * the snake runs ([`SnakeLearnerRun`](crate::runs::snake_learner::SnakeLearnerRun)) are written to `snake.csv`, one row per arm, N and
 //!   seed (their columns differ from `bodyimage.csv`'s), and summarised per (arm, N) in
-//!   `snake_summary.csv`;
+//!   `snake_summary.csv`, with the figures `snake_success.svg` and `snake_entries.svg`
+//!   (log axis) against N;
 //! * the arm variants ([`ArmVariant`]) are rows of `bodyimage.csv` labelled
 //!   `learner/variant`;
 //! * the claims BI3-prior, BI3-uniform, BI4, BI4-tuned and BI5 are judged from those two
@@ -19,6 +20,7 @@ use crate::bodyimage::learner::LearnerKind;
 use crate::bodyimage::snake::{SnakeLearner, SnakeRunRow, TorqueSettings};
 use crate::claims::Claim;
 use crate::config::{in_closed, require, RangeError, Validate};
+use crate::plot::{self, Axis, Band, PlotError, Series, Style};
 use crate::runs::learner::LearnerRow;
 use crate::stats::{quantile, Rate};
 
@@ -160,6 +162,59 @@ pub struct SnakeSummaryRow {
     entries_median: f64,
     states_median: f64,
     max_torque_nm: Option<f64>,
+}
+
+/// The round-2 figures against N, one line per snake arm: `snake_success.svg` (success
+/// rate, 95% Wilson interval) and `snake_entries.svg` (median Q-table entries, log axis; the
+/// random reference, which stores none, has no line).
+pub fn figures(cfg: &Round2Config, summary: &[SnakeSummaryRow]) -> Result<Vec<(String, String)>, PlotError> {
+    let x = Axis::auto("links N");
+    let (mut success, mut bands, mut entries) = (Vec::new(), Vec::new(), Vec::new());
+    for arm in &cfg.snake_arms {
+        let rows: Vec<&SnakeSummaryRow> = summary.iter().filter(|r| r.learner == arm.name).collect();
+        success.push(Series::new(
+            arm.name.clone(),
+            rows.iter().map(|r| [r.n_links as f64, r.success_rate]).collect(),
+            Style::LineWithCircles,
+        ));
+        bands.push(Band {
+            name: String::new(),
+            x: rows.iter().map(|r| r.n_links as f64).collect(),
+            lo: rows.iter().map(|r| r.success_lo).collect(),
+            hi: rows.iter().map(|r| r.success_hi).collect(),
+        });
+        if arm.learner != SnakeLearner::TorqueRandom {
+            entries.push(Series::new(
+                arm.name.clone(),
+                rows.iter()
+                    .map(|r| [r.n_links as f64, r.entries_median.max(1.0)])
+                    .collect(),
+                Style::LineWithCircles,
+            ));
+        }
+    }
+    Ok(vec![
+        (
+            "snake_success.svg".into(),
+            plot::xy_chart(
+                &format!("snake: progress ≥ {} m in the judged 20 s", cfg.success_progress),
+                &x,
+                &Axis::fixed("success rate (95% Wilson interval)", 0.0, 1.05),
+                &success,
+                &bands,
+            )?,
+        ),
+        (
+            "snake_entries.svg".into(),
+            plot::log_y_chart(
+                "snake: Q-table entries",
+                &x,
+                &Axis::auto("entries (median)"),
+                &entries,
+                &[],
+            )?,
+        ),
+    ])
 }
 
 /// Per (arm, N): rate, medians of progress, speed, entries and states.

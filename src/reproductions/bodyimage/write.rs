@@ -3,9 +3,9 @@
 //! learner), `witness.csv` (per arm: its limit and the fewest moves known), and the
 //! figures `success_<task>.svg`, `steps_<task>.svg`, `entries_<task>.svg`.
 //!
-//! Steps are plotted as log₁₀ values (computed by [`crate::math::log10`], pure Rust)
-//! on a linear axis, so the figure is a log-scale chart whose bytes do not depend on a
-//! platform's `log`.
+//! Steps and entries are plotted on logarithmic axes ([`plot::log_y_chart`]: placed by
+//! [`crate::math::log10`], pure Rust, ticks at the decades), so the figures' bytes do not
+//! depend on a platform's `log`.
 
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +17,6 @@ use crate::bodyimage::learner::LearnerKind;
 use crate::bodyimage::snake::SnakeRunRow;
 use crate::bodyimage::{diagnosis, limit};
 use crate::claims::Claim;
-use crate::math::log10;
 use crate::plot::{self, Axis, Band, Series, Style};
 use crate::runs::learner::LearnerRow;
 use crate::runs::witness::WitnessRecord;
@@ -131,7 +130,11 @@ pub fn write(plan: &BodyImagePlan, records: &Records, out: &mut Sink) -> Result<
     };
     let snake: Vec<SnakeRunRow> = records.of(&plan.snake)?.into_iter().map(|r| r.record).collect();
     out.csv("snake.csv", &snake)?;
-    out.csv("snake_summary.csv", &round2::snake_summary(r2, &snake))?;
+    let snake_summary = round2::snake_summary(r2, &snake);
+    out.csv("snake_summary.csv", &snake_summary)?;
+    for (name, svg) in round2::figures(r2, &snake_summary)? {
+        out.text(&name, &svg)?;
+    }
     out.claims(round2_claims(cfg, r2, &rows, &snake))
 }
 
@@ -298,7 +301,8 @@ pub fn figures(cfg: &BodyImageConfig, task: &str, summary: &[SummaryRow]) -> Res
             lo: rows.iter().map(|r| r.success_lo).collect(),
             hi: rows.iter().map(|r| r.success_hi).collect(),
         });
-        let lg = |v: f64| round9(log10(v.max(1.0)));
+        // Placed by log₁₀ on the figures' log axes; at least 1 so every value is > 0.
+        let lg = |v: f64| v.max(1.0);
         t_series.push(Series::new(
             l.label(),
             rows.iter().map(|r| [r.n_links as f64, lg(r.steps_median)]).collect(),
@@ -339,23 +343,20 @@ pub fn figures(cfg: &BodyImageConfig, task: &str, summary: &[SummaryRow]) -> Res
         ),
         (
             format!("steps_{task}.svg"),
-            plot::xy_chart(
+            plot::log_y_chart(
                 &format!("{task}: steps to first success"),
                 &x,
-                &Axis::auto(format!(
-                    "log10 steps (median, quartiles; failures at {:.2})",
-                    log10(cfg.budget as f64)
-                )),
+                &Axis::auto(format!("steps (median, quartiles; failures at {})", cfg.budget)),
                 &t_series,
                 &t_bands,
             )?,
         ),
         (
             format!("entries_{task}.svg"),
-            plot::xy_chart(
+            plot::log_y_chart(
                 &format!("{task}: Q-table entries stored"),
                 &x,
-                &Axis::auto("log10 entries (median, quartiles)"),
+                &Axis::auto("entries (median, quartiles)"),
                 &e_series,
                 &e_bands,
             )?,
