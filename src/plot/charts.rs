@@ -421,7 +421,7 @@ mod tests {
 
     #[test]
     fn a_log_axis_places_values_by_log10_with_ticks_at_decades() {
-        // PLOT.LOG: values 3 … 40 000 on a log axis span the decades 1 … 100 000, with one
+        // BI.R30: values 3 … 40 000 on a log axis span the decades 1 … 100 000, with one
         // tick per decade labelled with its value; a value ≤ 0 is refused, naming the axis.
         let s = [Series::new(
             "a",
