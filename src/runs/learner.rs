@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::bodyimage::confounds::{first_population_prior, uniform_first_population, ArmVariant, TerminalShaped};
 use crate::bodyimage::env::{Env, Progress};
 use crate::bodyimage::learner::{Learner, LearnerKind, Outcome, QParams};
 use crate::bodyimage::limit;
@@ -14,7 +15,7 @@ use crate::bodyimage::qdsega::QdsegaLearner;
 use crate::bodyimage::random::RandomSearch;
 use crate::bodyimage::tabular::{DesiredStates, Tabular, UnitSteps};
 use crate::engine::{Body, Exploration, QdsegaParams, Task};
-use crate::handstand::body::{Handstand, TaskParams};
+use crate::handstand::body::{ArmBody, Handstand, TaskParams};
 use crate::runset::{ReproError, Run, RunCost, Shared};
 use crate::stats::round9;
 
@@ -52,6 +53,10 @@ pub struct LearnerRun {
     /// Most steps per episode and evaluation rollout ((b)–(d); 0 for QDSEGA, whose
     /// parameters say).
     pub episode_steps: usize,
+    /// The learner's variant ([`crate::bodyimage::confounds`]); the shipped learner is not
+    /// written, so a shipped run's spec is the same as before variants existed.
+    #[serde(default, skip_serializing_if = "ArmVariant::is_shipped")]
+    pub variant: ArmVariant,
 }
 
 impl LearnerRun {
@@ -70,24 +75,34 @@ impl LearnerRun {
         }
     }
 
-    /// Runs the learner on `env`, an arm of `self.n_links` links with `levels` levels.
+    /// Runs the learner on `env`, an arm of `self.n_links` links with `levels` levels, in
+    /// its variant.
     pub fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, levels: usize) -> Outcome {
         let n = self.n_links;
         let (q, seed, stream) = (self.qparams(), self.seed, self.learner.stream());
-        match self.learner {
-            LearnerKind::Qdsega => QdsegaLearner {
+        let tabular_b = Tabular {
+            space: DesiredStates { n, levels },
+            q,
+            episode_steps: self.episode_steps,
+            eval_every: self.setup.eval_every,
+            stream,
+        };
+        match (self.learner, self.variant) {
+            (LearnerKind::Qdsega, ArmVariant::QdsegaUniformFirst) => QdsegaLearner {
+                params: uniform_first_population(&self.setup.qdsega),
+            }
+            .learn(env, seed),
+            (LearnerKind::BodyImage, ArmVariant::BodyImageQdsegaPrior) => {
+                let (initial, _) = env.body.initial();
+                let mut prior = first_population_prior(&self.setup.qdsega.ga, &initial, levels);
+                tabular_b.learn_exploring(env, seed, Some(&mut prior))
+            }
+            (LearnerKind::Qdsega, _) => QdsegaLearner {
                 params: self.setup.qdsega.clone(),
             }
             .learn(env, seed),
-            LearnerKind::BodyImage => Tabular {
-                space: DesiredStates { n, levels },
-                q,
-                episode_steps: self.episode_steps,
-                eval_every: self.setup.eval_every,
-                stream,
-            }
-            .learn(env, seed),
-            LearnerKind::RawJoints => Tabular {
+            (LearnerKind::BodyImage, _) => tabular_b.learn(env, seed),
+            (LearnerKind::RawJoints, _) => Tabular {
                 space: UnitSteps { n, levels },
                 q,
                 episode_steps: self.episode_steps,
@@ -95,37 +110,23 @@ impl LearnerRun {
                 stream,
             }
             .learn(env, seed),
-            LearnerKind::Random => RandomSearch {
+            (LearnerKind::Random, _) => RandomSearch {
                 episode_steps: self.episode_steps,
                 stream,
             }
             .learn(env, seed),
         }
     }
-}
 
-impl Run for LearnerRun {
-    type Record = LearnerRow;
-
-    fn run(&self, _checkpoint: Option<&Path>) -> Result<LearnerRow, ReproError> {
-        let n = self.n_links;
-        let s = &self.setup;
-        let body = limit::body(n, s.limit_share, s.max_step_deg);
-        let arm = body.arm.clone();
-        let lim = body.limit;
-        let handstand = Handstand::new(arm.clone(), self.goal.clone(), s.qdsega.learning.gamma);
-        let length = n as f64 * arm.params().link_length;
-        let watch = handstand.clone();
-        let progress: Progress = Box::new(move |l: &[u8]| watch.tip_height(l) / length);
-        let mut env = Env::new(body, handstand, progress, s.budget);
-        let out = self.learn(&mut env, arm.levels());
+    /// The row of a finished run on `env` (limit `lim`).
+    fn row<T: Task<ArmBody>>(&self, env: &Env<ArmBody, T>, out: &Outcome, lim: f64) -> LearnerRow {
         let inner = env.body.inner();
-        Ok(LearnerRow {
+        LearnerRow {
             task: self.task.clone(),
             goal_height: self.goal.goal_height,
-            n_links: n,
+            n_links: self.n_links,
             limit: round9(lim),
-            learner: self.learner.label().into(),
+            learner: self.label(),
             seed: self.seed,
             success: env.first_goal().is_some(),
             steps_to_success: env.first_goal(),
@@ -143,7 +144,50 @@ impl Run for LearnerRun {
             eval_end: out.last_eval.map(|e| e.end.label().to_owned()),
             eval_untried: out.last_eval.map(|e| e.untried),
             best_tip: round9(env.best_progress()),
-        })
+        }
+    }
+
+    /// The learner's label in `bodyimage.csv`: the learner's, with `/variant` for a variant.
+    pub fn label(&self) -> String {
+        if self.variant.is_shipped() {
+            self.learner.label().to_owned()
+        } else {
+            format!("{}/{}", self.learner.label(), self.variant.label())
+        }
+    }
+}
+
+impl Run for LearnerRun {
+    type Record = LearnerRow;
+
+    fn run(&self, _checkpoint: Option<&Path>) -> Result<LearnerRow, ReproError> {
+        let n = self.n_links;
+        let s = &self.setup;
+        let body = limit::body(n, s.limit_share, s.max_step_deg);
+        let arm = body.arm.clone();
+        let lim = body.limit;
+        let handstand = Handstand::new(arm.clone(), self.goal.clone(), s.qdsega.learning.gamma);
+        let length = n as f64 * arm.params().link_length;
+        let watch = handstand.clone();
+        let progress: Progress = Box::new(move |l: &[u8]| watch.tip_height(l) / length);
+        if !self.variant.applies_to(self.learner) {
+            return Err(ReproError::Other(format!(
+                "{:?} does not apply to {:?}",
+                self.variant, self.learner
+            )));
+        }
+        if self.variant == ArmVariant::TerminalShaping {
+            let shaped = TerminalShaped {
+                inner: handstand,
+                weight: self.goal.shaping,
+            };
+            let mut env = Env::new(body, shaped, progress, s.budget);
+            let out = self.learn(&mut env, arm.levels());
+            return Ok(self.row(&env, &out, lim));
+        }
+        let mut env = Env::new(body, handstand, progress, s.budget);
+        let out = self.learn(&mut env, arm.levels());
+        Ok(self.row(&env, &out, lim))
     }
 
     fn cost(&self) -> RunCost {
