@@ -505,3 +505,229 @@ fn torque_limit_sweep() {
         println!("  random level moves realised, by largest jump: {}", cells.join(", "));
     }
 }
+
+// SN.C15 — Rule (b) `Converged` drops only the velocity bound: for moves that end within
+// the angle tolerance but still moving (short ramps and unlimited torque ring the lowest
+// bending mode), rule
+// (a) returns `NotAtRest` and rule (b) realises the very same trajectory (same end state,
+// bit for bit); a move that ends outside the tolerance is `NotConverged` under both.
+#[test]
+fn converged_realises_a_move_that_still_moves() {
+    use qdsega::snake::lower::Realisation;
+    let mut ringing = 0;
+    for (torque_limit, ramp_time) in [(0.5, 0.2), (1e6, 0.2), (1e6, 0.1)] {
+        for (name, deg) in [
+            ("wave", 30.0),
+            ("end", 45.0),
+            ("wave", 60.0),
+            ("curl", 60.0),
+            ("mid", 60.0),
+            ("end", 90.0),
+        ] {
+            let rest = LowerAgentParams {
+                torque_limit,
+                ramp_time,
+                ..LowerAgentParams::default()
+            };
+            let conv = LowerAgentParams {
+                realisation: Realisation::Converged,
+                ..rest.clone()
+            };
+            let (from, to) = pattern(name, f64::to_radians(deg));
+            let (a, sa) = run(&rest, &from, &to);
+            let (b, sb) = run(&conv, &from, &to);
+            assert_eq!(sa, sb, "the rule must not change the trajectory");
+            match a {
+                MoveOutcome::Penalty {
+                    reason: PenaltyReason::NotAtRest { .. },
+                } => {
+                    ringing += 1;
+                    assert!(b.is_realised(), "{name} {deg}° T_r {ramp_time}: {b:?}");
+                }
+                MoveOutcome::Penalty {
+                    reason: PenaltyReason::NotConverged { .. },
+                } => assert!(!b.is_realised()),
+                MoveOutcome::Realised { duration } => match b {
+                    // Settling within the angle tolerance happens no later than at rest.
+                    MoveOutcome::Realised { duration: d } => assert!(d <= duration),
+                    other => panic!("{other:?}"),
+                },
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+    // Measured: the 45° tail move with a 0.2-s ramp (0.33 rad/s left at 1 s) and the
+    // unlimited 60° curl (0.40 rad/s) ring; the others settle or miss the angle.
+    assert!(ringing >= 2, "only {ringing} moves converged while still moving");
+}
+
+// SN.C16 — Rule (c) `Streamed`: the reference is one curve through the via-points,
+// continuous in value and slope across moves. Three moves carried by `execute_move_from`:
+// each move's first reference sample is the previous target exactly; the slope of the
+// Hermite law just before a via-point equals its slope just after (finite differences of
+// `reference`, ε = 1e-6 s); its end slope is σ times the chord slope. Under rule (a) the
+// same calls give the cosine ramp of SN.C7 and end at rest.
+#[test]
+fn streamed_reference_is_continuous_in_value_and_slope() {
+    use qdsega::snake::lower::{execute_move_from, Realisation, RefPoint};
+    let m = model();
+    let lp = LowerAgentParams {
+        realisation: Realisation::Streamed {
+            tracking_tolerance: f64::to_radians(5.0),
+            via_slope: 0.5,
+        },
+        ..LowerAgentParams::default()
+    };
+    let targets = [
+        vec![0.3, -0.3, 0.3, -0.3],
+        vec![-0.2, 0.4, -0.1, 0.2],
+        vec![0.5, 0.0, -0.4, 0.1],
+    ];
+    let mut s = SnakeState::at_rest(&[0.0; 4], 0.0, [0.0, 0.0]);
+    let mut start = RefPoint::at_rest(&[0.0; 4]);
+    let mut tr = MoveTrace::new(0);
+    let n = lp.n_steps();
+    let eps = 1e-6;
+    let t = lp.step_time;
+    for (k, to) in targets.iter().enumerate() {
+        let rep = execute_move_from(&m, &lp, &mut s, &start, to, k as f64 * t, Some(&mut tr)).expect("valid");
+        #[allow(clippy::needless_range_loop)] // j indexes five parallel vectors
+        for j in 0..4 {
+            assert_eq!(tr.reference[j][k * n], start.value[j], "move {k} joint {j}");
+            let before = (lp.reference(start.value[j], start.slope[j], to[j], t)
+                - lp.reference(start.value[j], start.slope[j], to[j], t - eps))
+                / eps;
+            assert!((before - rep.end.slope[j]).abs() < 1e-4, "{before} {:?}", rep.end);
+            assert!((rep.end.slope[j] - 0.5 * (to[j] - start.value[j]) / t).abs() < 1e-15);
+            if k > 0 {
+                // The slope just after the start is the slope the previous move ended with.
+                let after = (lp.reference(start.value[j], start.slope[j], to[j], eps) - start.value[j]) / eps;
+                assert!((after - start.slope[j]).abs() < 1e-4, "{after} {:?}", start);
+            }
+        }
+        assert_eq!(rep.end.value, *to);
+        start = rep.end;
+    }
+    // Rule (a): the ramp from `from`, at rest at the end, whatever the start's slope.
+    let rest = LowerAgentParams::default();
+    let from = RefPoint {
+        value: vec![0.1; 4],
+        slope: vec![3.0; 4],
+    };
+    let mut tr = MoveTrace::new(0);
+    let mut s = SnakeState::at_rest(&from.value, 0.0, [0.0, 0.0]);
+    let rep = execute_move_from(&m, &rest, &mut s, &from, &targets[0], 0.0, Some(&mut tr)).expect("valid");
+    assert_eq!(rep.end, RefPoint::at_rest(&targets[0]));
+    for (k, &tt) in tr.t.iter().enumerate() {
+        let want = 0.1 + (targets[0][0] - 0.1) * rest.ramp_fraction(tt);
+        assert_eq!(tr.reference[0][k], want);
+    }
+}
+
+// SN.C17 — Rule (c) checks the bound at every sample: a streamed move is realised iff the
+// largest |reference − joint| over all samples τ = 0, h, …, T_s (the trace and the end
+// state) is within `tracking_tolerance`; a `LostTrack` penalty names the first sample
+// beyond it, its worst joint and signed error. Some of these moves end within the bound
+// and are penalised for a sample mid-step. The report's `max_tracking`, `end_error` and
+// `end_speed` are those of the trace and the end state, so the verdict of any tolerance of
+// any rule follows from them.
+#[test]
+fn streamed_bound_is_checked_at_every_sample() {
+    use qdsega::snake::lower::{execute_move_from, Realisation, RefPoint};
+    let m = model();
+    let tol = f64::to_radians(2.0);
+    let lp = LowerAgentParams {
+        realisation: Realisation::Streamed {
+            tracking_tolerance: tol,
+            via_slope: 1.0,
+        },
+        ..LowerAgentParams::default()
+    };
+    let (mut mid_step, mut realised) = (0, 0);
+    for (name, deg) in [
+        ("wave", 20.0),
+        ("wave", 40.0),
+        ("flip", 30.0),
+        ("end", 20.0),
+        ("mid", 30.0),
+        ("curl", 20.0),
+        ("curl", 40.0),
+    ] {
+        for slope in [0.0, 0.4] {
+            let (from, to) = pattern(name, f64::to_radians(deg));
+            let start = RefPoint {
+                value: from.clone(),
+                slope: vec![slope; 4],
+            };
+            let mut s = SnakeState::at_rest(&from, 0.0, [0.0, 0.0]);
+            let mut tr = MoveTrace::new(0);
+            let rep = execute_move_from(&m, &lp, &mut s, &start, &to, 0.0, Some(&mut tr)).expect("valid");
+            let phi = m.joint_angles(&s);
+            let phi_dot = m.joint_velocities(&s);
+            let end_err: Vec<f64> = phi.iter().zip(&to).map(|(p, t)| p - t).collect();
+            let max_end = end_err.iter().fold(0.0_f64, |a, e| a.max(e.abs()));
+            let mut max_all = max_end;
+            let mut first: Option<(usize, usize, f64)> = None;
+            for k in 0..tr.t.len() {
+                let (mut wj, mut we) = (0, 0.0_f64);
+                for j in 0..4 {
+                    let e = tr.actual[j][k] - tr.reference[j][k];
+                    if e.abs() > we.abs() {
+                        (wj, we) = (j, e);
+                    }
+                }
+                max_all = max_all.max(we.abs());
+                if first.is_none() && we.abs() > tol {
+                    first = Some((k, wj, we));
+                }
+            }
+            assert_eq!(rep.max_tracking, max_all);
+            assert_eq!(rep.end_error, max_end);
+            assert_eq!(rep.end_speed, phi_dot.iter().fold(0.0_f64, |a, w| a.max(w.abs())));
+            match (&rep.outcome, first) {
+                (MoveOutcome::Realised { duration }, None) if max_end <= tol => {
+                    realised += 1;
+                    assert_eq!(*duration, lp.step_time);
+                }
+                (
+                    MoveOutcome::Penalty {
+                        reason: PenaltyReason::LostTrack { joint, error_rad, time },
+                    },
+                    Some((k, j, e)),
+                ) => {
+                    assert_eq!((*joint, *error_rad), (j, e));
+                    assert_eq!(*time, tr.t[k]);
+                    mid_step += usize::from(max_end <= tol);
+                }
+                (out, f) => panic!("{name} {deg}° slope {slope}: {out:?} against {f:?}, end {max_end}"),
+            }
+        }
+    }
+    assert!(
+        realised >= 2 && mid_step >= 1,
+        "realised {realised}, penalised mid-step {mid_step}"
+    );
+}
+
+// SN.C18 — The realisation rule is opt-in: the default is rule (a), a config that does not
+// name it reads as rule (a), and the default parameters serialise without the field (so
+// every committed config text and manifest is unchanged); a streamed rule round-trips.
+#[test]
+fn the_rule_is_opt_in_and_serialises_as_before() {
+    use qdsega::snake::lower::Realisation;
+    let lp = LowerAgentParams::default();
+    assert_eq!(lp.realisation, Realisation::Rest);
+    let text = ron::to_string(&lp).expect("serialises");
+    assert!(!text.contains("realisation"), "{text}");
+    let back: LowerAgentParams = ron::from_str("(k_p: 100.0)").expect("parses");
+    assert_eq!(back.realisation, Realisation::Rest);
+    let streamed = LowerAgentParams {
+        realisation: Realisation::Streamed {
+            tracking_tolerance: 0.02,
+            via_slope: 0.5,
+        },
+        ..lp
+    };
+    let text = ron::to_string(&streamed).expect("serialises");
+    assert_eq!(ron::from_str::<LowerAgentParams>(&text).expect("parses"), streamed);
+}

@@ -17,18 +17,45 @@
 //! acts on the absolute joint motion). The torque is computed at the start of every
 //! integration step $h$ and held over it (a sampled controller at $1/h$, zero-order hold).
 //!
-//! # Verdict
+//! # Verdict: the realisation rule
 //!
 //! The move lasts exactly `step_time` $T_s$, simulated in $n = \lceil T_s / h_{\max}\rceil$
-//! steps of $h = T_s / n \le$ `dt`. It is **realised** when, at the end of the step
-//! ($\tau = T_s$), every joint is within `angle_tolerance` of its target,
-//! $|\phi_i - \phi^{\mathrm{to}}_i| \le \varepsilon_\phi$, and at rest,
-//! $|\dot\phi_i| \le \varepsilon_{\dot\phi}$. Its `duration` is then the settling time: the
-//! start of the last unbroken run of samples ($\tau = 0, h, \dots, T_s$) at which that
-//! criterion holds. Otherwise the lower agents return a **penalty** (the incomplete body
-//! image): [`PenaltyReason::NotConverged`] names the joint farthest from its target if
-//! any is outside the tolerance, else [`PenaltyReason::NotAtRest`] names the fastest one;
-//! [`PenaltyReason::Diverged`] reports a state that became non-finite.
+//! steps of $h = T_s / n \le$ `dt`. When it counts as **realised** is a named choice
+//! ([`Realisation`]; the paper says only that each lower agent "controls each joint angle so
+//! that it becomes the desired state", §4.3):
+//!
+//! * (a) [`Realisation::Rest`] (default): at the end of the step ($\tau = T_s$) every joint
+//!   is within `angle_tolerance` of its target, $|\phi_i - \phi^{\mathrm{to}}_i| \le
+//!   \varepsilon_\phi$, and at rest, $|\dot\phi_i| \le \varepsilon_{\dot\phi}$. Its `duration`
+//!   is then the settling time: the start of the last unbroken run of samples
+//!   ($\tau = 0, h, \dots, T_s$) at which that criterion holds.
+//! * (b) [`Realisation::Converged`]: the same without the velocity bound: every joint within
+//!   `angle_tolerance` at $\tau = T_s$ (duration: the start of the last unbroken run of
+//!   samples within it). The reference is the same ramp.
+//! * (c) [`Realisation::Streamed`]: each desired state is a **via-point** of one continuous
+//!   reference. The move's reference is the cubic Hermite segment over the whole step from
+//!   where the reference is now, value $r_0$ and slope $v_0$ ([`RefPoint`], left by the
+//!   previous move), to the via-point $\phi^{\mathrm{to}}$ reached at $\tau = T_s$ with slope
+//!   $v_1 = \sigma\,(\phi^{\mathrm{to}} - r_0)/T_s$ (`via_slope` $\sigma \in [0, 1]$, a share
+//!   of the segment's chord slope, known when the move starts); with $s = \tau/T_s$,
+//!   $\phi^{\mathrm{ref}}(\tau) = h_{00}(s)\,r_0 + h_{10}(s)\,T_s v_0 + h_{01}(s)\,
+//!   \phi^{\mathrm{to}} + h_{11}(s)\,T_s v_1$ with
+//!   $h_{00} = 2s^3 - 3s^2 + 1$, $h_{10} = s^3 - 2s^2 + s$, $h_{01} = 3s^2 - 2s^3$,
+//!   $h_{11} = s^3 - s^2$, so consecutive moves make one reference continuous in value and
+//!   slope. The ramp time and shape do not apply. The move is realised iff the tracking
+//!   error $|\phi^{\mathrm{ref}}_i - \phi_i|$ of every joint stays within
+//!   `tracking_tolerance` at every sample $\tau = 0, h, \dots, T_s$; its duration is $T_s$.
+//!
+//! Otherwise the lower agents return a **penalty** (the incomplete body image):
+//! [`PenaltyReason::NotConverged`] names the joint farthest from its target if any is
+//! outside the tolerance, else (rule (a)) [`PenaltyReason::NotAtRest`] names the fastest
+//! one; under (c) [`PenaltyReason::LostTrack`] names the first sample and joint beyond the
+//! bound; [`PenaltyReason::Diverged`] reports a state that became non-finite.
+//!
+//! Under (a) and (b) the reference starts from `from` with zero slope and ends at rest at
+//! the target, so [`execute_move`] (which takes `from`) is the whole law; under (c) the
+//! reference carries its slope from move to move, so a sequence of moves goes through
+//! [`execute_move_from`], which takes and returns the reference's [`RefPoint`].
 //!
 //! Bad input (wrong lengths, non-finite `from`/`to`/state/`t0`, invalid parameters) is an
 //! error ([`LowerError`]), never a penalty, and leaves the state untouched.
@@ -45,6 +72,63 @@ pub enum Ramp {
     Linear,
     /// $r(s) = (1 - \cos \pi s)/2$: reference velocity zero at both ends.
     Cosine,
+}
+
+/// When the lower agents count a move as realised (module docs, spec/snake.md §3).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub enum Realisation {
+    /// (a) Within `angle_tolerance` and slower than `rest_tolerance` at the end of the step.
+    /// Default (our choice, MODEL.md §3).
+    #[default]
+    Rest,
+    /// (b) Within `angle_tolerance` at the end of the step, no velocity bound.
+    Converged,
+    /// (c) Each desired state is a via-point of one continuous reference; realised iff
+    /// every joint tracks it within `tracking_tolerance` at every sample of the step.
+    Streamed {
+        /// Bound on $|\phi^{\mathrm{ref}}_i - \phi_i|$ at every sample \[rad\] (> 0).
+        tracking_tolerance: f64,
+        /// $\sigma \in [0, 1]$: the reference's slope at a via-point as a share of the
+        /// segment's chord slope (0: it stops at every via-point).
+        via_slope: f64,
+    },
+}
+
+impl Realisation {
+    /// Whether this is the default rule (a) (so configs that do not name a rule serialise
+    /// as before).
+    pub fn is_rest(&self) -> bool {
+        matches!(self, Self::Rest)
+    }
+
+    /// A short name for tables and CSV files: `rest`, `converged`, `streamed`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Self::Rest => "rest",
+            Self::Converged => "converged",
+            Self::Streamed { .. } => "streamed",
+        }
+    }
+}
+
+/// Where a move's reference starts (and the previous one ended): its value and slope per
+/// joint (rad, rad/s).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RefPoint {
+    /// Reference joint angles \[rad\].
+    pub value: Vec<f64>,
+    /// Reference joint rates \[rad/s\].
+    pub slope: Vec<f64>,
+}
+
+impl RefPoint {
+    /// A reference resting at `value`.
+    pub fn at_rest(value: &[f64]) -> Self {
+        Self {
+            value: value.to_vec(),
+            slope: vec![0.0; value.len()],
+        }
+    }
 }
 
 /// Parameters of the lower agents (SI units).
@@ -77,6 +161,10 @@ pub struct LowerAgentParams {
     /// Largest integration (and control) step $h_{\max}$ \[s\] (> 0, ≤ `step_time`).
     /// Default 1 ms (see `spec/snake.md` for why it is safe).
     pub dt: f64,
+    /// When a move counts as realised. Default [`Realisation::Rest`] (left out of the
+    /// serialised config when default, so existing configs and manifests are unchanged).
+    #[serde(skip_serializing_if = "Realisation::is_rest")]
+    pub realisation: Realisation,
 }
 
 impl Default for LowerAgentParams {
@@ -91,6 +179,7 @@ impl Default for LowerAgentParams {
             angle_tolerance: std::f64::consts::PI / 180.0,
             rest_tolerance: 0.1,
             dt: 1e-3,
+            realisation: Realisation::Rest,
         }
     }
 }
@@ -109,6 +198,14 @@ impl Validate for LowerAgentParams {
         positive("rest_tolerance", self.rest_tolerance)?;
         positive("dt", self.dt)?;
         in_closed("dt", self.dt, self.step_time / MAX_STEPS_PER_MOVE, self.step_time)?;
+        if let Realisation::Streamed {
+            tracking_tolerance,
+            via_slope,
+        } = self.realisation
+        {
+            positive("realisation.tracking_tolerance", tracking_tolerance)?;
+            in_closed("realisation.via_slope", via_slope, 0.0, 1.0)?;
+        }
         Ok(())
     }
 }
@@ -139,6 +236,44 @@ impl LowerAgentParams {
         }
     }
 
+    /// The reference of one joint at time `tau` of a move from `r0` (slope `v0`) to `to`
+    /// (module docs: the ramp under (a) and (b), the Hermite segment under (c)).
+    pub fn reference(&self, r0: f64, v0: f64, to: f64, tau: f64) -> f64 {
+        match self.realisation {
+            Realisation::Rest | Realisation::Converged => r0 + (to - r0) * self.ramp_fraction(tau),
+            Realisation::Streamed { via_slope, .. } => {
+                let t = self.step_time;
+                let s = (tau / t).clamp(0.0, 1.0);
+                if s >= 1.0 {
+                    return to;
+                }
+                let (s2, s3) = (s * s, s * s * s);
+                let v1 = via_slope * (to - r0) / t;
+                (2.0 * s3 - 3.0 * s2 + 1.0) * r0
+                    + (s3 - 2.0 * s2 + s) * t * v0
+                    + (3.0 * s2 - 2.0 * s3) * to
+                    + (s3 - s2) * t * v1
+            }
+        }
+    }
+
+    /// Where the reference of a move from `start` to `to` ends: at rest at `to` under (a)
+    /// and (b), at `to` with slope $\sigma(\phi^{\mathrm{to}} - r_0)/T_s$ under (c).
+    pub fn reference_end(&self, start: &RefPoint, to: &[f64]) -> RefPoint {
+        match self.realisation {
+            Realisation::Rest | Realisation::Converged => RefPoint::at_rest(to),
+            Realisation::Streamed { via_slope, .. } => RefPoint {
+                value: to.to_vec(),
+                slope: start
+                    .value
+                    .iter()
+                    .zip(to)
+                    .map(|(r0, t)| via_slope * (t - r0) / self.step_time)
+                    .collect(),
+            },
+        }
+    }
+
     /// The saturated PD torque $\operatorname{sat}(k_p(\phi^{\mathrm{ref}} - \phi) - k_d\dot\phi)$.
     pub fn pd_torque(&self, phi_ref: f64, phi: f64, phi_dot: f64) -> f64 {
         let raw = self.k_p * (phi_ref - phi) - self.k_d * phi_dot;
@@ -165,6 +300,17 @@ pub enum PenaltyReason {
         joint: usize,
         /// Joint velocity \[rad/s\].
         velocity: f64,
+    },
+    /// Rule (c): at time `time` (s since the start of the move, the first sample beyond the
+    /// bound) joint `joint` was `error_rad` = $\phi_i - \phi^{\mathrm{ref}}_i$ from the
+    /// reference, the largest error at that sample.
+    LostTrack {
+        /// 0-based joint index.
+        joint: usize,
+        /// Signed tracking error \[rad\].
+        error_rad: f64,
+        /// Time since the start of the move \[s\].
+        time: f64,
     },
     /// The state became non-finite at time `time` (s since the start of the move).
     Diverged {
@@ -294,10 +440,10 @@ fn check_input(
     Ok(())
 }
 
-/// Whether every joint is within tolerance of `to` and at rest.
+/// Whether every joint is within tolerance of `to` and, under rule (a), at rest.
 fn settled(lp: &LowerAgentParams, phi: &[f64], phi_dot: &[f64], to: &[f64]) -> bool {
     phi.iter().zip(to).all(|(p, t)| (p - t).abs() <= lp.angle_tolerance)
-        && phi_dot.iter().all(|w| w.abs() <= lp.rest_tolerance)
+        && (!lp.realisation.is_rest() || phi_dot.iter().all(|w| w.abs() <= lp.rest_tolerance))
 }
 
 fn fill_joint_angles(s: &SnakeState, phi: &mut [f64], phi_dot: &mut [f64]) {
@@ -312,7 +458,9 @@ fn fill_joint_angles(s: &SnakeState, phi: &mut [f64], phi_dot: &mut [f64]) {
 /// to the end of the step (also on a penalty: the robot has moved). `t0` (s) only labels
 /// the samples appended to `trace`. Deterministic: the same input gives the same bits.
 ///
-/// See the module docs for the control law and the verdict.
+/// The reference starts at `from` with zero slope: the whole law under rules (a) and (b);
+/// under (c) this is the first move of a stream (later ones: [`execute_move_from`]). See
+/// the module docs for the control law and the verdict.
 ///
 /// # Errors
 /// [`LowerError`] for invalid parameters, wrong lengths or non-finite input; `state` is
@@ -324,10 +472,59 @@ pub fn execute_move(
     from: &[f64],
     to: &[f64],
     t0: f64,
-    mut trace: Option<&mut MoveTrace>,
+    trace: Option<&mut MoveTrace>,
 ) -> Result<MoveOutcome, LowerError> {
+    execute_move_from(model, lp, state, &RefPoint::at_rest(from), to, t0, trace).map(|r| r.outcome)
+}
+
+/// What [`execute_move_from`] measured of one move.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MoveReport {
+    /// The verdict under the rule.
+    pub outcome: MoveOutcome,
+    /// Where the reference ended (the next move's start under rule (c)).
+    pub end: RefPoint,
+    /// Largest $|\phi^{\mathrm{ref}}_i - \phi_i|$ over the joints and the samples
+    /// $\tau = 0, h, \dots, T_s$ \[rad\] (NaN after a divergence).
+    pub max_tracking: f64,
+    /// Largest $|\phi_i - \phi^{\mathrm{to}}_i|$ at $\tau = T_s$ \[rad\].
+    pub end_error: f64,
+    /// Largest $|\dot\phi_i|$ at $\tau = T_s$ \[rad/s\].
+    pub end_speed: f64,
+}
+
+/// [`execute_move`] with the reference starting at `start` (value and slope) instead of at
+/// rest at `from`; also reports where the reference ends (the next move's start), the
+/// largest tracking error over the step and the end error and speed (from which the
+/// verdict of every tolerance of the same rule follows, law SN.C17). Under rules (a) and
+/// (b) the start's slope is ignored (their ramp starts at rest) and the end is at rest at
+/// `to`; under (c) the reference is the Hermite segment of the module docs.
+///
+/// # Errors
+/// As [`execute_move`] (`start`'s value and slope are checked as `from`).
+pub fn execute_move_from(
+    model: &SnakeModel,
+    lp: &LowerAgentParams,
+    state: &mut SnakeState,
+    start: &RefPoint,
+    to: &[f64],
+    t0: f64,
+    mut trace: Option<&mut MoveTrace>,
+) -> Result<MoveReport, LowerError> {
+    let from = &start.value[..];
     check_input(model, lp, state, from, to, t0)?;
     let nj = model.n_joints();
+    if start.slope.len() != nj {
+        return Err(LowerError::WrongLength {
+            what: "start.slope",
+            expected: nj,
+            got: start.slope.len(),
+        });
+    }
+    if !start.slope.iter().all(|x| x.is_finite()) {
+        return Err(LowerError::NonFinite { what: "start.slope" });
+    }
+    let end = lp.reference_end(start, to);
     let n_steps = lp.n_steps();
     let h = lp.step();
     let mut ws = model.workspace();
@@ -338,14 +535,44 @@ pub fn execute_move(
     if let Some(tr) = trace.as_deref_mut() {
         tr.ensure_joints(nj);
     }
+    let streamed = match lp.realisation {
+        Realisation::Streamed { tracking_tolerance, .. } => Some(tracking_tolerance),
+        _ => None,
+    };
+    // Rule (c): the first sample at which a joint leaves the bound (time, joint, error).
+    let mut lost: Option<(f64, usize, f64)> = None;
+    let mut max_tracking = 0.0_f64;
+    let mut check_track = |tau: f64, phi: &[f64], phi_ref: &[f64]| {
+        let (joint, error) = worst(phi.iter().zip(phi_ref).map(|(p, r)| p - r));
+        max_tracking = max_tracking.max(error.abs());
+        if let (Some(tol), None) = (streamed, lost) {
+            if error.abs() > tol {
+                lost = Some((tau, joint, error));
+            }
+        }
+    };
+    let reference_at = |tau: f64, out: &mut [f64]| match lp.realisation {
+        Realisation::Rest | Realisation::Converged => {
+            // One ramp fraction for every joint (the law as first written, bit for bit).
+            let r = lp.ramp_fraction(tau);
+            for i in 0..nj {
+                out[i] = from[i] + (to[i] - from[i]) * r;
+            }
+        }
+        Realisation::Streamed { .. } => {
+            for i in 0..nj {
+                out[i] = lp.reference(from[i], start.slope[i], to[i], tau);
+            }
+        }
+    };
     fill_joint_angles(state, &mut phi, &mut phi_dot);
     // Start of the current unbroken run of settled samples, if any.
     let mut settled_since = settled(lp, &phi, &phi_dot, to).then_some(0.0);
     for k in 0..n_steps {
         let tau = k as f64 * h;
-        let r = lp.ramp_fraction(tau);
+        reference_at(tau, &mut phi_ref);
+        check_track(tau, &phi, &phi_ref);
         for i in 0..nj {
-            phi_ref[i] = from[i] + (to[i] - from[i]) * r;
             u[i] = lp.pd_torque(phi_ref[i], phi[i], phi_dot[i]);
         }
         if let Some(tr) = trace.as_deref_mut() {
@@ -362,10 +589,16 @@ pub fn execute_move(
         }
         model.rk4_step_in(&mut ws, state, &u, h);
         if !state.is_finite() {
-            return Ok(MoveOutcome::Penalty {
-                reason: PenaltyReason::Diverged {
-                    time: (k + 1) as f64 * h,
+            return Ok(MoveReport {
+                outcome: MoveOutcome::Penalty {
+                    reason: PenaltyReason::Diverged {
+                        time: (k + 1) as f64 * h,
+                    },
                 },
+                end,
+                max_tracking: f64::NAN,
+                end_error: f64::NAN,
+                end_speed: f64::NAN,
             });
         }
         fill_joint_angles(state, &mut phi, &mut phi_dot);
@@ -375,28 +608,48 @@ pub fn execute_move(
             settled_since = None;
         }
     }
-    if let Some(duration) = settled_since {
-        return Ok(MoveOutcome::Realised { duration });
-    }
-    let worst = |v: &[f64]| {
-        v.iter().enumerate().fold((0, 0.0_f64), |(bi, bv), (i, &x)| {
-            // First index wins ties: a documented, order-independent rule.
+    // The last sample, τ = T_s, where every rule's reference is at `to`.
+    check_track(lp.step_time, &phi, to);
+    let errors: Vec<f64> = phi.iter().zip(to).map(|(p, t)| p - t).collect();
+    let (joint, error_rad) = worst(errors.iter().copied());
+    let outcome = match (streamed, lost, settled_since) {
+        (Some(_), None, _) => MoveOutcome::Realised { duration: lp.step_time },
+        (Some(_), Some((time, joint, error_rad)), _) => MoveOutcome::Penalty {
+            reason: PenaltyReason::LostTrack { joint, error_rad, time },
+        },
+        (None, _, Some(duration)) => MoveOutcome::Realised { duration },
+        (None, _, None) if error_rad.abs() > lp.angle_tolerance => MoveOutcome::Penalty {
+            reason: PenaltyReason::NotConverged { joint, error_rad },
+        },
+        (None, _, None) => {
+            let (joint, velocity) = worst(phi_dot.iter().copied());
+            MoveOutcome::Penalty {
+                reason: PenaltyReason::NotAtRest { joint, velocity },
+            }
+        }
+    };
+    Ok(MoveReport {
+        outcome,
+        end,
+        max_tracking,
+        end_error: error_rad.abs(),
+        end_speed: worst(phi_dot.iter().copied()).1.abs(),
+    })
+}
+
+/// The index and value of the largest |x| (first index on ties: a documented,
+/// order-independent rule); (0, 0) when empty.
+fn worst(v: impl Iterator<Item = f64>) -> (usize, f64) {
+    v.enumerate().fold(
+        (0, 0.0_f64),
+        |(bi, bv), (i, x)| {
             if x.abs() > bv.abs() {
                 (i, x)
             } else {
                 (bi, bv)
             }
-        })
-    };
-    let errors: Vec<f64> = phi.iter().zip(to).map(|(p, t)| p - t).collect();
-    let (joint, error_rad) = worst(&errors);
-    let reason = if error_rad.abs() > lp.angle_tolerance {
-        PenaltyReason::NotConverged { joint, error_rad }
-    } else {
-        let (joint, velocity) = worst(&phi_dot);
-        PenaltyReason::NotAtRest { joint, velocity }
-    };
-    Ok(MoveOutcome::Penalty { reason })
+        },
+    )
 }
 
 #[cfg(test)]
@@ -451,7 +704,8 @@ mod tests {
         assert!((lp.pd_torque(0.001, 0.0, 0.05) - 0.05).abs() < 1e-15);
     }
 
-    /// SN.C14 — Out-of-range lower-agent parameters (and NaN) are rejected.
+    /// SN.C14 — Out-of-range lower-agent parameters (and NaN) are rejected, the streamed
+    /// rule's bound (> 0) and via-point slope (in [0, 1]) included.
     #[test]
     fn validation() {
         assert!(LowerAgentParams::default().validate().is_ok());
@@ -478,6 +732,20 @@ mod tests {
             },
             LowerAgentParams {
                 torque_limit: f64::INFINITY,
+                ..Default::default()
+            },
+            LowerAgentParams {
+                realisation: Realisation::Streamed {
+                    tracking_tolerance: 0.0,
+                    via_slope: 0.5,
+                },
+                ..Default::default()
+            },
+            LowerAgentParams {
+                realisation: Realisation::Streamed {
+                    tracking_tolerance: 0.01,
+                    via_slope: 1.5,
+                },
                 ..Default::default()
             },
         ] {
