@@ -41,7 +41,8 @@ pub struct QdsegaParams {
 impl Validate for QdsegaParams {
     fn validate(&self) -> Result<(), RangeError> {
         self.learning.validate().map_err(|e| e.within("learning"))?;
-        self.ga.validate().map_err(|e| e.within("ga"))
+        self.ga.validate().map_err(|e| e.within("ga"))?;
+        super::state::check(self)
     }
 }
 
@@ -287,9 +288,11 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         let (initial, initial_physical) = self.body.initial();
         let space = Space::new(&initial, &self.state.population);
         let (n_s, n_a) = (space.states.len(), space.actions.len());
+        // Table states: the interior states, or pairs of them (`state.rs`).
+        let n_q = lp.state.count(n_s);
         let mut q = match (lp.q_init, &self.state.carried) {
-            (QInit::Inherit, Some((prev_space, prev))) => inherit_q(prev_space, prev, &space),
-            _ => QTable::zeros(n_s, n_a),
+            (QInit::Inherit, Some((prev_space, prev))) => super::state::inherit(lp.state, prev_space, prev, &space),
+            _ => QTable::zeros(n_q, n_a),
         };
         let mut usage = vec![0u64; n_a];
         let (mut steps, mut penalties, mut goals, mut task_reward) = (0u64, 0u64, 0u64, 0.0f64);
@@ -301,7 +304,8 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
                 let a = choose(q.row(s), lp.exploration, &mut self.state.rng_learning);
                 usage[a] += 1;
                 steps += 1;
-                match self.body.try_move(&space.states[s], &physical, &space.actions[a]) {
+                let current = &space.states[lp.state.interior(n_s, s).1];
+                match self.body.try_move(current, &physical, &space.actions[a]) {
                     MoveResult::Penalty => {
                         eq1_update::update(&mut q, s, a, lp.penalty, None, lp.alpha, lp.gamma);
                         penalties += 1;
@@ -310,7 +314,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
                     MoveResult::Realised(next) => {
                         let r = self.task.reward(&physical, &next, &space.actions[a]);
                         task_reward += r.task;
-                        let s2 = space.state_of_action[a];
+                        let s2 = lp.state.next(n_s, s, space.state_of_action[a]);
                         let goal = self.task.is_goal(&space.actions[a], &next);
                         eq1_update::update(&mut q, s, a, r.total(), (!goal).then_some(s2), lp.alpha, lp.gamma);
                         physical = next;
@@ -326,7 +330,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
 
         // Fitness, eqs. (2)–(6).
         let q_norm = eq23_normalise::normalise(&q, lp.p);
-        let w = eq4_fit_q::weights(lp.weights, n_s);
+        let w = eq4_fit_q::weights(lp.weights, n_q);
         let fit_q = eq4_fit_q::fit_q(&q_norm, &w);
         let fit_u = eq5_fit_u::fit_u(&usage);
         let fitness = eq6_fitness::fitness(&fit_q, &fit_u, lp.k_f);
@@ -350,7 +354,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             greedy_gain,
             greedy_goal: behaviour.reached_goal,
             greedy_steps: behaviour.rewards.len() + usize::from(behaviour.penalised.is_some()),
-            q_states: n_s,
+            q_states: n_q,
             q_actions: n_a,
             q_size: q.size(),
             steps,
@@ -404,7 +408,8 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         let mut s = 0usize;
         for _ in 0..self.params.learning.max_steps {
             let a = q.argmax(s);
-            match self.body.try_move(&space.states[s], &physical, &space.actions[a]) {
+            let current = &space.states[self.params.learning.state.interior(space.states.len(), s).1];
+            match self.body.try_move(current, &physical, &space.actions[a]) {
                 MoveResult::Penalty => {
                     b.penalised = Some(space.actions[a].clone());
                     break;
@@ -412,7 +417,11 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
                 MoveResult::Realised(next) => {
                     b.rewards
                         .push(self.task.reward(&physical, &next, &space.actions[a]).task);
-                    s = space.state_of_action[a];
+                    s = self
+                        .params
+                        .learning
+                        .state
+                        .next(space.states.len(), s, space.state_of_action[a]);
                     b.states.push(space.actions[a].clone());
                     let goal = self.task.is_goal(&space.actions[a], &next);
                     physical = next;

@@ -4,6 +4,7 @@
 //! * [`params`] — Q-learning, fitness and GA parameters;
 //! * [`ga`] — selection and reproduction (§4.10);
 //! * [`lens`] — the per-generation diagnosis of the closed subset;
+//! * [`state`] — what a state of the Q-table is (the levels reached, or the last two);
 //! * [`executor`] — the generation loop of Fig. 3, its records, observers and resumable
 //!   state.
 
@@ -13,6 +14,7 @@ pub mod ga;
 pub mod lens;
 pub mod observers;
 pub mod params;
+pub mod state;
 
 pub use body::{Body, Levels, MoveResult, Reward, Task};
 pub use executor::{
@@ -20,3 +22,4 @@ pub use executor::{
 };
 pub use lens::{Lens, MoveOracle, RunDiagnosis, SubsetDiagnosis};
 pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, QInit, Selection};
+pub use state::QState;

@@ -6,6 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::state::QState;
 use crate::config::{
     at_least, in_closed, in_closed_open, in_open, in_open_closed, non_negative, require, RangeError, Validate,
 };
@@ -65,6 +66,10 @@ pub struct LearningParams {
     pub k_f: f64,
     /// How each generation's Q-table starts. Default [`QInit::Fresh`].
     pub q_init: QInit,
+    /// What a state of the Q-table is. Default [`QState::Reached`] (the levels reached;
+    /// left out of the serialised config when default).
+    #[serde(skip_serializing_if = "QState::is_reached")]
+    pub state: QState,
 }
 
 impl Default for LearningParams {
@@ -80,6 +85,7 @@ impl Default for LearningParams {
             weights: WeightScheme::default(),
             k_f: 1.0,
             q_init: QInit::Fresh,
+            state: QState::Reached,
         }
     }
 }
