@@ -201,6 +201,18 @@ impl SnakeBody {
     }
 }
 
+/// Gives the snake's state of a body's physical state (progress and rewards need it).
+pub trait SnakePhysical {
+    /// The snake's state.
+    fn snake(&self) -> &SnakeState;
+}
+
+impl SnakePhysical for SnakeState {
+    fn snake(&self) -> &SnakeState {
+        self
+    }
+}
+
 /// The saved memo of a [`SnakeBody`] ([`SnakeBody::memo`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BodyMemo {

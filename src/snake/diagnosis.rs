@@ -24,7 +24,7 @@ use std::collections::BTreeSet;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::body::{JointLevels, Locomotion, SnakeBody};
+use super::body::{JointLevels, Locomotion, SnakeBody, SnakePhysical};
 use crate::config::{at_least, require, RangeError, Validate};
 use crate::engine::{Body, Levels, MoveResult};
 use crate::math;
@@ -95,10 +95,14 @@ pub struct Rollout {
 }
 
 /// Executes `seq` from the body's initial state, moves as the body's execution mode says;
-/// stops at the first penalty.
-pub fn rollout(body: &mut SnakeBody, task: &Locomotion, seq: &[Levels]) -> Rollout {
+/// stops at the first penalty. Any snake body: [`SnakeBody`] or a rule body
+/// (`rule::RuleBody`).
+pub fn rollout<B: Body>(body: &mut B, task: &Locomotion, seq: &[Levels]) -> Rollout
+where
+    B::Physical: SnakePhysical,
+{
     let (mut cur, mut s) = body.initial();
-    let d0 = task.distance(&s);
+    let d0 = task.distance(s.snake());
     let mut realised = 0;
     let mut penalised = false;
     for a in seq {
@@ -115,7 +119,7 @@ pub fn rollout(body: &mut SnakeBody, task: &Locomotion, seq: &[Levels]) -> Rollo
         }
     }
     Rollout {
-        progress: d0 - task.distance(&s),
+        progress: d0 - task.distance(s.snake()),
         realised,
         penalised,
     }
@@ -214,8 +218,29 @@ pub fn wave_search(
     params: &DiagnosisParams,
     horizon: usize,
 ) -> Vec<WaveResult> {
-    let n = rest.model.n_joints();
-    let mut out: Vec<WaveResult> = wave_cycles(&rest.levels, n, params)
+    let cycles = wave_cycles(&rest.levels, rest.model.n_joints(), params);
+    wave_search_over(rest, cont, task, cycles, params.continuous_top, horizon)
+}
+
+/// [`wave_search`] over given `cycles` with any snake bodies: every cycle repeated over
+/// `horizon` moves by `rest` (the pre-screen), the best `continuous_top` of them (by that
+/// progress among fully realised ones, ties in order, distinct sequences) also by copies of
+/// `cont`. Results in the order of `cycles`.
+pub fn wave_search_over<B, C>(
+    rest: &mut B,
+    cont: &C,
+    task: &Locomotion,
+    cycles: Vec<WaveCycle>,
+    continuous_top: usize,
+    horizon: usize,
+) -> Vec<WaveResult>
+where
+    B: Body,
+    B::Physical: SnakePhysical,
+    C: Body + Clone + Sync,
+    C::Physical: SnakePhysical,
+{
+    let mut out: Vec<WaveResult> = cycles
         .into_iter()
         .map(|cycle| {
             let r = rollout(rest, task, &repeat(&cycle.shapes, horizon));
@@ -232,7 +257,7 @@ pub fn wave_search(
     let mut seen: BTreeSet<Vec<Levels>> = BTreeSet::new();
     let mut chosen = Vec::new();
     for i in order {
-        if chosen.len() == params.continuous_top {
+        if chosen.len() == continuous_top {
             break;
         }
         if seen.insert(repeat(&out[i].cycle.shapes, horizon)) {
@@ -262,15 +287,18 @@ pub struct BeamResult {
 
 /// Beam search (module docs) over `pool` for `horizon` moves, executed as `body` says.
 /// Sequences whose move is penalised are dropped; an empty result if every first move is.
-pub fn beam_search(
-    body: &mut SnakeBody,
+pub fn beam_search<B: Body>(
+    body: &mut B,
     task: &Locomotion,
     pool: &[Levels],
     width: usize,
     horizon: usize,
-) -> BeamResult {
+) -> BeamResult
+where
+    B::Physical: SnakePhysical,
+{
     let (l0, s0) = body.initial();
-    let d0 = task.distance(&s0);
+    let d0 = task.distance(s0.snake());
     // (progress, sequence, levels, state)
     let mut beam = vec![(0.0, Vec::<Levels>::new(), l0, s0)];
     for _ in 0..horizon {
@@ -280,7 +308,7 @@ pub fn beam_search(
                 if let MoveResult::Realised(n) = body.try_move(cur, s, a) {
                     let mut q = seq.clone();
                     q.push(a.clone());
-                    next.push((d0 - task.distance(&n), q, a.clone(), n));
+                    next.push((d0 - task.distance(n.snake()), q, a.clone(), n));
                 }
             }
         }

@@ -1,9 +1,14 @@
 //! The snake robot (paper §7).
 
 pub mod body;
+pub mod ceiling;
 pub mod diagnosis;
 pub mod dynamics;
 pub mod gait;
+pub mod lens;
 pub mod lower;
 pub mod repro;
+pub mod rule;
+pub mod rule_run;
 pub mod study;
+pub mod study2;

@@ -1,0 +1,151 @@
+//! One QDSEGA run of the snake under any realisation rule (`lower::Realisation`), watched
+//! by the winding lens (`lens`), its behaviour re-simulated and judged under the same rule.
+//!
+//! The learner drives a [`RuleBody`] executing as the config's `execution` says (reset
+//! model, memoised, or continuous) with the config's Q-table states
+//! (`qdsega.learning.state`). After the last generation its greedy behaviour is
+//! re-simulated continuously under the rule ([`rule_replay`]) and judged by the claims'
+//! own row judge (`repro::judge_row`), executed on the learner's reset model (its own
+//! estimate of the behaviour's progress), and, when asked, a beam search over the final
+//! generation's actions on that model says what the subset held. Under rule (a) with the
+//! reset model this is exactly the reproduction's run (law RULE.B3).
+
+use serde::{Deserialize, Serialize};
+
+use super::body::{Execution, Locomotion};
+use super::diagnosis::{beam_search, rollout, BeamResult, Rollout};
+use super::lens::{WindingDiagnosis, WindingLens};
+use super::repro::{judge_row, RunRow, SnakeClaims, SnakeConfig};
+use super::rule::{rule_replay, RuleBody, RuleLocomotion, RuleReplay};
+use crate::claims::Claim;
+use crate::engine::{Behaviour, GenerationRecord, Levels, Qdsega};
+
+/// What a rule run computes beside learning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RuleRunOptions {
+    /// Run the winding lens on every generation.
+    pub lens: bool,
+    /// Beam width over the final actions on the reset model (0: off).
+    pub beam_width: usize,
+}
+
+/// One rule run's result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RuleRun {
+    /// The seed.
+    pub seed: u64,
+    /// Per-generation records.
+    pub records: Vec<GenerationRecord>,
+    /// The lens's diagnosis of every generation (empty without the lens).
+    pub lens: Vec<WindingDiagnosis>,
+    /// Whether each generation's greedy behaviour wound (empty without the lens).
+    pub greedy_winds: Vec<bool>,
+    /// The final generation's greedy behaviour.
+    pub behaviour: Behaviour,
+    /// Its continuous re-simulation under the rule.
+    pub replay: RuleReplay,
+    /// Moves simulated while learning.
+    pub simulated: usize,
+    /// The final generation's actions.
+    pub final_actions: Vec<Levels>,
+    /// The behaviour executed by the learner's reset model.
+    pub model_rollout: Rollout,
+    /// The best sequence over the final actions on the reset model (when asked).
+    pub beam: Option<BeamResult>,
+}
+
+impl RuleRun {
+    /// The summary row the claims are judged from (as `runs.csv` keeps it).
+    pub fn row(&self) -> RunRow {
+        let p = &self.replay;
+        RunRow {
+            index: 0,
+            role: "seed".to_owned(),
+            seed: self.seed,
+            rated: true,
+            generations: self.records.len(),
+            final_gain: self.records.last().map_or(0.0, |x| x.gain),
+            distinct_moves: self.simulated,
+            moves: p.realised.len(),
+            realised_moves: p.realised.iter().filter(|x| **x).count(),
+            max_end_error_deg: p.end_error_deg.iter().copied().fold(0.0, f64::max),
+            progress_m: p.progress,
+            duration_s: p.duration,
+            fewest_sign_changes: p.fewest_sign_changes(),
+            penalised: self.behaviour.penalised.is_some(),
+        }
+    }
+
+    /// Claims S1–S3 of this run.
+    pub fn claims(&self, c: &SnakeClaims) -> Vec<Claim> {
+        judge_row(&self.row(), c)
+    }
+}
+
+/// The rule body of `cfg`, executing learning moves as `cfg.execution` says.
+///
+/// # Errors
+/// A message for an invalid robot.
+pub fn rule_body(cfg: &SnakeConfig) -> Result<RuleBody, String> {
+    let model = super::dynamics::SnakeModel::new(&cfg.robot).map_err(|e| format!("robot: {e}"))?;
+    Ok(RuleBody::new(
+        model,
+        cfg.lower.clone(),
+        cfg.levels.clone(),
+        cfg.execution,
+    ))
+}
+
+/// Runs `seed` under `cfg` (module docs).
+///
+/// # Errors
+/// A message for an invalid config or a lens that cannot pack the robot.
+pub fn run_rule_seed(cfg: &SnakeConfig, seed: u64, opts: &RuleRunOptions) -> Result<RuleRun, String> {
+    use crate::config::Validate as _;
+    cfg.validate().map_err(|e| e.to_string())?;
+    let body = rule_body(cfg)?;
+    let horizon = cfg.qdsega.learning.max_steps;
+    let mut lens = if opts.lens {
+        Some(WindingLens::new(&body, horizon, cfg.claims.s2_min_sign_changes)?)
+    } else {
+        None
+    };
+    let task = Locomotion::new(&cfg.goal);
+    let mut q = Qdsega::new(body, RuleLocomotion(task.clone()), cfg.qdsega.clone(), seed);
+    let (mut diag, mut greedy_winds, mut last) = (Vec::new(), Vec::new(), None);
+    while !q.finished() {
+        let outcome = q.generation();
+        if let Some(l) = lens.as_mut() {
+            let d = l.diagnose(&outcome.space, &outcome.behaviour);
+            greedy_winds.push(l.greedy_winds(&d));
+            diag.push(d);
+        }
+        last = Some(outcome);
+    }
+    let last = last.ok_or("the run had no generation")?;
+    let behaviour = last.behaviour;
+    let replay = rule_replay(&q.body, &task, &behaviour.states, None)?;
+    let simulated = q.body.simulated();
+    let records = q.state().records.clone();
+    // The learner's reset model: its own body when it learned on it (the memo changes no
+    // result).
+    let mut model = match q.body.execution {
+        Execution::RestToRest => q.body,
+        Execution::Continuous => q.body.with_execution(Execution::RestToRest),
+    };
+    let model_rollout = rollout(&mut model, &task, &behaviour.states[1..]);
+    let final_actions = last.space.actions.clone();
+    let beam = (opts.beam_width > 0).then(|| beam_search(&mut model, &task, &final_actions, opts.beam_width, horizon));
+    Ok(RuleRun {
+        seed,
+        records,
+        lens: diag,
+        greedy_winds,
+        behaviour,
+        replay,
+        simulated,
+        final_actions,
+        model_rollout,
+        beam,
+    })
+}
