@@ -27,3 +27,77 @@ fn the_paper_literal_variant_differs_only_in_the_study_factors() {
     let best: SnakeConfig = config::load(&root.join("study/combo-gem.ron")).unwrap();
     assert_eq!(best.qdsega, SnakeConfig::default().qdsega);
 }
+
+#[test]
+fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
+    // SNS.R4: every round-2 arm file parses and validates; `r2-shipped` is the shipped
+    // config and `r2-paper-literal` the paper-literal variant (but the development seeds);
+    // each other arm differs from `r2-shipped` only in the part its name says (the lower
+    // agents' rule and ramp, the execution, the Q-table's state, or the GA and learning
+    // factors).
+    use qdsega::engine::QState;
+    use qdsega::snake::body::Execution;
+    use qdsega::snake::lower::Realisation;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/snake/round2/arms");
+    let load = |name: &str| -> SnakeConfig { config::load(&root.join(format!("{name}.ron"))).unwrap() };
+    let dev = |mut c: SnakeConfig| {
+        c.seed = 110;
+        c.seeds = qdsega::repro::SeedRange { first: 110, count: 10 };
+        c
+    };
+    let shipped = load("r2-shipped");
+    assert_eq!(shipped, dev(SnakeConfig::default()));
+    let pl: SnakeConfig = config::load(&root.join("../../variants/paper-literal.ron")).unwrap();
+    assert_eq!(load("r2-paper-literal"), dev(pl));
+    let mut n = 0;
+    for entry in std::fs::read_dir(&root).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let arm = load(&name);
+        n += 1;
+        let mut back = arm.clone();
+        back.lower.realisation = Realisation::Rest;
+        back.lower.ramp_time = shipped.lower.ramp_time;
+        back.execution = Execution::RestToRest;
+        back.qdsega.learning.state = QState::Reached;
+        let rule_part = back == shipped;
+        let expected_rule = match name.chars().next() {
+            Some('b') => Realisation::Converged,
+            Some('c') => Realisation::Streamed {
+                tracking_tolerance: 1f64.to_radians(),
+                via_slope: 0.5,
+            },
+            _ => Realisation::Rest,
+        };
+        if name.starts_with("a-") || name.starts_with("b-") || name.starts_with("c-") {
+            assert!(
+                rule_part,
+                "{name} changes more than the rule, ramp, execution and state"
+            );
+            assert_eq!(arm.lower.realisation, expected_rule, "{name}");
+            assert_eq!(arm.execution == Execution::Continuous, name.contains("-cont"), "{name}");
+            assert_eq!(
+                arm.qdsega.learning.state == QState::LastTwo,
+                name.ends_with("last2"),
+                "{name}"
+            );
+            assert_eq!(arm.lower.ramp_time == 1.0, name.contains("ramp-1.0"), "{name}");
+        } else if name != "r2-paper-literal" {
+            // GA and learning factors: the robot, lower agents, levels, execution and claims
+            // are the shipped ones.
+            assert_eq!(
+                (&arm.robot, &arm.lower, &arm.levels, arm.execution, &arm.claims),
+                (
+                    &shipped.robot,
+                    &shipped.lower,
+                    &shipped.levels,
+                    shipped.execution,
+                    &shipped.claims
+                ),
+                "{name}"
+            );
+            assert_eq!(arm.qdsega.learning.state, QState::Reached, "{name}");
+        }
+    }
+    assert_eq!(n, 20, "the registered arms");
+}
