@@ -32,9 +32,12 @@ fn the_paper_literal_variant_differs_only_in_the_study_factors() {
 fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
     // SNS.R4: every round-2 arm file parses and validates; `r2-shipped` is the shipped
     // config and `r2-paper-literal` the paper-literal variant (but the development seeds);
-    // each other arm differs from `r2-shipped` only in the part its name says (the lower
-    // agents' rule and ramp, the execution, the Q-table's state, or the GA and learning
-    // factors).
+    // every other arm's name says its change from `r2-shipped`: the rule by its prefix
+    // (`b-` converged, `c-` streamed σ 0.5, 1°, else rest), `-cont` continuous learning,
+    // `last2` the last two levels as the state, `ramp-1.0` a 1-s ramp; an arm with nothing
+    // else in its name equals `r2-shipped` once those are undone, and an arm with GA or
+    // learning factors (and the combinations added after stage 1) keeps the shipped robot,
+    // lower agents but those, levels and claims.
     use qdsega::engine::QState;
     use qdsega::snake::body::Execution;
     use qdsega::snake::lower::Realisation;
@@ -55,49 +58,43 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         let arm = load(&name);
         n += 1;
-        let mut back = arm.clone();
-        back.lower.realisation = Realisation::Rest;
-        back.lower.ramp_time = shipped.lower.ramp_time;
-        back.execution = Execution::RestToRest;
-        back.qdsega.learning.state = QState::Reached;
-        let rule_part = back == shipped;
-        let expected_rule = match name.chars().next() {
-            Some('b') => Realisation::Converged,
-            Some('c') => Realisation::Streamed {
+        if name == "r2-paper-literal" {
+            continue;
+        }
+        let expected_rule = match &name[..2] {
+            "b-" => Realisation::Converged,
+            "c-" => Realisation::Streamed {
                 tracking_tolerance: 1f64.to_radians(),
                 via_slope: 0.5,
             },
             _ => Realisation::Rest,
         };
-        if name.starts_with("a-") || name.starts_with("b-") || name.starts_with("c-") {
-            assert!(
-                rule_part,
-                "{name} changes more than the rule, ramp, execution and state"
-            );
-            assert_eq!(arm.lower.realisation, expected_rule, "{name}");
-            assert_eq!(arm.execution == Execution::Continuous, name.contains("-cont"), "{name}");
+        assert_eq!(arm.lower.realisation, expected_rule, "{name}");
+        assert_eq!(arm.execution == Execution::Continuous, name.contains("-cont"), "{name}");
+        assert_eq!(arm.qdsega.learning.state == QState::LastTwo, name.contains("last2"), "{name}");
+        assert_eq!(arm.lower.ramp_time == 1.0, name.contains("ramp-1.0"), "{name}");
+        let mut back = arm.clone();
+        back.lower.realisation = Realisation::Rest;
+        back.lower.ramp_time = shipped.lower.ramp_time;
+        back.execution = Execution::RestToRest;
+        back.qdsega.learning.state = QState::Reached;
+        let rest: Vec<&str> = name
+            .trim_start_matches("a-")
+            .trim_start_matches("b-")
+            .trim_start_matches("c-")
+            .split('-')
+            .filter(|w| !["reset", "cont", "last2", "ramp", "1.0", "shipped", "r2"].contains(w))
+            .collect();
+        if rest.is_empty() {
+            assert_eq!(back, shipped, "{name} changes more than its name says");
+        } else {
             assert_eq!(
-                arm.qdsega.learning.state == QState::LastTwo,
-                name.ends_with("last2"),
+                (&back.robot, &back.lower, &back.levels, back.execution, &back.claims),
+                (&shipped.robot, &shipped.lower, &shipped.levels, shipped.execution, &shipped.claims),
                 "{name}"
             );
-            assert_eq!(arm.lower.ramp_time == 1.0, name.contains("ramp-1.0"), "{name}");
-        } else if name != "r2-paper-literal" {
-            // GA and learning factors: the robot, lower agents, levels, execution and claims
-            // are the shipped ones.
-            assert_eq!(
-                (&arm.robot, &arm.lower, &arm.levels, arm.execution, &arm.claims),
-                (
-                    &shipped.robot,
-                    &shipped.lower,
-                    &shipped.levels,
-                    shipped.execution,
-                    &shipped.claims
-                ),
-                "{name}"
-            );
-            assert_eq!(arm.qdsega.learning.state, QState::Reached, "{name}");
+            assert_ne!(back.qdsega, shipped.qdsega, "{name} changes nothing of the upper agent");
         }
     }
-    assert_eq!(n, 20, "the registered arms");
+    assert_eq!(n, 26, "the registered arms");
 }
