@@ -96,5 +96,5 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
             assert_ne!(back.qdsega, shipped.qdsega, "{name} changes nothing of the upper agent");
         }
     }
-    assert_eq!(n, 26, "the registered arms");
+    assert_eq!(n, 28, "the registered arms");
 }
