@@ -14,6 +14,18 @@
 //! the best fully realised wave cycle of the action set over the learner's horizon, the
 //! best undulation sampled as moves under the same rule, the best unconstrained undulation.
 //! Every number is a function of the config (no seed).
+//!
+//! ```text
+//! cargo run --release --example snake_rules -- beam CONFIG.ron OUT.csv
+//! cargo run --release --example snake_rules -- markov CONFIG.ron OUT.csv
+//! ```
+//!
+//! `beam`: the beam search (width 3) over every wave shape of the diagnosis family, executed
+//! continuously under each of the three rules (the round-2 streamed rule σ 0.5, 1°).
+//! `markov`: how much a move's verdict and reward depend on the history beyond the levels
+//! (`rule::history_dependence`): 400 random walks of 20 moves over the 8 shapes of the
+//! 4-move waves of 40° and 60° (δ 90°), under each rule, executed continuously and on the
+//! reset model; the walks draw from ChaCha stream 0 of development seed 100.
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -73,6 +85,9 @@ fn main() -> anyhow::Result<()> {
         gait: baseline_params(&cfg),
         grid: cfg.baseline.clone(),
     };
+    if mode == "beam" || mode == "markov" {
+        return diagnose_rules(mode, &cfg, &input, out);
+    }
     // Timings and torque limits: the config's alone, or the grid.
     let mut settings = Vec::new();
     match mode.as_str() {
@@ -131,6 +146,95 @@ fn main() -> anyhow::Result<()> {
             w.flush()?;
         }
         eprintln!("  ({:.0} s)", t.elapsed().as_secs_f64());
+    }
+    Ok(())
+}
+
+#[derive(serde::Serialize)]
+struct BeamRow {
+    rule: String,
+    width: usize,
+    pool: usize,
+    progress_m: f64,
+    speed_m_per_s: f64,
+    sequence: String,
+}
+
+#[derive(serde::Serialize)]
+struct MarkovRow {
+    rule: String,
+    execution: String,
+    moves: usize,
+    pair_groups: usize,
+    pair_mixed_verdicts: usize,
+    pair_reward_rms: f64,
+    triple_groups: usize,
+    triple_mixed_verdicts: usize,
+    triple_reward_rms: f64,
+    reward_rms: f64,
+}
+
+/// The `beam` and `markov` modes (module docs).
+fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str) -> anyhow::Result<()> {
+    use qdsega::snake::body::Execution;
+    use qdsega::snake::diagnosis::{beam_search, shape_pool, wave_cycle};
+    let rules = [
+        Realisation::Rest,
+        Realisation::Converged,
+        Realisation::Streamed {
+            tracking_tolerance: 1f64.to_radians(),
+            via_slope: 0.5,
+        },
+    ];
+    let mut w = csv::Writer::from_path(out)?;
+    for rule in rules {
+        let lower = LowerAgentParams {
+            realisation: rule,
+            ..cfg.lower.clone()
+        };
+        let t = Instant::now();
+        if mode == "beam" {
+            let pool = shape_pool(&input.cycles);
+            let mut body = input.body.with_lower(lower.clone()).with_execution(Execution::Continuous);
+            let b = beam_search(&mut body, &input.task, &pool, 3, input.horizon);
+            let row = BeamRow {
+                rule: rule.label().to_owned(),
+                width: 3,
+                pool: pool.len(),
+                progress_m: b.progress,
+                speed_m_per_s: b.progress / (input.horizon as f64 * lower.step_time),
+                sequence: format!("{:?}", b.sequence),
+            };
+            eprintln!("{} beam: {:.3} m ({:.0} s)", row.rule, row.progress_m, t.elapsed().as_secs_f64());
+            w.serialize(row)?;
+        } else {
+            let phase = std::f64::consts::FRAC_PI_2;
+            let mut pool: Vec<_> = [2u8, 3]
+                .iter()
+                .flat_map(|&a| wave_cycle(&cfg.levels, input.body.model.n_joints(), 4, a, phase, 1))
+                .collect();
+            pool.sort();
+            pool.dedup();
+            for execution in [Execution::Continuous, Execution::RestToRest] {
+                let mut body = input.body.with_lower(lower.clone()).with_execution(execution);
+                let mut rng = qdsega::rng::stream(100, 0);
+                let h = qdsega::snake::rule::history_dependence(&mut body, &input.task, &pool, 400, 20, &mut rng);
+                eprintln!("{} {execution:?}: {h:?} ({:.0} s)", rule.label(), t.elapsed().as_secs_f64());
+                w.serialize(MarkovRow {
+                    rule: rule.label().to_owned(),
+                    execution: format!("{execution:?}"),
+                    moves: h.moves,
+                    pair_groups: h.pair_groups,
+                    pair_mixed_verdicts: h.pair_mixed_verdicts,
+                    pair_reward_rms: h.pair_reward_rms,
+                    triple_groups: h.triple_groups,
+                    triple_mixed_verdicts: h.triple_mixed_verdicts,
+                    triple_reward_rms: h.triple_reward_rms,
+                    reward_rms: h.reward_rms,
+                })?;
+            }
+        }
+        w.flush()?;
     }
     Ok(())
 }

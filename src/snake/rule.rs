@@ -339,10 +339,141 @@ pub fn rule_replay(
     Ok(r)
 }
 
+/// How much a move's outcome depends on the history beyond the levels: random walks over a
+/// pool of actions, executed by `body`, grouped by (current, desired) levels and by
+/// (previous, current, desired) ([`history_dependence`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HistoryDependence {
+    /// Moves executed (realised or not).
+    pub moves: usize,
+    /// Groups by (current, desired) seen at least twice.
+    pub pair_groups: usize,
+    /// Of them, groups holding both a realised and a penalised move.
+    pub pair_mixed_verdicts: usize,
+    /// Root mean square deviation of a realised move's reward from its (current, desired)
+    /// group's mean, m (groups seen at least twice).
+    pub pair_reward_rms: f64,
+    /// Groups by (previous, current, desired) seen at least twice.
+    pub triple_groups: usize,
+    /// Of them, groups holding both verdicts.
+    pub triple_mixed_verdicts: usize,
+    /// The same deviation within (previous, current, desired) groups, m.
+    pub triple_reward_rms: f64,
+    /// Root mean square of the realised rewards, m (the scale of the deviations).
+    pub reward_rms: f64,
+}
+
+/// Executes `walks` random walks of `length` moves over `pool` with `body` (each walk from
+/// the initial state; a penalised move ends its walk, as a penalty ends a trial), actions
+/// drawn uniformly from `rng`, and measures how much a move's verdict and reward vary
+/// within groups of equal (current, desired) levels and of equal (previous, current,
+/// desired) levels. Under the reset model no group of its key mixes verdicts (the key fixes
+/// the move); rewards still vary there with the heading a move starts from (the goal lies
+/// in a fixed direction), which sets the floor the continuous execution is compared with.
+pub fn history_dependence(
+    body: &mut RuleBody,
+    task: &Locomotion,
+    pool: &[Levels],
+    walks: usize,
+    length: usize,
+    rng: &mut crate::rng::Rng,
+) -> HistoryDependence {
+    use rand::Rng as _;
+    type Key = Vec<Levels>;
+    let mut pairs: BTreeMap<Key, Vec<Option<f64>>> = BTreeMap::new();
+    let mut triples: BTreeMap<Key, Vec<Option<f64>>> = BTreeMap::new();
+    let mut moves = 0;
+    for _ in 0..walks {
+        let (mut cur, mut p) = body.initial();
+        let mut prev = cur.clone();
+        for _ in 0..length {
+            let a = pool[rng.random_range(0..pool.len())].clone();
+            moves += 1;
+            let result = body.try_move(&cur, &p, &a);
+            let reward = match &result {
+                MoveResult::Realised(n) => Some(task.distance(&p.state) - task.distance(&n.state)),
+                MoveResult::Penalty => None,
+            };
+            pairs.entry(vec![cur.clone(), a.clone()]).or_default().push(reward);
+            triples
+                .entry(vec![prev.clone(), cur.clone(), a.clone()])
+                .or_default()
+                .push(reward);
+            match result {
+                MoveResult::Realised(n) => {
+                    p = n;
+                    prev = std::mem::replace(&mut cur, a);
+                }
+                MoveResult::Penalty => break,
+            }
+        }
+    }
+    let spread = |groups: &BTreeMap<Key, Vec<Option<f64>>>| {
+        let (mut n, mut mixed, mut sq, mut count) = (0, 0, 0.0, 0usize);
+        for g in groups.values().filter(|g| g.len() >= 2) {
+            n += 1;
+            let r: Vec<f64> = g.iter().flatten().copied().collect();
+            mixed += usize::from(!r.is_empty() && r.len() < g.len());
+            if r.len() >= 2 {
+                let mean = r.iter().sum::<f64>() / r.len() as f64;
+                sq += r.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>();
+                count += r.len();
+            }
+        }
+        (n, mixed, if count > 0 { (sq / count as f64).sqrt() } else { 0.0 })
+    };
+    let (pair_groups, pair_mixed_verdicts, pair_reward_rms) = spread(&pairs);
+    let (triple_groups, triple_mixed_verdicts, triple_reward_rms) = spread(&triples);
+    let all: Vec<f64> = pairs.values().flatten().flatten().copied().collect();
+    let reward_rms = (all.iter().map(|x| x * x).sum::<f64>() / all.len().max(1) as f64).sqrt();
+    HistoryDependence {
+        moves,
+        pair_groups,
+        pair_mixed_verdicts,
+        pair_reward_rms,
+        triple_groups,
+        triple_mixed_verdicts,
+        triple_reward_rms,
+        reward_rms,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::snake::body::GoalParams;
     use crate::snake::dynamics::SnakeParams;
+
+    #[test]
+    fn the_reset_model_never_mixes_verdicts_of_its_key() {
+        // RULE.B8: random walks on the reset model: under rule (a) no (current, desired)
+        // group and under rule (c) no (previous, current, desired) group holds both a
+        // realised and a penalised move; the counts add up.
+        let model = SnakeModel::new(&SnakeParams::default()).unwrap();
+        let task = Locomotion::new(&GoalParams::default());
+        let pool: Vec<Levels> = vec![vec![3, 5, 3, 1], vec![5, 3, 1, 3], vec![0, 6, 0, 6], vec![6, 6, 6, 6], vec![3, 3, 3, 3]];
+        for realisation in [
+            Realisation::Rest,
+            Realisation::Streamed {
+                tracking_tolerance: 1f64.to_radians(),
+                via_slope: 0.5,
+            },
+        ] {
+            let lower = LowerAgentParams {
+                realisation,
+                ..Default::default()
+            };
+            let mut body = RuleBody::new(model.clone(), lower, JointLevels::default(), Execution::RestToRest);
+            let mut rng = crate::rng::stream(100, 7);
+            let h = history_dependence(&mut body, &task, &pool, 30, 6, &mut rng);
+            assert!(h.moves > 30 && h.triple_groups >= h.pair_groups.min(1));
+            match realisation {
+                Realisation::Rest => assert_eq!(h.pair_mixed_verdicts, 0, "{h:?}"),
+                _ => assert_eq!(h.triple_mixed_verdicts, 0, "{h:?}"),
+            }
+            assert!(h.pair_groups > 0 && h.reward_rms > 0.0);
+        }
+    }
 
     #[test]
     fn moving_state_has_the_joint_rates_and_no_body_motion() {
