@@ -195,7 +195,10 @@ fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str
         let t = Instant::now();
         if mode == "beam" {
             let pool = shape_pool(&input.cycles);
-            let mut body = input.body.with_lower(lower.clone()).with_execution(Execution::Continuous);
+            let mut body = input
+                .body
+                .with_lower(lower.clone())
+                .with_execution(Execution::Continuous);
             let b = beam_search(&mut body, &input.task, &pool, 3, input.horizon);
             let row = BeamRow {
                 rule: rule.label().to_owned(),
@@ -205,7 +208,12 @@ fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str
                 speed_m_per_s: b.progress / (input.horizon as f64 * lower.step_time),
                 sequence: format!("{:?}", b.sequence),
             };
-            eprintln!("{} beam: {:.3} m ({:.0} s)", row.rule, row.progress_m, t.elapsed().as_secs_f64());
+            eprintln!(
+                "{} beam: {:.3} m ({:.0} s)",
+                row.rule,
+                row.progress_m,
+                t.elapsed().as_secs_f64()
+            );
             w.serialize(row)?;
         } else {
             let phase = std::f64::consts::FRAC_PI_2;
@@ -219,7 +227,11 @@ fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str
                 let mut body = input.body.with_lower(lower.clone()).with_execution(execution);
                 let mut rng = qdsega::rng::stream(100, 0);
                 let h = qdsega::snake::rule::history_dependence(&mut body, &input.task, &pool, 400, 20, &mut rng);
-                eprintln!("{} {execution:?}: {h:?} ({:.0} s)", rule.label(), t.elapsed().as_secs_f64());
+                eprintln!(
+                    "{} {execution:?}: {h:?} ({:.0} s)",
+                    rule.label(),
+                    t.elapsed().as_secs_f64()
+                );
                 w.serialize(MarkovRow {
                     rule: rule.label().to_owned(),
                     execution: format!("{execution:?}"),

@@ -71,7 +71,11 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
         };
         assert_eq!(arm.lower.realisation, expected_rule, "{name}");
         assert_eq!(arm.execution == Execution::Continuous, name.contains("-cont"), "{name}");
-        assert_eq!(arm.qdsega.learning.state == QState::LastTwo, name.contains("last2"), "{name}");
+        assert_eq!(
+            arm.qdsega.learning.state == QState::LastTwo,
+            name.contains("last2"),
+            "{name}"
+        );
         assert_eq!(arm.lower.ramp_time == 1.0, name.contains("ramp-1.0"), "{name}");
         let mut back = arm.clone();
         back.lower.realisation = Realisation::Rest;
@@ -90,7 +94,13 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
         } else {
             assert_eq!(
                 (&back.robot, &back.lower, &back.levels, back.execution, &back.claims),
-                (&shipped.robot, &shipped.lower, &shipped.levels, shipped.execution, &shipped.claims),
+                (
+                    &shipped.robot,
+                    &shipped.lower,
+                    &shipped.levels,
+                    shipped.execution,
+                    &shipped.claims
+                ),
                 "{name}"
             );
             assert_ne!(back.qdsega, shipped.qdsega, "{name} changes nothing of the upper agent");

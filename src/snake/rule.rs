@@ -451,7 +451,13 @@ mod tests {
         // realised and a penalised move; the counts add up.
         let model = SnakeModel::new(&SnakeParams::default()).unwrap();
         let task = Locomotion::new(&GoalParams::default());
-        let pool: Vec<Levels> = vec![vec![3, 5, 3, 1], vec![5, 3, 1, 3], vec![0, 6, 0, 6], vec![6, 6, 6, 6], vec![3, 3, 3, 3]];
+        let pool: Vec<Levels> = vec![
+            vec![3, 5, 3, 1],
+            vec![5, 3, 1, 3],
+            vec![0, 6, 0, 6],
+            vec![6, 6, 6, 6],
+            vec![3, 3, 3, 3],
+        ];
         for realisation in [
             Realisation::Rest,
             Realisation::Streamed {
