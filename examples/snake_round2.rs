@@ -7,7 +7,7 @@
 //! ```
 //!
 //! Each ARM.ron is a full snake config. For every arm and seed the example runs
-//! `snake::rule_run::run_rule_seed` (lens on) and writes one row of `--out`: the claims
+//! `reproductions::snake::rule_run::run_rule_seed` (lens on) and writes one row of `--out`: the claims
 //! S1–S3 judged on the continuous re-simulation under the arm's rule, the speed against the
 //! best undulation under the same rule (`snake::ceiling`, sampled as moves) and against the
 //! unconstrained one, the behaviour re-simulated under each of the three rules, the
@@ -23,14 +23,15 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use qdsega::claims::Verdict;
+use qdsega::reproductions::snake::config::{baseline_params, SnakeConfig};
+use qdsega::reproductions::snake::plan::baseline;
+use qdsega::reproductions::snake::rule_run::{rule_body, run_rule_seed, RuleRun, RuleRunOptions};
 use qdsega::snake::body::{Execution, Locomotion};
 use qdsega::snake::ceiling::{best_sampled, sampled_grid};
 use qdsega::snake::diagnosis::beam_search;
 use qdsega::snake::lens::{lost_at, run_diagnosis};
 use qdsega::snake::lower::{LowerAgentParams, Realisation};
-use qdsega::snake::repro::{baseline, baseline_params, SnakeConfig};
 use qdsega::snake::rule::rule_replay;
-use qdsega::snake::rule_run::{rule_body, run_rule_seed, RuleRun, RuleRunOptions};
 
 /// The three rules every behaviour is also re-simulated under: the defaults of (a), (b)
 /// and the round-2 streamed rule (σ 0.5, 1°).
@@ -118,7 +119,9 @@ fn main() -> anyhow::Result<()> {
     while let Some(a) = args.next() {
         let mut value = |what: &str| args.next().ok_or_else(|| anyhow::anyhow!("{what} needs a value"));
         match a.as_str() {
-            "--seeds" => seeds = Some(qdsega::repro::parse_seed_range(&value("--seeds")?).map_err(anyhow::Error::msg)?),
+            "--seeds" => {
+                seeds = Some(qdsega::config::parse_seed_range(&value("--seeds")?).map_err(anyhow::Error::msg)?)
+            }
             "--out" => out = Some(PathBuf::from(value("--out")?)),
             "--generations" => gens_out = Some(PathBuf::from(value("--generations")?)),
             "--beam" => beam = value("--beam")?.parse()?,
@@ -127,7 +130,7 @@ fn main() -> anyhow::Result<()> {
         }
     }
     let seeds = seeds.ok_or_else(|| anyhow::anyhow!("give --seeds A..B within 100..200"))?;
-    qdsega::snake::study::check_screening_seeds(&seeds).map_err(anyhow::Error::msg)?;
+    qdsega::reproductions::snake::screening::check_screening_seeds(&seeds).map_err(anyhow::Error::msg)?;
     let out = out.ok_or_else(|| anyhow::anyhow!("give --out FILE.csv"))?;
     let seeds: Vec<u64> = seeds.collect();
     let mut w = csv::Writer::from_path(&out)?;

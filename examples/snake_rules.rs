@@ -30,11 +30,11 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
+use qdsega::reproductions::snake::config::{baseline_params, SnakeConfig};
 use qdsega::snake::body::Locomotion;
 use qdsega::snake::ceiling::{ceiling_rows, CeilingInput, CeilingRow};
 use qdsega::snake::diagnosis::wave_cycles;
 use qdsega::snake::lower::{LowerAgentParams, Realisation};
-use qdsega::snake::repro::{baseline_params, SnakeConfig};
 use qdsega::snake::rule::RuleBody;
 
 const TRACKING_DEG: [f64; 4] = [1.0, 2.0, 3.0, 5.0];

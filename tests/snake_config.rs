@@ -1,7 +1,8 @@
 //! The snake reproduction's shipped configs (spec/snake-task.md, spec/snake-study.md).
 
 use qdsega::config;
-use qdsega::snake::repro::{paper_literal_qdsega, SnakeConfig, DEFAULT_CONFIG};
+use qdsega::reproductions::snake::config::paper_literal_qdsega;
+use qdsega::reproductions::snake::{SnakeConfig, DEFAULT_CONFIG};
 
 #[test]
 fn the_embedded_snake_config_is_valid_and_equals_default() {
@@ -45,7 +46,7 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
     let load = |name: &str| -> SnakeConfig { config::load(&root.join(format!("{name}.ron"))).unwrap() };
     let dev = |mut c: SnakeConfig| {
         c.seed = 110;
-        c.seeds = qdsega::repro::SeedRange { first: 110, count: 10 };
+        c.seeds = qdsega::config::SeedRange { first: 110, count: 10 };
         c
     };
     let shipped = load("r2-shipped");

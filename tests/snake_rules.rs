@@ -2,12 +2,15 @@
 //! body, its reset model and memo, the judged re-simulation, the rule run.
 
 use qdsega::engine::{Body, Levels, MoveResult, QState};
+use qdsega::reproductions::snake::judge::RunRow;
+use qdsega::reproductions::snake::plan::seed_run;
+use qdsega::reproductions::snake::rule_run::{run_rule_seed, RuleRunOptions};
+use qdsega::reproductions::snake::{SnakeConfig, DEFAULT_CONFIG};
+use qdsega::snake::body::SnakeBody as Body0;
 use qdsega::snake::body::{transform, Execution, Locomotion, SnakeBody};
 use qdsega::snake::diagnosis::{repeat, rollout, wave_cycle};
 use qdsega::snake::lower::{execute_move_from, LowerAgentParams, Realisation, RefPoint};
-use qdsega::snake::repro::{self, make_body, SnakeConfig};
 use qdsega::snake::rule::{moving_state, rule_body_of, rule_replay, RuleBody};
-use qdsega::snake::rule_run::{run_rule_seed, RuleRunOptions};
 
 fn streamed(tol_deg: f64, via_slope: f64) -> Realisation {
     Realisation::Streamed {
@@ -52,7 +55,7 @@ fn moves<B: Body>(body: &mut B, seq: &[Levels]) -> Vec<Option<B::Physical>> {
 #[test]
 fn rule_a_is_the_snake_body_bit_for_bit() {
     // RULE.B1: under rule (a) the rule body's moves are `SnakeBody`'s, bit for bit, in both
-    // executions, and its judged re-simulation is the reproduction's (`repro::replay`).
+    // executions, and its judged re-simulation is the reproduction's (`runs::snake::replay`).
     let cfg = SnakeConfig::default();
     let seq = sequence(&cfg, 12);
     for execution in [Execution::RestToRest, Execution::Continuous] {
@@ -70,7 +73,8 @@ fn rule_a_is_the_snake_body_bit_for_bit() {
     let task = Locomotion::new(&cfg.goal);
     let mut states = vec![body.initial().0];
     states.extend(seq);
-    let old = repro::replay(&cfg, &make_body(&cfg, Execution::Continuous).unwrap(), &states).unwrap();
+    let old =
+        qdsega::runs::snake::replay(&cfg.setup(), &make_body(&cfg, Execution::Continuous).unwrap(), &states).unwrap();
     let new = rule_replay(&body, &task, &states, None).unwrap();
     assert_eq!(
         (&old.desired_deg, &old.realised, &old.end_error_deg, &old.com),
@@ -182,7 +186,7 @@ fn continuous_learning_moves_are_the_judged_replay() {
 
 /// The shipped config with `over` merged in.
 fn merged(over: &str) -> SnakeConfig {
-    ron::from_str(&qdsega::ronmerge::merge(repro::DEFAULT_CONFIG, over).unwrap()).unwrap()
+    ron::from_str(&qdsega::ronmerge::merge(DEFAULT_CONFIG, over).unwrap()).unwrap()
 }
 
 const SHORT: &str = "(seeds: (first: 100, count: 1), \
@@ -194,7 +198,7 @@ fn a_rule_a_run_is_the_reproductions_run() {
     // reproduction's run of the same seed: records, behaviour, re-simulation, moves
     // simulated, the learner's rollout and the beam over the final actions.
     let cfg = merged(SHORT);
-    let (old, _) = repro::run_seed(&cfg, 100, None).unwrap();
+    let old = seed_run(&cfg, 100).run_seed(None).unwrap();
     let opts = RuleRunOptions {
         lens: true,
         beam_width: cfg.diagnosis.population_beam,
@@ -211,7 +215,7 @@ fn a_rule_a_run_is_the_reproductions_run() {
     assert_eq!(old.rest, new.model_rollout);
     assert_eq!(Some(old.population_beam.clone()), new.beam);
     assert_eq!(new.lens.len(), 3);
-    assert_eq!(repro::RunRow::of(0, "seed", true, &old), new.row());
+    assert_eq!(RunRow::of(0, "seed", true, &old), new.row());
 }
 
 #[test]
@@ -252,7 +256,12 @@ fn streamed_rule_params_reach_the_body() {
             via_slope: 0.5
         }
     );
-    let body = qdsega::snake::rule_run::rule_body(&cfg).unwrap();
+    let body = qdsega::reproductions::snake::rule_run::rule_body(&cfg).unwrap();
     assert_eq!(body.lower.realisation, cfg.lower.realisation);
     assert_eq!(SnakeConfig::default().lower, LowerAgentParams::default());
+}
+
+/// The reproduction's snake body of `cfg`, executing as `execution`.
+fn make_body(cfg: &SnakeConfig, execution: Execution) -> Result<Body0, qdsega::runset::ReproError> {
+    cfg.setup().body(execution)
 }

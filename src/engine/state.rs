@@ -18,13 +18,14 @@
 //!
 //! Everything else (eq. (1), the fitness of eqs. (2)–(6) over the table's rows, the greedy
 //! rollout) is unchanged; with `Reached` every result is bit for bit what it was before this
-//! option existed (law ENG.R14).
+//! option existed (law ENG.R17).
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::executor::{inherit_q, QdsegaParams, Space};
+use super::executor::{inherit_q, QdsegaParams};
+use super::space::Space;
 use crate::config::{require, RangeError};
 use crate::qtable::QTable;
 
@@ -131,7 +132,7 @@ mod tests {
 
     #[test]
     fn last_two_states_index_pairs() {
-        // ENG.R15: with 3 interior states, LastTwo has 9 table states; the trial starts at
+        // ENG.R18: with 3 interior states, LastTwo has 9 table states; the trial starts at
         // (0, 0) = 0; an action reaching 2 from (0, 1) = 1 moves to (1, 2) = 5, and from
         // there reaching 0 to (2, 0) = 6; Reached just follows the interior state.
         let st = QState::LastTwo;
@@ -146,7 +147,7 @@ mod tests {
 
     #[test]
     fn last_two_inherits_shared_pairs() {
-        // ENG.R16: previous space from {[1]} (initial [0]): pairs of [0], [1]. New space from
+        // ENG.R19: previous space from {[1]} (initial [0]): pairs of [0], [1]. New space from
         // {[1], [2]}: pairs of [0], [1], [2]. The pair ([0], [1]) with action [1] keeps its
         // value; pairs or actions involving [2] start at 0.
         let prev_space = Space::new(&[0], &[vec![1]]);
@@ -234,7 +235,7 @@ mod tests {
 
     #[test]
     fn last_two_tells_apart_what_the_levels_reached_cannot() {
-        // ENG.R14: a move's reward depends on the level before the current one. With α = 1,
+        // ENG.R17: a move's reward depends on the level before the current one. With α = 1,
         // γ = 0 every entry of a LastTwo table is the reward of its (previous, current,
         // action), exactly, and the table has 3² states; a Reached table (3 states) holds
         // only the last reward seen, which for some entry contradicts the previous state.
@@ -257,7 +258,7 @@ mod tests {
 
     #[test]
     fn oversized_last_two_tables_are_refused() {
-        // ENG.R17: a LastTwo table beyond the limit is a config error naming the field.
+        // ENG.R20: a LastTwo table beyond the limit is a config error naming the field.
         let mut p = QdsegaParams::default();
         p.learning.state = QState::LastTwo;
         assert!(check(&p).is_ok());

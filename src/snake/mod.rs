@@ -7,8 +7,4 @@ pub mod dynamics;
 pub mod gait;
 pub mod lens;
 pub mod lower;
-pub mod repro;
 pub mod rule;
-pub mod rule_run;
-pub mod study;
-pub mod study2;

@@ -321,7 +321,7 @@ pub fn rule_replay(
         let rep = execute_move_from(model, lp, &mut p.state, &start, &to, t, trace.as_deref_mut())
             .map_err(|e| format!("replay: {e}"))?;
         let phi = model.joint_angles(&p.state);
-        // As the judged re-simulation measures it (`repro::replay`).
+        // As the judged re-simulation measures it (`runs::snake::replay`).
         let end_error = phi.iter().zip(&to).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         t += lp.step_time;
         r.end_error_deg.push(end_error.to_degrees());
