@@ -13,6 +13,7 @@
 //! | [`snake::SnakeSeedRun`] | QDSEGA on the snake (§7) and where its gait stands | snake |
 //! | [`snake::WaveRun`], [`snake::PoolBeamRun`] | the best gaits the action set allows | snake |
 //! | [`snake::GaitRun`] | one lateral undulation of the baseline grid | snake |
+//! | [`snake::RuleDiagnosisRun`] | the best wave cycle and undulation under one realisation rule | snake |
 //! | [`learner::LearnerRun`] | one learner of the body-image measurement | bodyimage |
 
 pub mod arm;

@@ -1,7 +1,8 @@
 //! The snake (§7) run by run: [`SnakeSeedRun`] (one QDSEGA seed: learning, the continuous
 //! re-simulation of the acquired behaviour, and where its gait stands), [`WaveRun`] and
 //! [`PoolBeamRun`] (the best the action set allows, whatever a learner does), and
-//! [`GaitRun`] (one lateral undulation of the baseline grid).
+//! [`GaitRun`] (one lateral undulation of the baseline grid), and [`RuleDiagnosisRun`]
+//! (round 2: the best wave cycle and the best undulation under one realisation rule).
 
 use std::path::Path;
 
@@ -13,10 +14,12 @@ use crate::engine::{Behaviour, BodyObserver, GenerationRecord, Levels, Qdsega, Q
 use crate::math;
 use crate::runset::{sha256_hex, ReproError, Run, RunCost, Shared};
 use crate::snake::body::{BodyMemo, Execution, GoalParams, JointLevels, Locomotion, SnakeBody};
+use crate::snake::ceiling;
 use crate::snake::diagnosis::{self, BeamResult, DiagnosisParams, Rollout, WaveResult};
 use crate::snake::dynamics::{SnakeModel, SnakeParams, SnakeState};
-use crate::snake::gait::{simulate_gait, GaitParams, GaitResult, Undulation};
-use crate::snake::lower::{execute_move, LowerAgentParams, MoveOutcome, MoveTrace};
+use crate::snake::gait::{simulate_gait, GaitGrid, GaitParams, GaitResult, Undulation};
+use crate::snake::lower::{execute_move, LowerAgentParams, MoveOutcome, MoveTrace, Realisation};
+use crate::snake::rule::RuleBody;
 
 /// What every run of one snake config shares: the robot, its lower agents and levels, how
 /// a learning move starts, the goal, the upper agent and the diagnosis's searches.
@@ -462,5 +465,90 @@ impl Run for GaitRun {
             u.phase_offset.to_degrees(),
             u.frequency
         )
+    }
+}
+
+/// Round 2's diagnosis under one realisation rule (spec/snake.md §3): every wave cycle of
+/// the action set on the rule's memoised reset model, the best of them executed
+/// continuously under the rule (`diagnosis::wave_search_over`), and every gait of the
+/// baseline grid sampled every step time as moves under the rule
+/// (`ceiling::sampled_grid`): the best undulation under the rule, S4-r2's denominator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RuleDiagnosisRun {
+    /// The config's shared part (its lower agents' rule is replaced by `rule`).
+    pub setup: Shared<SnakeSetup>,
+    /// The baseline grid's shared part.
+    pub gait: Shared<GaitSetup>,
+    /// The grid of undulations.
+    pub grid: GaitGrid,
+    /// The rule.
+    pub rule: Realisation,
+}
+
+/// What [`RuleDiagnosisRun`] returns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RuleDiagnosis {
+    /// The rule.
+    pub rule: Realisation,
+    /// Every wave cycle, on the reset model and (the best) continuously, under the rule.
+    pub waves: Vec<WaveResult>,
+    /// The fastest undulation realised under the rule and its speed, m/s (`None`: none).
+    pub undulation: Option<(Undulation, f64)>,
+    /// Gaits of the grid whose every sampled move is realised under the rule.
+    pub undulations_realised: usize,
+}
+
+impl RuleDiagnosisRun {
+    /// The lower agents under the rule.
+    pub fn lower(&self) -> LowerAgentParams {
+        LowerAgentParams {
+            realisation: self.rule,
+            ..self.setup.lower.clone()
+        }
+    }
+}
+
+impl Run for RuleDiagnosisRun {
+    type Record = RuleDiagnosis;
+
+    fn run(&self, _checkpoint: Option<&Path>) -> Result<RuleDiagnosis, ReproError> {
+        let s = &self.setup;
+        let model = SnakeModel::new(&s.robot).map_err(|e| ReproError::Other(format!("robot: {e}")))?;
+        let lower = self.lower();
+        let mut reset = RuleBody::new(model.clone(), lower.clone(), s.levels.clone(), Execution::RestToRest);
+        let cont = reset.with_execution(Execution::Continuous);
+        let task = Locomotion::new(&s.goal);
+        let cycles = diagnosis::wave_cycles(&s.levels, model.n_joints(), &s.diagnosis);
+        let waves = diagnosis::wave_search_over(
+            &mut reset,
+            &cont,
+            &task,
+            cycles,
+            s.diagnosis.continuous_top,
+            s.horizon(),
+        );
+        let gaits = ceiling::sampled_grid(&model, &lower, &self.gait.gait, &self.grid)
+            .map_err(|e| ReproError::Other(format!("undulation under the rule: {e}")))?;
+        let undulation = ceiling::best_sampled(&lower, &gaits).map(|(i, v)| (gaits[i].undulation, v));
+        let undulations_realised = gaits.iter().filter(|g| g.feasible(&lower)).count();
+        Ok(RuleDiagnosis {
+            rule: self.rule,
+            waves,
+            undulation,
+            undulations_realised,
+        })
+    }
+
+    fn cost(&self) -> RunCost {
+        let s = &self.setup;
+        let moves_per_gait = self.gait.gait.duration / s.lower.step_time.max(f64::MIN_POSITIVE);
+        s.cost_of(
+            s.wave_cycles() * s.diagnosis.max_period as f64,
+            s.diagnosis.continuous_top as f64 * s.horizon() as f64 + self.grid.len() as f64 * moves_per_gait,
+        )
+    }
+
+    fn label(&self) -> String {
+        format!("the diagnosis under rule {}", self.rule.label())
     }
 }

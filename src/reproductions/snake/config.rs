@@ -13,7 +13,7 @@ use crate::snake::body::{Execution, GoalParams, JointLevels};
 use crate::snake::diagnosis::DiagnosisParams;
 use crate::snake::dynamics::SnakeParams;
 use crate::snake::gait::{GaitGrid, GaitParams};
-use crate::snake::lower::LowerAgentParams;
+use crate::snake::lower::{LowerAgentParams, Realisation};
 
 /// The embedded default configuration.
 pub const DEFAULT_CONFIG: &str = include_str!("../../../reproductions/snake/config.ron");
@@ -49,6 +49,37 @@ impl Default for SnakeClaims {
     }
 }
 
+/// Round 2 of the snake study (spec/snake-study.md, round 2): its held-out seeds, judged
+/// by the claims `S1-rate-r2` … `S4-r2`, and the realisation rules its diagnosis measures
+/// (spec/snake.md §3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Round2 {
+    /// The held-out seeds (registered: 2000–2019).
+    pub seeds: SeedRange,
+    /// The rules the diagnosis measures: the best wave cycle, the best undulation under
+    /// the rule and the acquired behaviours re-simulated under it. Must hold the config's
+    /// own rule (`lower.realisation`, S4's denominator). Default (a), (b), (c) with σ 0.5
+    /// and a 1° tracking bound, as registered.
+    pub rules: Vec<Realisation>,
+}
+
+impl Default for Round2 {
+    fn default() -> Self {
+        Self {
+            seeds: SeedRange { first: 2000, count: 20 },
+            rules: vec![
+                Realisation::Rest,
+                Realisation::Converged,
+                Realisation::Streamed {
+                    tracking_tolerance: 1f64.to_radians(),
+                    via_slope: 0.5,
+                },
+            ],
+        }
+    }
+}
+
 /// The snake reproduction's configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -79,6 +110,10 @@ pub struct SnakeConfig {
     pub diagnosis: DiagnosisParams,
     /// Claim thresholds.
     pub claims: SnakeClaims,
+    /// Round 2's held-out runs and the diagnosis under each rule (default: as registered;
+    /// `None`: round 1 only, left out of the serialised config).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub round2: Option<Round2>,
 }
 
 impl Default for SnakeConfig {
@@ -97,6 +132,7 @@ impl Default for SnakeConfig {
             baseline_transient: 5.0,
             diagnosis: DiagnosisParams::default(),
             claims: SnakeClaims::default(),
+            round2: Some(Round2::default()),
         }
     }
 }
@@ -165,7 +201,25 @@ impl Validate for SnakeConfig {
         non_negative("claims.s1_max_error_deg", self.claims.s1_max_error_deg)?;
         non_negative("claims.s2_min_progress", self.claims.s2_min_progress)?;
         non_negative("claims.s4_min_fraction", self.claims.s4_min_fraction)?;
-        in_closed("claims.min_rate", self.claims.min_rate, 0.0, 1.0)
+        in_closed("claims.min_rate", self.claims.min_rate, 0.0, 1.0)?;
+        if let Some(r) = &self.round2 {
+            r.seeds.validate().map_err(|e| e.within("round2.seeds"))?;
+            for (i, rule) in r.rules.iter().enumerate() {
+                let lower = LowerAgentParams {
+                    realisation: *rule,
+                    ..self.lower.clone()
+                };
+                lower.validate().map_err(|e| e.within(&format!("round2.rules[{i}]")))?;
+            }
+            let (a, b) = (self.seeds.seeds(), r.seeds.seeds());
+            crate::config::require(
+                !b.iter().any(|s| a.contains(s)) && !b.contains(&self.seed),
+                "round2.seeds",
+                format!("{}..{}", r.seeds.first, r.seeds.first + r.seeds.count as u64),
+                "seeds disjoint from `seeds` and `seed` (round 2's held-out seeds are fresh)",
+            )?;
+        }
+        Ok(())
     }
 }
 

@@ -10,6 +10,7 @@ use super::config::{SnakeClaims, SnakeConfig};
 use crate::claims::{rate_claims, Claim};
 use crate::runs::snake::SeedResult;
 use crate::runset::{read_csv, ReproError};
+use crate::snake::lower::Realisation;
 
 /// S4 over seeds: the median of the seeds' speeds over `best_speed` (`fractions`, one per
 /// seed) against `claims.s4_min_fraction`; `ceiling` (m/s), when given, is quoted.
@@ -183,6 +184,12 @@ pub fn judge(
         best_speed,
         Some(best_wave_continuous_m / cfg.duration()),
     ));
+    // Beside round 2's claims, round 1's are labelled as such (history, spec/snake-study.md).
+    if cfg.round2.is_some() {
+        for x in &mut claims {
+            x.source = format!("{} · round 1", x.source);
+        }
+    }
     Ok(claims)
 }
 
@@ -203,25 +210,148 @@ pub struct BaselineRow {
     pub qdsega_fraction_of_best: f64,
 }
 
-/// One row of `diagnosis.csv`: where each seed's gait stands (progress over the horizon, m).
+/// One row of `diagnosis.csv`: where each seed's gait stands under one realisation rule
+/// (progress over the horizon, m). Round 1's rows (rule (a), the seeds of the rates) come
+/// first, as before; round 2's rows give every held-out seed under every rule of
+/// `round2.rules`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct DiagnosisRow {
+    /// The study round: 1 (the seeds of the rates) or 2 (round 2's held-out seeds).
+    pub round: u8,
+    /// The realisation rule the row's executions are judged under ([`rule_name`]).
+    pub rule: String,
     /// The seed.
     pub seed: u64,
-    /// The acquired behaviour executed rest-to-rest (the learner's model).
+    /// The acquired behaviour executed on the rule's reset model (under rule (a): the
+    /// learner's own model).
     pub qdsega_rest_m: f64,
-    /// The same behaviour executed continuously (the judged re-simulation).
+    /// The same behaviour executed continuously under the rule (under the config's rule:
+    /// the judged re-simulation).
     pub qdsega_continuous_m: f64,
-    /// The best sequence over the final generation's actions (beam, rest-to-rest).
+    /// The best sequence over the final generation's actions (beam on the reset model; the
+    /// config's rule only, NaN under the others).
     pub population_beam_rest_m: f64,
     /// Distinct actions of the final generation.
     pub final_actions: usize,
-    /// The best wave cycle of the action set, rest-to-rest.
+    /// The best wave cycle of the action set on the rule's reset model.
     pub best_wave_rest_m: f64,
-    /// The best wave cycle of the action set, continuous.
+    /// The best wave cycle of the action set, continuous under the rule.
     pub best_wave_continuous_m: f64,
-    /// The best undulation's speed times the behaviour's duration.
+    /// S4's denominator for this round, times the behaviour's duration: round 1 the best
+    /// unconstrained undulation (round 1's S4), round 2 the best undulation under the row's
+    /// rule (S4-r2 on the config's rule's rows).
     pub best_undulation_m: f64,
+    /// The best undulation sampled as moves and realised under the row's rule, times the
+    /// duration (NaN without round 2's diagnosis).
+    pub undulation_rule_m: f64,
+    /// The best unconstrained undulation (continuous reference, no verdict), times the
+    /// duration.
+    pub undulation_free_m: f64,
+}
+
+/// A rule's name in `diagnosis.csv`: `rest`, `converged`, or `streamed σ S tol T°`.
+pub fn rule_name(rule: &Realisation) -> String {
+    match rule {
+        Realisation::Streamed {
+            tracking_tolerance,
+            via_slope,
+        } => format!(
+            "streamed σ {via_slope} tol {}°",
+            (tracking_tolerance.to_degrees() * 1e9).round() / 1e9
+        ),
+        r => r.label().to_owned(),
+    }
+}
+
+/// Round 2's claims (spec/snake-study.md, round 2), from the rows of its held-out seeds
+/// (`role` `round2` in `runs.csv`) and round 2's rows of `diagnosis.csv`: the rates of S1,
+/// S2 and S3 (`S1-rate-r2` …), and `S4-r2`, the median speed over the best undulation
+/// under the config's rule (≥ `s4_min_fraction`); if under every rule the best wave cycle
+/// is below half the rule's best undulation, S4-r2 is judged against that ceiling (the
+/// config's rule's best wave cycle) instead: the median speed ≥ 80% of it. Empty without
+/// `round2`.
+pub fn judge_round2(cfg: &SnakeConfig, rows: &[RunRow], diag: &[DiagnosisRow]) -> Result<Vec<Claim>, ReproError> {
+    let Some(r2) = &cfg.round2 else {
+        return Ok(Vec::new());
+    };
+    let c = &cfg.claims;
+    let held: Vec<&RunRow> = rows.iter().filter(|r| r.role == "round2").collect();
+    let mut seeds: Vec<u64> = held.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    if seeds != r2.seeds.seeds() || held.is_empty() {
+        return Err(ReproError::Other(format!(
+            "runs.csv: the round-2 runs are not the config's {} held-out seeds from {}",
+            r2.seeds.count, r2.seeds.first
+        )));
+    }
+    let per_seed: Vec<Vec<Claim>> = held.iter().map(|r| judge_row(r, c)).collect();
+    let refs: Vec<&[Claim]> = per_seed.iter().map(Vec::as_slice).collect();
+    let label = |source: &str| format!("{source} · round 2, seeds {}–{}", seeds[0], seeds[seeds.len() - 1]);
+    let mut claims: Vec<Claim> = rate_claims(&per_seed[0], &refs, c.min_rate)
+        .into_iter()
+        .map(|mut x| {
+            x.id = format!("{}-r2", x.id);
+            x.source = label(&x.source);
+            x
+        })
+        .collect();
+    // Per rule: (best wave cycle continuous, best undulation under the rule), m over the
+    // horizon, from any of its round-2 rows.
+    let per_rule = |name: &str| -> Result<(f64, f64), ReproError> {
+        diag.iter()
+            .find(|d| d.round == 2 && d.rule == name)
+            .map(|d| (d.best_wave_continuous_m, d.undulation_rule_m))
+            .ok_or_else(|| ReproError::Other(format!("diagnosis.csv: no round-2 row under rule {name}")))
+    };
+    let own = rule_name(&cfg.lower.realisation);
+    let (own_wave, own_und) = per_rule(&own)?;
+    let mut ratios = Vec::new();
+    for rule in &r2.rules {
+        let name = rule_name(rule);
+        let (w, u) = per_rule(&name)?;
+        ratios.push((name, w / u));
+    }
+    let ceiling_form = ratios.iter().all(|(_, x)| *x < 0.5);
+    let duration = cfg.duration();
+    let und_speed = own_und / duration;
+    let fractions: Vec<f64> = held.iter().map(|r| r.speed() / und_speed).collect();
+    let median = crate::stats::quantile(&fractions, 0.5).unwrap_or(f64::NAN);
+    let waves = ratios
+        .iter()
+        .map(|(n, x)| format!("{n} {:.0}%", 100.0 * x))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let (tolerance, pass) = if ceiling_form {
+        let of_ceiling = median * own_und / own_wave;
+        (
+            format!(
+                "median ≥ 80% of the ceiling (best wave cycle under {own}): {:.0}%",
+                100.0 * of_ceiling
+            ),
+            of_ceiling >= 0.8,
+        )
+    } else {
+        (
+            format!(
+                "median ≥ {:.0}% (the 50% form: some rule's best wave cycle reaches half its undulation)",
+                100.0 * c.s4_min_fraction
+            ),
+            median >= c.s4_min_fraction,
+        )
+    };
+    claims.push(Claim::new(
+        "S4-r2",
+        &label("Fig. 10 (ours: speed)"),
+        "the winding motion accomplishes the locomotion task",
+        format!(
+            "median speed {:.0}% of the best undulation under {own} ({und_speed:.3} m/s) over {} seeds; best wave cycle of the action set over the rule's undulation: {waves}",
+            100.0 * median,
+            fractions.len()
+        ),
+        tolerance,
+        pass,
+    ));
+    Ok(claims)
 }
 
 /// The claims again, from the files in `dir` alone.
@@ -231,8 +361,13 @@ pub fn rejudge(cfg: &SnakeConfig, dir: &Path) -> Result<Vec<Claim>, ReproError> 
     let baseline: Vec<BaselineRow> = read_csv(&dir.join("baseline.csv"))?;
     let best = baseline.first().ok_or_else(|| first("baseline.csv"))?;
     let diag: Vec<DiagnosisRow> = read_csv(&dir.join("diagnosis.csv"))?;
-    let wave = diag.first().ok_or_else(|| first("diagnosis.csv"))?;
-    judge(cfg, &rows, best.speed_m_per_s, wave.best_wave_continuous_m)
+    let wave = diag
+        .iter()
+        .find(|d| d.round == 1)
+        .ok_or_else(|| first("diagnosis.csv"))?;
+    let mut claims = judge(cfg, &rows, best.speed_m_per_s, wave.best_wave_continuous_m)?;
+    claims.extend(judge_round2(cfg, &rows, &diag)?);
+    Ok(claims)
 }
 
 #[cfg(test)]
@@ -281,5 +416,74 @@ mod tests {
         assert!(judge(&cfg, &other, 0.1, 1.0).is_err());
         let no_figure = [row(1, "seed", 5, true, 0.5), row(2, "seed", 6, true, 0.5)];
         assert!(judge(&cfg, &no_figure, 0.1, 1.0).is_err());
+    }
+
+    fn diag(rule: &str, wave_m: f64, und_m: f64) -> DiagnosisRow {
+        DiagnosisRow {
+            round: 2,
+            rule: rule.into(),
+            seed: 150,
+            qdsega_rest_m: 0.0,
+            qdsega_continuous_m: 0.0,
+            population_beam_rest_m: f64::NAN,
+            final_actions: 1,
+            best_wave_rest_m: 0.0,
+            best_wave_continuous_m: wave_m,
+            best_undulation_m: und_m,
+            undulation_rule_m: und_m,
+            undulation_free_m: 4.0,
+        }
+    }
+
+    #[test]
+    fn round_two_is_judged_on_its_own_rows() {
+        // SNT.R14: round 2's claims come from the `round2` rows alone (ids S1-rate-r2,
+        // S2-rate-r2, S3-rate-r2, S4-r2, labelled round 2; round 1's labelled round 1); S4-r2
+        // is the median speed over the best undulation under the config's rule; when under
+        // every rule the best wave cycle is below half that rule's undulation, S4-r2 is
+        // judged as ≥ 80% of the config's rule's wave cycle instead; round-2 rows of other
+        // seeds, or a rule without rows, are refused.
+        let cfg: SnakeConfig = crate::config::parse(
+            "t",
+            "(seed: 6, seeds: (first: 6, count: 1), round2: Some((seeds: (first: 150, count: 2), rules: [Rest, Converged])))",
+        )
+        .unwrap();
+        // Speeds 0.05 and 0.025 m/s: median 0.0375.
+        let rows = [
+            row(0, "figure", 6, true, 2.0),
+            row(1, "round2", 150, false, 1.0),
+            row(2, "round2", 151, false, 0.5),
+        ];
+        let c = judge(&cfg, &rows, 1.0, 1.0).unwrap();
+        assert!(c.iter().all(|x| x.source.ends_with("round 1")));
+        // Under rest 1.2 m over 20 s (0.06 m/s: 62.5%), waves at 75% and 40%: the 50% form.
+        let form50 = [diag("rest", 0.9, 1.2), diag("converged", 0.8, 2.0)];
+        let r2 = judge_round2(&cfg, &rows, &form50).unwrap();
+        let ids: Vec<&str> = r2.iter().map(|x| x.id.as_str()).collect();
+        assert_eq!(ids, ["S1-rate-r2", "S2-rate-r2", "S3-rate-r2", "S4-r2"]);
+        assert!(r2.iter().all(|x| x.source.contains("round 2, seeds 150–151")));
+        assert!(r2[0].measured.starts_with("2/2"), "{}", r2[0].measured);
+        assert_eq!(r2[3].verdict, crate::claims::Verdict::Pass, "{}", r2[3].measured);
+        assert!(r2[3].tolerance.contains("the 50% form"));
+        // Under rest 2 m (0.1 m/s: 37.5%): a miss in the 50% form.
+        let miss = [diag("rest", 1.6, 2.0), diag("converged", 0.8, 2.0)];
+        assert_eq!(
+            judge_round2(&cfg, &rows, &miss).unwrap()[3].verdict,
+            crate::claims::Verdict::Fail
+        );
+        // Every wave below half its undulation: against 80% of rest's wave (0.9 m: 0.045 m/s),
+        // the median 0.0375 is 83%: a pass; with rest's wave at 1 m (0.05 m/s) 75%: a miss.
+        let ceiling = [diag("rest", 0.9, 2.0), diag("converged", 0.8, 2.0)];
+        let c = judge_round2(&cfg, &rows, &ceiling).unwrap();
+        assert!(c[3].tolerance.contains("80% of the ceiling"), "{}", c[3].tolerance);
+        assert_eq!(c[3].verdict, crate::claims::Verdict::Pass, "{}", c[3].tolerance);
+        let low = [diag("rest", 0.99, 2.0), diag("converged", 0.8, 2.0)];
+        assert_eq!(
+            judge_round2(&cfg, &rows, &low).unwrap()[3].verdict,
+            crate::claims::Verdict::Fail
+        );
+        assert!(judge_round2(&cfg, &rows, &form50[..1]).is_err());
+        let other = [row(0, "figure", 6, true, 2.0), row(1, "round2", 152, false, 1.0)];
+        assert!(judge_round2(&cfg, &other, &form50).is_err());
     }
 }

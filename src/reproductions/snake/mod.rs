@@ -38,6 +38,22 @@ impl Reproduction for SnakeReproduction {
 
     fn effective(mut cfg: SnakeConfig, opts: &RunOptions) -> Result<SnakeConfig, ReproError> {
         opts.apply_seeds(&mut cfg.seed, &mut cfg.seeds);
+        // The reproduction's learner and judged re-simulation are rule (a)'s (`runs::snake`);
+        // rules (b) and (c) are measured by its diagnosis (`round2.rules`) and learned by
+        // `examples/snake_round2.rs` (`rule_run`).
+        if !cfg.lower.realisation.is_rest() {
+            return Err(ReproError::Other(format!(
+                "config field `lower.realisation`: {} is not run by `qdsega reproduce snake`, which learns and judges under Rest (rule (a)); name other rules under `round2.rules`, or run them with examples/snake_round2.rs",
+                cfg.lower.realisation.label()
+            )));
+        }
+        if let Some(r2) = &cfg.round2 {
+            if !r2.rules.contains(&cfg.lower.realisation) {
+                return Err(ReproError::Other(
+                    "config field `round2.rules` must hold the config's own rule (`lower.realisation`): S4-r2's denominator".into(),
+                ));
+            }
+        }
         Ok(cfg)
     }
 
@@ -48,7 +64,15 @@ impl Reproduction for SnakeReproduction {
 
 impl Plan for SnakePlan {
     fn groups(&self) -> Vec<&dyn Group> {
-        vec![&self.figure, &self.seeds, &self.waves, &self.pool, &self.baseline]
+        vec![
+            &self.figure,
+            &self.seeds,
+            &self.waves,
+            &self.pool,
+            &self.baseline,
+            &self.round2,
+            &self.rules,
+        ]
     }
 
     fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {

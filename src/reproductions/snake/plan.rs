@@ -1,13 +1,16 @@
 //! The snake's run set: the figure seed (checkpointed after every generation; it is also one
 //! of the seeds of the rates when the seed range holds it), the other seeds of the rates,
 //! the wave cycles of the action set, the beam search over every wave shape (only when
-//! `diagnosis.pool_beam_continuous > 0`), then one run per gait of the lateral-undulation
-//! baseline grid. Every run is a function of its spec alone.
+//! `diagnosis.pool_beam_continuous > 0`), one run per gait of the lateral-undulation
+//! baseline grid, then round 2 (with `round2`): one run per held-out seed and the diagnosis
+//! under each of its rules. Every run is a function of its spec alone.
 
 use rayon::prelude::*;
 
 use super::config::{baseline_params, SnakeConfig};
-use crate::runs::snake::{GaitRun, GaitSetup, PoolBeamRun, SeedResult, SnakeSeedRun, SnakeSetup, WaveRun};
+use crate::runs::snake::{
+    GaitRun, GaitSetup, PoolBeamRun, RuleDiagnosisRun, SeedResult, SnakeSeedRun, SnakeSetup, WaveRun,
+};
 use crate::runset::{Order, ReproError, Runs, Shared};
 use crate::snake::dynamics::SnakeModel;
 use crate::snake::gait::{grid_search, GridResult};
@@ -26,6 +29,10 @@ pub struct SnakePlan {
     pub pool: Runs<PoolBeamRun>,
     /// One run per gait of the baseline grid, in grid order.
     pub baseline: Runs<GaitRun>,
+    /// Round 2: one seed run per held-out seed (empty without `round2`).
+    pub round2: Runs<SnakeSeedRun>,
+    /// Round 2: the diagnosis under each of `round2.rules`.
+    pub rules: Runs<RuleDiagnosisRun>,
 }
 
 /// The seed `seed` of `cfg`, run as a seed of the rates.
@@ -83,6 +90,25 @@ impl SnakePlan {
                 );
             }
         }
+        // Round 2 after every round-1 run, so that round 1's run indices stay as they were.
+        let mut round2 = Runs::new("round 2 held-out seeds");
+        let mut rules = Runs::new("round 2 diagnosis under a rule");
+        if let Some(r2) = &cfg.round2 {
+            for seed in r2.seeds.seeds() {
+                round2.push(&mut order, seed_on(&setup, seed));
+            }
+            for rule in &r2.rules {
+                rules.push(
+                    &mut order,
+                    RuleDiagnosisRun {
+                        setup: setup.clone(),
+                        gait: gait.clone(),
+                        grid: cfg.baseline.clone(),
+                        rule: *rule,
+                    },
+                );
+            }
+        }
         Self {
             cfg,
             figure,
@@ -90,6 +116,8 @@ impl SnakePlan {
             waves,
             pool,
             baseline,
+            round2,
+            rules,
         }
     }
 }
@@ -121,11 +149,13 @@ mod tests {
     fn the_plan_lists_figure_seeds_diagnosis_and_gaits() {
         // SNT.R12: run-set order: the figure seed, the other seeds of the rates (the figure
         // seed is not run twice), the wave cycles, the beam over the wave shapes when it is
-        // on, then one run per baseline gait.
+        // on, one run per baseline gait, then round 2 (when asked): its held-out seeds and
+        // the diagnosis under each rule, after every round-1 run.
         let plan = small(
             "(seed: 6, seeds: (first: 5, count: 3), diagnosis: (pool_beam_continuous: 2),
               baseline: (amplitude: (min: 0.5, max: 0.5, points: 1), phase_offset: (min: 1.0, max: 1.0, points: 1),
-                         frequency: (min: 1.0, max: 2.0, points: 2)))",
+                         frequency: (min: 1.0, max: 2.0, points: 2)),
+              round2: Some((seeds: (first: 150, count: 2), rules: [Rest, Converged])))",
         );
         let labels = crate::runset::labels(&plan).unwrap();
         assert_eq!(
@@ -138,13 +168,22 @@ mod tests {
                 "diagnosis, every wave shape, continuously",
             ]
         );
-        assert_eq!(labels.len(), 7);
+        assert_eq!(labels.len(), 11);
         assert!(labels[5].starts_with("baseline gait, α 28.6°") && labels[5].ends_with("ω 1 rad/s"));
         assert!(labels[6].ends_with("ω 2 rad/s"), "{}", labels[6]);
+        assert_eq!(
+            labels[7..],
+            [
+                "round 2 held-out seeds, seed 150",
+                "round 2 held-out seeds, seed 151",
+                "round 2 diagnosis under a rule, the diagnosis under rule rest",
+                "round 2 diagnosis under a rule, the diagnosis under rule converged",
+            ]
+        );
         let figure = plan.figure.get(0).unwrap();
         assert!(figure.checkpointed && figure.continuous_beam == plan.cfg.diagnosis.population_beam_continuous);
         assert!(plan.seeds.specs().all(|s| !s.checkpointed && s.continuous_beam == 0));
-        let off = small("(seed: 9, seeds: (first: 5, count: 1))");
+        let off = small("(seed: 9, seeds: (first: 5, count: 1), round2: None)");
         assert_eq!(
             crate::runset::labels(&off).unwrap()[..3],
             [

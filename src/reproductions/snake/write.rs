@@ -1,7 +1,8 @@
 //! The snake's files: `generations.csv` (figure seed), `behaviour.ron` (the acquired
 //! desired states and the continuous re-simulation's summary), `fig9.svg` (per joint:
 //! desired states as circles, the lower agent's reference dotted, the response solid),
-//! `fig10.svg` (body outlines at intervals and the path toward the goal),
+//! `fig10.svg` (body outlines at intervals, the centre of mass's path from start to end,
+//! and the goal direction as an arrow),
 //! `fig_generations.svg`, `runs.csv` (one summary row per QDSEGA run: what S1–S4 and the
 //! rates are judged from), `seeds.csv`, `fig_generations_seeds.svg`, `baseline.csv` (the best
 //! lateral undulation under the same lower agents), `cycles.csv`, `diagnosis.csv`,
@@ -12,17 +13,20 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::config::{SnakeClaims, SnakeConfig};
-use super::judge::{judge, seed_claims, BaselineRow, DiagnosisRow, RunRow};
+use super::judge::{judge, judge_round2, rule_name, seed_claims, BaselineRow, DiagnosisRow, RunRow};
 use super::plan::SnakePlan;
 use crate::claims::Claim;
 use crate::engine::GenerationRecord;
 use crate::math;
 use crate::plot::{self, Axis, Panel, Series, Style};
 use crate::reproductions::charts::{gain_size_bands, gain_size_chart};
-use crate::runs::snake::{replay, Replay, SeedResult};
+use crate::runs::snake::{replay, Replay, RuleDiagnosis, SeedResult};
 use crate::runset::{Records, ReproError, Sink};
+use crate::snake::body::{Execution, Locomotion};
 use crate::snake::diagnosis::{self, WaveResult};
 use crate::snake::gait::{argmax_speed, GaitResult};
+use crate::snake::lower::LowerAgentParams;
+use crate::snake::rule::{rule_replay, RuleBody};
 
 /// Every output of the snake run set, through `out`; the claims.
 pub fn write(plan: &SnakePlan, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
@@ -89,7 +93,6 @@ pub fn write(plan: &SnakePlan, records: &Records, out: &mut Sink) -> Result<Vec<
             qdsega_fraction_of_best: single.speed() / best.speed,
         }],
     )?;
-    out.csv("runs.csv", &rows)?;
     out.csv("seeds.csv", &seed_rows(&cfg.claims, &results, best.speed))?;
     let runs: Vec<&[GenerationRecord]> = results.iter().map(|r| r.records.as_slice()).collect();
     out.text(
@@ -114,9 +117,17 @@ pub fn write(plan: &SnakePlan, records: &Records, out: &mut Sink) -> Result<Vec<
         .collect();
     out.csv("cycles.csv", &cycles)?;
     let duration = cfg.duration();
-    let diag: Vec<DiagnosisRow> = results
+    let rules = records.of(&plan.rules)?;
+    let own_rule = rules
+        .iter()
+        .find(|r| r.record.rule == cfg.lower.realisation)
+        .map(|r| &r.record);
+    let undulation_of = |d: &RuleDiagnosis| d.undulation.map_or(f64::NAN, |u| u.1 * duration);
+    let mut diag: Vec<DiagnosisRow> = results
         .iter()
         .map(|r| DiagnosisRow {
+            round: 1,
+            rule: rule_name(&cfg.lower.realisation),
             seed: r.seed,
             qdsega_rest_m: r.rest.progress,
             qdsega_continuous_m: r.replay.progress,
@@ -125,9 +136,91 @@ pub fn write(plan: &SnakePlan, records: &Records, out: &mut Sink) -> Result<Vec<
             best_wave_rest_m: wave_rest,
             best_wave_continuous_m: wave_cont,
             best_undulation_m: best.speed * duration,
+            undulation_rule_m: own_rule.map_or(f64::NAN, undulation_of),
+            undulation_free_m: best.speed * duration,
         })
         .collect();
+    // Round 2: every held-out seed's behaviour under every rule of the diagnosis.
+    let held = records.of(&plan.round2)?;
+    let task = Locomotion::new(&cfg.goal);
+    let model = setup.body(Execution::RestToRest)?.model;
+    for d in rules.iter().map(|r| &r.record) {
+        let lower = LowerAgentParams {
+            realisation: d.rule,
+            ..cfg.lower.clone()
+        };
+        let mut reset = RuleBody::new(model.clone(), lower, cfg.levels.clone(), Execution::RestToRest);
+        let cont = reset.with_execution(Execution::Continuous);
+        let (w_rest, w_cont) = best_waves(&d.waves);
+        let own = d.rule == cfg.lower.realisation;
+        for h in &held {
+            let r = &h.record.run;
+            let (rest_m, cont_m) = if own {
+                (r.rest.progress, r.replay.progress)
+            } else {
+                let rest = diagnosis::rollout(&mut reset, &task, &r.behaviour.states[1..]);
+                let replayed = rule_replay(&cont, &task, &r.behaviour.states, None).map_err(ReproError::Other)?;
+                (rest.progress, replayed.progress)
+            };
+            diag.push(DiagnosisRow {
+                round: 2,
+                rule: rule_name(&d.rule),
+                seed: r.seed,
+                qdsega_rest_m: rest_m,
+                qdsega_continuous_m: cont_m,
+                population_beam_rest_m: if own { r.population_beam.progress } else { f64::NAN },
+                final_actions: r.final_actions.len(),
+                best_wave_rest_m: w_rest,
+                best_wave_continuous_m: w_cont,
+                best_undulation_m: undulation_of(d),
+                undulation_rule_m: undulation_of(d),
+                undulation_free_m: best.speed * duration,
+            });
+        }
+    }
     out.csv("diagnosis.csv", &diag)?;
+    if cfg.round2.is_some() {
+        let und = own_rule.map_or(f64::NAN, |d| d.undulation.map_or(f64::NAN, |u| u.1));
+        let held_results: Vec<&SeedResult> = held.iter().map(|h| &h.record.run).collect();
+        out.csv("seeds-r2.csv", &seed_rows(&cfg.claims, &held_results, und))?;
+        let summary: Vec<RuleRow> = rules
+            .iter()
+            .map(|r| {
+                let d = &r.record;
+                let (w_rest, w_cont) = best_waves(&d.waves);
+                let wave = waves_best(&d.waves, true);
+                RuleRow {
+                    rule: rule_name(&d.rule),
+                    best_wave_rest_m: w_rest,
+                    best_wave_continuous_m: w_cont,
+                    best_wave_m_per_s: w_cont / duration,
+                    best_wave: wave.map_or(String::new(), |w| {
+                        format!(
+                            "K {} A {}° δ {:.0}° s {}",
+                            w.cycle.period,
+                            f64::from(w.cycle.amplitude) * cfg.levels.step_deg,
+                            w.cycle.phase_deg,
+                            w.cycle.direction
+                        )
+                    }),
+                    undulation_rule_m_per_s: d.undulation.map_or(f64::NAN, |u| u.1),
+                    undulation_rule: d.undulation.map_or(String::new(), |(u, _)| {
+                        format!(
+                            "α {:.0}° δ {:.0}° ω {:.1}",
+                            u.amplitude.to_degrees(),
+                            u.phase_offset.to_degrees(),
+                            u.frequency
+                        )
+                    }),
+                    undulations_realised: d.undulations_realised,
+                    undulation_free_m_per_s: best.speed,
+                    wave_over_rule_undulation: w_cont / duration / d.undulation.map_or(f64::NAN, |u| u.1),
+                    s4_denominator: d.rule == cfg.lower.realisation,
+                }
+            })
+            .collect();
+        out.csv("rules.csv", &summary)?;
+    }
     out.ron(
         "diagnosis.ron",
         &DiagnosisSummary {
@@ -141,7 +234,28 @@ pub fn write(plan: &SnakePlan, records: &Records, out: &mut Sink) -> Result<Vec<
             pool_beam_continuous: pool,
         },
     )?;
-    out.claims(judge(cfg, &rows, best.speed, wave_cont)?)
+    rows.extend(held.iter().map(|r| RunRow::of(r.index, "round2", false, &r.record.run)));
+    out.csv("runs.csv", &rows)?;
+    let mut claims = judge(cfg, &rows, best.speed, wave_cont)?;
+    claims.extend(judge_round2(cfg, &rows, &diag)?);
+    out.claims(claims)
+}
+
+/// One row of `rules.csv` (round 2): what caps the gait under one realisation rule, as the
+/// reproduction measures it (the wave search's reset pre-screen, the best 40 continuously).
+#[derive(Serialize)]
+struct RuleRow {
+    rule: String,
+    best_wave_rest_m: f64,
+    best_wave_continuous_m: f64,
+    best_wave_m_per_s: f64,
+    best_wave: String,
+    undulation_rule_m_per_s: f64,
+    undulation_rule: String,
+    undulations_realised: usize,
+    undulation_free_m_per_s: f64,
+    wave_over_rule_undulation: f64,
+    s4_denominator: bool,
 }
 
 /// One row of `seeds.csv`.
@@ -324,22 +438,50 @@ pub fn fig10(cfg: &SnakeConfig, r: &Replay) -> Result<String, ReproError> {
             ]
         })
         .collect();
+    // The goal direction as an arrow beside the path (below it, clear of the body's sweep),
+    // from the start's abscissa along the goal, as long as the progress (at least 0.3 m).
     let g = cfg.goal.position();
     let d = math::hypot(g[0], g[1]).max(f64::MIN_POSITIVE);
-    let end = path.last().copied().unwrap_or([0.0, 0.0]);
-    let arrow = [end[0] + 0.2 * g[0] / d, end[1] + 0.2 * g[1] / d];
+    let (u, n) = ([g[0] / d, g[1] / d], [-g[1] / d, g[0] / d]);
+    let start = path.first().copied().unwrap_or([0.0, 0.0]);
+    let end = path.last().copied().unwrap_or(start);
+    let len = r.progress.max(0.3);
+    let base = [start[0] - 0.45 * n[0], start[1] - 0.45 * n[1]];
+    let at = |along: f64, side: f64| {
+        [
+            base[0] + along * u[0] + side * n[0],
+            base[1] + along * u[1] + side * n[1],
+        ]
+    };
+    let (shaft, head, head_len) = (0.012, 0.045, 0.09);
+    let arrow = [
+        at(0.0, -shaft),
+        at(len - head_len, -shaft),
+        at(len - head_len, -head),
+        at(len, 0.0),
+        at(len - head_len, head),
+        at(len - head_len, shaft),
+        at(0.0, shaft),
+    ];
     Ok(plot::plane(
         &format!(
-            "Fig. 10 — realised locomotion ({:.2} m toward the goal in {:.0} s)",
-            r.progress, r.duration
+            "Fig. 10 — seed {}: the centre of mass moves {:.2} m toward the goal in {:.0} s",
+            cfg.seed, r.progress, r.duration
         ),
         &outlines,
         &path,
         &[
-            (format!("toward the goal ({:.0} m)", cfg.goal.distance), arrow),
-            ("start".into(), path.first().copied().unwrap_or([0.0, 0.0])),
+            ("start".into(), start),
+            (format!("end: {:+.2} m toward the goal", r.progress), end),
+            (
+                format!(
+                    "goal direction ({:.0}°, {:.0} m away)",
+                    cfg.goal.direction_deg, cfg.goal.distance
+                ),
+                at(len, 0.0),
+            ),
         ],
-        None,
+        Some(&arrow),
         &[],
     )?)
 }
