@@ -39,7 +39,7 @@ const SMALL_SNAKE: &str = "(
                frequency: (min: 3.0, max: 3.0, points: 1)),
     baseline_duration: 2.0,
     baseline_transient: 1.0,
-    round2: Some((seeds: (first: 150, count: 1))),
+    round2: Some((seeds: (first: 150, count: 1), rules: [Rest])),
 )";
 
 /// A small snake run set with every kind of run: the figure seed among the rated seeds, two
