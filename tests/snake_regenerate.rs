@@ -7,7 +7,7 @@ use std::path::Path;
 use qdsega::runset::RunOptions;
 
 #[test]
-#[ignore = "a full snake reproduction (about a minute in release)"]
+#[ignore = "a full snake reproduction (two to three minutes in release, with round 2)"]
 fn committed_snake_results_regenerate_identically() {
     // SNT.R6: `reproductions/snake/` holds exactly what `qdsega reproduce snake` writes with
     // the built-in config (every file but the manifest, which records times). If this fails
