@@ -5,6 +5,7 @@
 //! * [`ga`] — selection and reproduction (§4.10);
 //! * [`space`] — the exploration space of one generation and the greedy behaviour on it;
 //! * [`lens`] — the closed-subset check (§4.4): the per-generation diagnosis of the subset;
+//! * [`state`] — what a state of the Q-table is (the levels reached, or the last two);
 //! * [`executor`] — the generation loop of Fig. 3, its records, observers and resumable
 //!   state;
 //! * [`observers`] — observers the engine ships: [`Progress`] (a log line per generation)
@@ -17,6 +18,7 @@ pub mod lens;
 pub mod observers;
 pub mod params;
 pub mod space;
+pub mod state;
 
 /// The weights w_j of eq. (4), a field of [`LearningParams`].
 pub use crate::equations::eq4_fit_q::WeightScheme;
@@ -28,3 +30,4 @@ pub use lens::{Lens, MoveOracle, RunDiagnosis, SubsetDiagnosis};
 pub use observers::{Checkpoint, CheckpointError, Progress, Saved};
 pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, QInit, Selection};
 pub use space::{Behaviour, Space};
+pub use state::QState;

@@ -5,11 +5,15 @@
 //!   action set, the baseline gaits;
 //! * [`judge`] — the claims S1–S4, from the written rows alone;
 //! * [`write`](mod@write) — the files and figures;
-//! * [`screening`] — the seed split of the pre-registered snake study (spec/snake-study.md).
+//! * [`screening`] — the seed split of the pre-registered snake study (spec/snake-study.md);
+//! * [`round2`] — round 2's seed split (stages 1–2 and the held-out seeds 2000–2019);
+//! * [`rule_run`] — one seed under any realisation rule, watched by the winding lens.
 
 pub mod config;
 pub mod judge;
 pub mod plan;
+pub mod round2;
+pub mod rule_run;
 pub mod screening;
 pub mod write;
 
@@ -34,6 +38,22 @@ impl Reproduction for SnakeReproduction {
 
     fn effective(mut cfg: SnakeConfig, opts: &RunOptions) -> Result<SnakeConfig, ReproError> {
         opts.apply_seeds(&mut cfg.seed, &mut cfg.seeds);
+        // The reproduction's learner and judged re-simulation are rule (a)'s (`runs::snake`);
+        // rules (b) and (c) are measured by its diagnosis (`round2.rules`) and learned by
+        // `examples/snake_round2.rs` (`rule_run`).
+        if !cfg.lower.realisation.is_rest() {
+            return Err(ReproError::Other(format!(
+                "config field `lower.realisation`: {} is not run by `qdsega reproduce snake`, which learns and judges under Rest (rule (a)); name other rules under `round2.rules`, or run them with examples/snake_round2.rs",
+                cfg.lower.realisation.label()
+            )));
+        }
+        if let Some(r2) = &cfg.round2 {
+            if !r2.rules.contains(&cfg.lower.realisation) {
+                return Err(ReproError::Other(
+                    "config field `round2.rules` must hold the config's own rule (`lower.realisation`): S4-r2's denominator".into(),
+                ));
+            }
+        }
         Ok(cfg)
     }
 
@@ -44,7 +64,15 @@ impl Reproduction for SnakeReproduction {
 
 impl Plan for SnakePlan {
     fn groups(&self) -> Vec<&dyn Group> {
-        vec![&self.figure, &self.seeds, &self.waves, &self.pool, &self.baseline]
+        vec![
+            &self.figure,
+            &self.seeds,
+            &self.waves,
+            &self.pool,
+            &self.baseline,
+            &self.round2,
+            &self.rules,
+        ]
     }
 
     fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
