@@ -15,6 +15,12 @@ use crate::io::{read_text, IoError};
 pub const MANIFEST: &str = "run.ron";
 /// The shard manifest's file name.
 pub const SHARD_MANIFEST: &str = "shard.ron";
+/// The records file among a finished run's outputs: every run's record, one line of RON
+/// each after a header line, in run-set order (what `verify` re-derives every output from
+/// and compares reruns with).
+pub const RECORDS: &str = "records.txt";
+/// The records file's first line.
+pub(crate) const RECORDS_HEADER: &str = "# qdsega run records: line i + 2 holds run i's record (RON), in run-set order";
 /// The work directory's name.
 pub const WORK: &str = "work";
 
@@ -25,8 +31,15 @@ pub struct Manifest {
     pub reproduction: String,
     /// Crate version that wrote it.
     pub version: String,
-    /// Git commit of the working tree, when known.
+    /// The git commit the binary that wrote it was built from ([`build_commit`]); `None`
+    /// for a binary built outside a git checkout.
     pub commit: Option<String>,
+    /// Whether that binary's code had uncommitted changes ([`build_dirty`]).
+    #[serde(default)]
+    pub dirty: bool,
+    /// The machine it ran on ([`host_name`]).
+    #[serde(default)]
+    pub host: String,
     /// SHA-256 of `config`.
     pub config_sha256: String,
     /// The effective config, as RON.
@@ -89,42 +102,35 @@ pub(crate) fn now_rfc3339() -> String {
     humantime::format_rfc3339_seconds(SystemTime::now()).to_string()
 }
 
-/// The git commit of the current directory's checkout, if `git` answers.
-pub fn git_commit() -> Option<String> {
-    let out = std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .stderr(std::process::Stdio::null())
-        .output()
-        .ok()?;
-    if !out.status.success() {
-        return None;
-    }
-    let s = String::from_utf8(out.stdout).ok()?.trim().to_owned();
-    if s.is_empty() {
-        return None;
-    }
-    // Only the code and the built-in configs count: the results a run rewrites are tracked
-    // files too, and would mark every regenerated manifest dirty.
-    let dirty = std::process::Command::new("git")
-        .args([
-            "status",
-            "--porcelain",
-            "--untracked-files=no",
-            "--",
-            ":/src",
-            ":/Cargo.toml",
-            ":/Cargo.lock",
-            ":/reproductions/*/config.ron",
-        ])
-        .stderr(std::process::Stdio::null())
-        .output()
-        .ok()
-        .is_some_and(|o| !o.stdout.is_empty());
-    Some(if dirty {
-        format!("{s} (with uncommitted changes)")
-    } else {
-        s
-    })
+/// The git commit the binary was built from, embedded at compile time by the build script
+/// (`build.rs`); `None` for a build outside a git checkout.
+pub fn build_commit() -> Option<&'static str> {
+    let c = env!("QDSEGA_COMMIT");
+    (!c.is_empty()).then_some(c)
+}
+
+/// Whether the code the binary was built from differed from its commit (the code, the
+/// build files and the built-in configs; not the results a run rewrites).
+pub fn build_dirty() -> bool {
+    env!("QDSEGA_DIRTY") == "true"
+}
+
+/// The build in words: its commit and dirty flag, or that it was built outside a git
+/// checkout.
+pub fn build_description() -> &'static str {
+    env!("QDSEGA_BUILD")
+}
+
+/// The name of the machine this process runs on (`/proc/sys/kernel/hostname`,
+/// `/etc/hostname` or `$HOSTNAME`), or `unknown`.
+pub fn host_name() -> String {
+    ["/proc/sys/kernel/hostname", "/etc/hostname"]
+        .iter()
+        .filter_map(|p| std::fs::read_to_string(p).ok())
+        .chain(std::env::var("HOSTNAME").ok())
+        .map(|h| h.trim().to_owned())
+        .find(|h| !h.is_empty())
+        .unwrap_or_else(|| "unknown".to_owned())
 }
 
 /// Pretty RON of `value`.
