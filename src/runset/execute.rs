@@ -10,10 +10,10 @@ use rayon::prelude::*;
 use super::error::{ReproError, RunError};
 use super::lock::{remove_stale_temp_files, DirLock};
 use super::manifest::{
-    checkpoint_path, git_commit, io_error, now_rfc3339, read_ron, record_path, ron_text, sha256_hex, Manifest,
-    ShardManifest, WorkPlan, MANIFEST, SHARD_MANIFEST, WORK,
+    build_commit, build_dirty, checkpoint_path, host_name, io_error, now_rfc3339, read_ron, record_path, ron_text,
+    sha256_hex, Manifest, ShardManifest, WorkPlan, MANIFEST, RECORDS, RECORDS_HEADER, SHARD_MANIFEST, WORK,
 };
-use super::options::Execution;
+use super::options::{Execution, LONG_WORK_SECONDS};
 use super::plan::{order, Group, Plan, Records, RunCost};
 use super::sink::{remove_previous_outputs, Sink};
 use crate::claims::Claim;
@@ -40,20 +40,38 @@ fn shard_of(n: usize, shard: Option<(usize, usize)>) -> Vec<usize> {
 
 /// Runs `plan` of reproduction `name`, whose effective config is `config` (RON), into
 /// `<out>/<name>/` as `exec` says (module docs of [`super`]).
+///
+/// Work refused before it starts (too long, too big) leaves nothing behind: a directory
+/// this call created is removed again when it is still empty.
 pub fn execute(name: &str, config: &str, plan: &dyn Plan, out: &Path, exec: &Execution) -> Result<Outcome, ReproError> {
-    let started = (Instant::now(), now_rfc3339());
     let dir = out.join(name);
+    let existed = dir.exists();
+    let result = execute_in(name, config, plan, &dir, exec);
+    if result.is_err() && !existed {
+        // Only an empty directory goes (a work directory with records stays, to resume).
+        let _ = std::fs::remove_dir(&dir);
+    }
+    result
+}
+
+fn execute_in(name: &str, config: &str, plan: &dyn Plan, dir: &Path, exec: &Execution) -> Result<Outcome, ReproError> {
+    let started = (Instant::now(), now_rfc3339());
+    let dir = dir.to_path_buf();
+    let runs = order(plan)?;
+    let mine = shard_of(runs.len(), exec.shard);
+    if !exec.resume {
+        // Refuse work that cannot fit before the directory is even locked.
+        check_budget(name, &runs, &mine, exec)?;
+    }
     let _lock = DirLock::acquire(&dir)?;
     remove_stale_temp_files(&dir);
     let hash = sha256_hex(config.as_bytes());
-    let runs = order(plan)?;
     let work = dir.join(WORK);
     let work_plan = WorkPlan {
         reproduction: name.to_owned(),
         config_sha256: hash.clone(),
         runs: runs.len(),
     };
-    let mine = shard_of(runs.len(), exec.shard);
 
     if exec.resume {
         let wp = work.join("plan.ron");
@@ -67,7 +85,10 @@ pub fn execute(name: &str, config: &str, plan: &dyn Plan, out: &Path, exec: &Exe
                 }
                 .into());
             }
-        } else if exec.shard.is_none() && dir.join(MANIFEST).exists() {
+        } else if exec.shard.is_some() && dir.join(MANIFEST).exists() {
+            // A shard beside finished results would mix them with its work and shard.ron.
+            return Err(RunError::ShardOverFinished { dir: dir.clone() }.into());
+        } else if dir.join(MANIFEST).exists() {
             let m: Manifest = read_ron(&dir.join(MANIFEST))?;
             if m.config_sha256 != hash {
                 return Err(RunError::ConfigMismatch {
@@ -80,8 +101,6 @@ pub fn execute(name: &str, config: &str, plan: &dyn Plan, out: &Path, exec: &Exe
             return Ok(Outcome::AlreadyFinished(crate::claims::read(&dir.join("claims.csv"))?));
         }
     } else {
-        // Refuse work that cannot fit before anything of the earlier run is removed.
-        check_budget(name, &runs, &mine, exec.quiet)?;
         // A fresh start: nothing of an earlier run may survive into this one.
         remove_previous_outputs(&dir)?;
         if work.exists() {
@@ -98,7 +117,7 @@ pub fn execute(name: &str, config: &str, plan: &dyn Plan, out: &Path, exec: &Exe
         }
     }
     if exec.resume {
-        check_budget(name, &runs, &todo, exec.quiet)?;
+        check_budget(name, &runs, &todo, exec)?;
     }
     if exec.resume && !exec.quiet && todo.len() < mine.len() {
         eprintln!(
@@ -176,11 +195,14 @@ pub(crate) fn finish(
     started: (Instant, String),
 ) -> Result<Vec<Claim>, ReproError> {
     let mut sink = Sink::journaled(dir);
+    sink.text(RECORDS, &records_text(plan, records)?)?;
     let claims = plan.write(records, &mut sink)?;
     let manifest = Manifest {
         reproduction: name.to_owned(),
         version: env!("CARGO_PKG_VERSION").to_owned(),
-        commit: git_commit(),
+        commit: build_commit().map(str::to_owned),
+        dirty: build_dirty(),
+        host: host_name(),
         config_sha256: sha256_hex(config.as_bytes()),
         config: config.to_owned(),
         runs,
@@ -193,6 +215,17 @@ pub(crate) fn finish(
     Ok(claims)
 }
 
+/// The records file ([`RECORDS`]): the header, then every run's record as one line.
+pub(crate) fn records_text(plan: &dyn Plan, records: &Records) -> Result<String, ReproError> {
+    let mut text = String::from(RECORDS_HEADER);
+    text.push('\n');
+    for (g, k) in order(plan)? {
+        text.push_str(&g.record_line(k, records)?);
+        text.push('\n');
+    }
+    Ok(text)
+}
+
 /// Memory the machine can give (MemAvailable of `/proc/meminfo`), bytes, where it tells.
 pub fn available_memory() -> Option<f64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
@@ -201,9 +234,11 @@ pub fn available_memory() -> Option<f64> {
     Some(kib * 1024.0)
 }
 
-/// Checks that the runs `todo` fit in memory with every thread busy, and prints the time
+/// Checks that the runs `todo` fit in memory with every thread busy and, unless
+/// `--allow-long`, that their estimate is within [`LONG_WORK_SECONDS`]; prints the time
 /// estimate of long work (over a minute).
-fn check_budget(name: &str, runs: &[(&dyn Group, usize)], todo: &[usize], quiet: bool) -> Result<(), ReproError> {
+fn check_budget(name: &str, runs: &[(&dyn Group, usize)], todo: &[usize], exec: &Execution) -> Result<(), ReproError> {
+    let quiet = exec.quiet;
     let threads = rayon::current_num_threads().max(1) as f64;
     let costs: Vec<RunCost> = todo.iter().map(|&i| runs[i].0.cost(runs[i].1)).collect();
     let mut peak: Vec<f64> = costs.iter().map(|c| c.bytes).collect();
@@ -220,21 +255,43 @@ fn check_budget(name: &str, runs: &[(&dyn Group, usize)], todo: &[usize], quiet:
         }
     }
     let seconds: f64 = costs.iter().map(|c| c.seconds).sum::<f64>() / threads;
+    if !exec.allow_long && (seconds.is_nan() || seconds > LONG_WORK_SECONDS) {
+        return Err(RunError::TooLong {
+            estimate: human_duration(seconds),
+            runs: todo.len(),
+            threads: threads as usize,
+        }
+        .into());
+    }
     if !quiet && seconds > 60.0 {
-        let (v, unit) = if seconds > 2.0 * 86_400.0 {
-            (seconds / 86_400.0, "days")
-        } else if seconds > 2.0 * 3600.0 {
-            (seconds / 3600.0, "hours")
-        } else {
-            (seconds / 60.0, "minutes")
-        };
         eprintln!(
-            "{name}: {} runs on {} threads: roughly {v:.1} {unit} (a coarse estimate; --shard K/N splits the work, --resume continues it)",
+            "{name}: {} runs on {} threads: roughly {} (a coarse estimate; --shard K/N splits the work, --resume continues it)",
             todo.len(),
-            threads
+            threads,
+            human_duration(seconds)
         );
     }
     Ok(())
+}
+
+/// `seconds` in minutes, hours, days or years, to one decimal.
+fn human_duration(seconds: f64) -> String {
+    let (v, unit) = if !seconds.is_finite() {
+        return "forever".to_owned();
+    } else if seconds > 2.0 * 365.0 * 86_400.0 {
+        (seconds / (365.0 * 86_400.0), "years")
+    } else if seconds > 2.0 * 86_400.0 {
+        (seconds / 86_400.0, "days")
+    } else if seconds > 2.0 * 3600.0 {
+        (seconds / 3600.0, "hours")
+    } else {
+        (seconds / 60.0, "minutes")
+    };
+    if v >= 1e6 {
+        format!("{v:.1e} {unit}")
+    } else {
+        format!("{v:.1} {unit}")
+    }
 }
 
 /// A progress bar over runs, shown only on a terminal and without `quiet`.

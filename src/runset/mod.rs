@@ -22,7 +22,8 @@
 //! # Directory layout
 //!
 //! `<out>/<name>/` holds the outputs and, last, the manifest `run.ron` ([`Manifest`]: the
-//! effective config, crate version, git commit when known, start and end time, wall time
+//! effective config, crate version, the commit and dirty flag the binary was built from (or
+//! that it was built outside a git checkout), the host, start and end time, wall time
 //! and the SHA-256 of every output file). A directory without a manifest is an incomplete
 //! run. While a run is under way:
 //!
@@ -64,10 +65,13 @@ pub mod verify;
 pub use error::{ReproError, RunError};
 pub use execute::{available_memory, execute, Outcome};
 pub use lock::{remove_stale_temp_files, DirLock, LOCK};
-pub use manifest::{checkpoint_path, git_commit, sha256_hex, Manifest, ShardManifest, MANIFEST, SHARD_MANIFEST, WORK};
+pub use manifest::{
+    build_commit, build_description, build_dirty, checkpoint_path, host_name, sha256_hex, Manifest, ShardManifest,
+    MANIFEST, RECORDS, SHARD_MANIFEST, WORK,
+};
 pub use merge::{merge, read_shards};
 pub use options::{check_out_dir, load_config, parse_shard, Execution, RunOptions};
 pub use plan::{labels, order, Finished, Group, Order, Plan, Records, Run, RunCost, Runs, Shared};
 pub use reproduction::{builtin, config_of, recorded, Entry, OnBase, Registered, Reproduction};
 pub use sink::{read_csv, Sink};
-pub use verify::{verify_dir, Verified};
+pub use verify::{rerun_picks, verify_dir, verify_rerun, Rerun, Verified};

@@ -185,6 +185,17 @@ pub trait Group: Sync {
     /// Whether the `k`-th run's record is in `work`; an error if the record there belongs
     /// to another config or run.
     fn is_stored(&self, k: usize, work: &Path, hash: &str) -> Result<bool, ReproError>;
+    /// The `k`-th run's record from `records`, as one line of compact RON (the line of the
+    /// records file, [`super::RECORDS`]).
+    fn record_line(&self, k: usize, records: &Records) -> Result<String, ReproError>;
+    /// Runs the `k`-th run afresh (without a checkpoint) and returns its record as one line
+    /// of compact RON (`qdsega verify --rerun`).
+    fn rerun_line(&self, k: usize) -> Result<String, ReproError>;
+}
+
+/// A record as one line of compact RON (RON escapes line breaks inside strings).
+fn line_of<T: Serialize>(record: &T) -> Result<String, ReproError> {
+    ron::to_string(record).map_err(|e| ReproError::Other(format!("a record cannot be written as RON: {e}")))
 }
 
 impl<R: Run> Group for Runs<R> {
@@ -227,6 +238,19 @@ impl<R: Run> Group for Runs<R> {
         let (index, run) = &self.runs[k];
         Ok(load::<R>(&record_path(work, *index), *index, run, hash)?.is_some())
     }
+
+    fn record_line(&self, k: usize, records: &Records) -> Result<String, ReproError> {
+        let (index, run) = &self.runs[k];
+        line_of(&records.load::<R>(*index, run)?)
+    }
+
+    fn rerun_line(&self, k: usize) -> Result<String, ReproError> {
+        let (index, run) = &self.runs[k];
+        let record = run
+            .run(None)
+            .map_err(|e| ReproError::Other(format!("run {index} ({}): {e}", self.label(k))))?;
+        line_of(&record)
+    }
 }
 
 /// The stored record at `path`, if it is there and belongs to `hash`, `index` and `run`.
@@ -244,21 +268,58 @@ fn load<R: Run>(path: &Path, index: usize, run: &R, hash: &str) -> Result<Option
     Ok(Some(stored.record))
 }
 
-/// Where every record of a run set is: the work directory of a run, or the shards' work
-/// directories of a merge.
+/// Where every record of a run set is: the work directory of a run, the shards' work
+/// directories of a merge, or the lines of a finished run's records file (`verify`).
 #[derive(Debug)]
 pub struct Records {
-    /// The work directory holding run `i`'s record.
-    works: Vec<PathBuf>,
+    source: Source,
     hash: String,
+}
+
+#[derive(Debug)]
+enum Source {
+    /// The work directory holding run `i`'s record.
+    Works(Vec<PathBuf>),
+    /// Run `i`'s record as one line of RON.
+    Lines(Vec<String>),
 }
 
 impl Records {
     /// The records of runs `0..works.len()`, run `i`'s in `works[i]`, of config `hash`.
     pub(crate) fn new(works: Vec<PathBuf>, hash: &str) -> Self {
         Self {
-            works,
+            source: Source::Works(works),
             hash: hash.to_owned(),
+        }
+    }
+
+    /// The records of runs `0..lines.len()`, run `i`'s as the RON line `lines[i]`.
+    pub(crate) fn from_lines(lines: Vec<String>) -> Self {
+        Self {
+            source: Source::Lines(lines),
+            hash: String::new(),
+        }
+    }
+
+    /// Run `index`'s record (its spec is `run`).
+    fn load<R: Run>(&self, index: usize, run: &R) -> Result<R::Record, ReproError> {
+        let missing = || ReproError::Other(format!("run {index} is not in the run set"));
+        match &self.source {
+            Source::Works(works) => {
+                let work = works.get(index).ok_or_else(missing)?;
+                load::<R>(&record_path(work, index), index, run, &self.hash)?
+                    .ok_or_else(|| ReproError::Other(format!("run {index} has no record")))
+            }
+            Source::Lines(lines) => {
+                let line = lines.get(index).ok_or_else(missing)?;
+                ron::from_str(line).map_err(|e| {
+                    ReproError::Other(format!(
+                        "{}: line {}: run {index}'s record is unreadable: {e}",
+                        super::RECORDS,
+                        index + 2
+                    ))
+                })
+            }
         }
     }
 
@@ -267,16 +328,10 @@ impl Records {
         runs.runs
             .iter()
             .map(|(index, run)| {
-                let work = self
-                    .works
-                    .get(*index)
-                    .ok_or_else(|| ReproError::Other(format!("run {index} is not in the run set")))?;
-                let record = load::<R>(&record_path(work, *index), *index, run, &self.hash)?
-                    .ok_or_else(|| ReproError::Other(format!("run {index} has no record")))?;
                 Ok(Finished {
                     index: *index,
                     run,
-                    record,
+                    record: self.load(*index, run)?,
                 })
             })
             .collect()

@@ -20,7 +20,7 @@ use super::manifest::ShardManifest;
 use super::merge::merge;
 use super::options::{load_config, RunOptions};
 use super::plan::Plan;
-use super::verify::{verify_dir, Verified};
+use super::verify::{verify_rerun, Rerun, Verified};
 use crate::claims::Claim;
 use crate::config::{self, config_text, RangeError, Validate};
 
@@ -90,10 +90,17 @@ pub trait Entry: Sync {
     fn name(&self) -> &'static str;
     /// One line for `--help`.
     fn about(&self) -> &'static str;
+    /// Checks that `opts` make a valid config and plan, running nothing.
+    fn check(&self, opts: &RunOptions) -> Result<(), ReproError>;
     /// Runs it as `opts` says.
     fn reproduce(&self, opts: &RunOptions) -> Result<Outcome, ReproError>;
-    /// Its results under `root`, checked and re-judged.
-    fn verify(&self, root: &Path) -> Verified;
+    /// Its results under `root`, checked, re-judged and re-derived.
+    fn verify(&self, root: &Path) -> Verified {
+        self.verify_rerun(root, Rerun::default()).0
+    }
+    /// [`Entry::verify`], and `rerun.count` runs re-executed and compared with their
+    /// records; also the labels of the runs re-executed.
+    fn verify_rerun(&self, root: &Path, rerun: Rerun) -> (Verified, Vec<String>);
     /// Its shards merged into `out` (`shards`: each shard directory with its manifest).
     fn merge(&self, shards: &[(PathBuf, ShardManifest)], out: &Path) -> Result<Vec<Claim>, ReproError>;
 }
@@ -123,6 +130,10 @@ impl<R: Reproduction> Entry for Registered<R> {
         R::ABOUT
     }
 
+    fn check(&self, opts: &RunOptions) -> Result<(), ReproError> {
+        R::plan(config_of::<R>(opts)?).map(drop)
+    }
+
     fn reproduce(&self, opts: &RunOptions) -> Result<Outcome, ReproError> {
         let cfg = config_of::<R>(opts)?;
         let text = config_text(&cfg);
@@ -130,8 +141,8 @@ impl<R: Reproduction> Entry for Registered<R> {
         execute(R::NAME, &text, &plan, &opts.out, &opts.execution())
     }
 
-    fn verify(&self, root: &Path) -> Verified {
-        verify_dir(&root.join(R::NAME), R::NAME, recorded::<R>)
+    fn verify_rerun(&self, root: &Path, rerun: Rerun) -> (Verified, Vec<String>) {
+        verify_rerun(&root.join(R::NAME), R::NAME, recorded::<R>, rerun)
     }
 
     fn merge(&self, shards: &[(PathBuf, ShardManifest)], out: &Path) -> Result<Vec<Claim>, ReproError> {

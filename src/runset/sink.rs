@@ -25,6 +25,8 @@ pub struct Sink {
     dir: PathBuf,
     journal: Option<PathBuf>,
     written: BTreeMap<String, String>,
+    /// Kept in memory instead of written (`verify` re-deriving the outputs).
+    memory: Option<BTreeMap<String, Vec<u8>>>,
 }
 
 impl Sink {
@@ -34,7 +36,22 @@ impl Sink {
             dir: dir.to_path_buf(),
             journal: None,
             written: BTreeMap::new(),
+            memory: None,
         }
+    }
+
+    /// A sink that writes nothing and keeps every file in memory, named as if in `dir`
+    /// (`verify` compares what the writers would write with what is there).
+    pub(crate) fn in_memory(dir: &Path) -> Self {
+        Self {
+            memory: Some(BTreeMap::new()),
+            ..Self::new(dir)
+        }
+    }
+
+    /// The files kept by an in-memory sink, in name order (empty for one that writes).
+    pub(crate) fn contents(&self) -> impl Iterator<Item = (&str, &[u8])> {
+        self.memory.iter().flatten().map(|(n, b)| (n.as_str(), b.as_slice()))
     }
 
     /// A sink whose names are journaled in `dir`'s work directory first.
@@ -63,11 +80,15 @@ impl Sink {
                 self.path(name).display()
             )));
         }
-        if let Some(journal) = &self.journal {
-            let names: Vec<&str> = self.written.keys().map(String::as_str).chain([name]).collect();
-            write_atomic(journal, ron_text(&names)?.as_bytes())?;
+        if let Some(memory) = &mut self.memory {
+            memory.insert(name.to_owned(), bytes.to_vec());
+        } else {
+            if let Some(journal) = &self.journal {
+                let names: Vec<&str> = self.written.keys().map(String::as_str).chain([name]).collect();
+                write_atomic(journal, ron_text(&names)?.as_bytes())?;
+            }
+            write_atomic(&self.path(name), bytes)?;
         }
-        write_atomic(&self.path(name), bytes)?;
         self.written.insert(name.to_owned(), sha256_hex(bytes));
         Ok(())
     }
