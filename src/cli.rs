@@ -14,7 +14,7 @@ use crate::runset::{self, Entry, Outcome, ReproError, RunOptions, Verified};
 /// QDSEGA reproduction harness (Ito & Matsuno, "Necessity of Body Image in Applying
 /// Reinforcement Learning to Redundant Robots").
 #[derive(Debug, Parser)]
-#[command(name = "qdsega", version, about)]
+#[command(name = "qdsega", version = concat!(env!("CARGO_PKG_VERSION"), " (", env!("QDSEGA_BUILD"), ")"), about)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -30,6 +30,11 @@ fn name_parser() -> clap::builder::PossibleValuesParser {
         .collect();
     names.push(clap::builder::PossibleValue::new(ALL).help("Every reproduction above, in order."));
     clap::builder::PossibleValuesParser::new(names)
+}
+
+/// The names `verify --only` takes: every reproduction of the registry.
+fn only_parser() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(REPRODUCTIONS.iter().map(|e| e.name()))
 }
 
 /// The name that runs every reproduction.
@@ -66,10 +71,16 @@ pub enum Command {
         /// records for `qdsega merge`.
         #[arg(long, value_parser = runset::parse_shard)]
         shard: Option<(usize, usize)>,
-        /// Threads for the independent runs, at least 1. Default: all cores. Results do
-        /// not depend on it.
+        /// Threads for the independent runs, at least 1 and at most 4 × the cores (unless
+        /// --jobs-max says otherwise). Default: all cores. Results do not depend on it.
         #[arg(long, value_name = "N", value_parser = parse_jobs)]
         jobs: Option<usize>,
+        /// The most threads --jobs may ask for (default: 4 × the cores).
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
+        jobs_max: Option<usize>,
+        /// Run work whose estimate exceeds 24 hours (refused otherwise, also with -q).
+        #[arg(long)]
+        allow_long: bool,
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
@@ -84,13 +95,26 @@ pub enum Command {
         #[arg(required = true)]
         shards: Vec<PathBuf>,
     },
-    /// Check every reproduction's results: the manifest, every file's SHA-256, and every
-    /// claim re-judged from the records. Exit codes: 0 every claim passes; 1 some claim
-    /// fails; 2 usage; 3 results missing, incomplete, corrupt or tampered.
+    /// Check every reproduction's results: the manifest, every file's SHA-256, every claim
+    /// re-judged from the records, every table and figure re-derived from the records file
+    /// and compared byte for byte, and with --rerun K, K runs re-executed and their records
+    /// compared byte for byte. Exit codes: 0 every claim passes; 1 some claim fails; 2
+    /// usage; 3 results missing, incomplete, corrupt or tampered (the message names the
+    /// file and its first differing line).
     Verify {
         /// The output root the reproductions wrote to.
         #[arg(default_value = "reproductions")]
         dir: PathBuf,
+        /// Check only these reproductions (repeatable); the others' absence is not an error.
+        #[arg(long, value_name = "NAME", value_parser = only_parser())]
+        only: Vec<String>,
+        /// Re-execute K runs of each reproduction, drawn from its manifest (the figure run
+        /// always among them), and compare their records byte for byte.
+        #[arg(long, value_name = "K", default_value_t = 0)]
+        rerun: usize,
+        /// Seed of the --rerun draw (default: drawn from each manifest's SHA-256).
+        #[arg(long, value_name = "S", requires = "rerun")]
+        rerun_seed: Option<u64>,
         /// Also regenerate the claims table between the markers of this Markdown file
         /// (refused when any result is missing or broken).
         #[arg(long)]
@@ -107,16 +131,73 @@ pub fn parse_jobs(s: &str) -> Result<usize, String> {
     }
 }
 
-/// The summary of `reproduce all`: per reproduction its wall time and claims, then the
-/// total.
-pub fn summary_lines(rows: &[(&str, usize, usize, f64)], total_seconds: f64) -> Vec<String> {
-    let mut out = vec!["summary:".to_owned()];
-    for (n, pass, fail, secs) in rows {
-        out.push(format!("  {n:<10} {secs:>7.1} s  {pass} pass, {fail} fail"));
+/// `--jobs` within its bound: at most `jobs_max`, by default 4 × `cores`.
+pub fn check_jobs(jobs: usize, jobs_max: Option<usize>, cores: usize) -> Result<(), String> {
+    let max = jobs_max.unwrap_or(4 * cores.max(1));
+    if jobs > max {
+        return Err(match jobs_max {
+            Some(m) => format!("--jobs {jobs}: more than --jobs-max {m}"),
+            None => format!(
+                "--jobs {jobs}: more than 4 × the {cores} cores ({max} threads); give --jobs-max N to allow more"
+            ),
+        });
     }
-    let (p, f) = rows.iter().fold((0, 0), |a, s| (a.0 + s.1, a.1 + s.2));
-    out.push(format!("  {:<10} {total_seconds:>7.1} s  {p} pass, {f} fail", "total"));
+    Ok(())
+}
+
+/// What became of one reproduction of `reproduce all`, for the summary.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SummaryRow {
+    /// Finished: claims passing and failing, wall time in seconds.
+    Done {
+        /// Claims that pass.
+        pass: usize,
+        /// Claims that fail.
+        fail: usize,
+        /// Wall time, seconds.
+        seconds: f64,
+    },
+    /// Not run or not finished, and why (e.g. its directory is locked by another run).
+    Skipped(String),
+}
+
+/// The summary of `reproduce all`: per reproduction its wall time and claims, or why it was
+/// skipped, then the total (and how many were skipped).
+pub fn summary_lines(rows: &[(&str, SummaryRow)], total_seconds: f64) -> Vec<String> {
+    let mut out = vec!["summary:".to_owned()];
+    let (mut p, mut f, mut skipped) = (0, 0, 0);
+    for (n, row) in rows {
+        match row {
+            SummaryRow::Done { pass, fail, seconds } => {
+                out.push(format!("  {n:<10} {seconds:>7.1} s  {pass} pass, {fail} fail"));
+                p += pass;
+                f += fail;
+            }
+            SummaryRow::Skipped(why) => {
+                out.push(format!("  {n:<10} SKIPPED: {}", short(why, 200)));
+                skipped += 1;
+            }
+        }
+    }
+    let tail = if skipped > 0 {
+        format!(", {skipped} of {} reproductions skipped", rows.len())
+    } else {
+        String::new()
+    };
+    out.push(format!(
+        "  {:<10} {total_seconds:>7.1} s  {p} pass, {f} fail{tail}",
+        "total"
+    ));
     out
+}
+
+/// `text` cut to at most `max` characters (with `…` where cut).
+fn short(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        text.to_owned()
+    } else {
+        format!("{}…", text.chars().take(max).collect::<String>())
+    }
 }
 
 fn tally(claims: &[Claim]) -> (usize, usize) {
@@ -136,6 +217,8 @@ pub fn main_with(cli: Cli) -> ExitCode {
             resume,
             shard,
             jobs,
+            jobs_max,
+            allow_long,
             quiet,
         } => {
             if name == ALL && config.is_some() {
@@ -144,6 +227,11 @@ pub fn main_with(cli: Cli) -> ExitCode {
             }
             // Built once, before anything runs: every parallel loop uses the global pool.
             if let Some(j) = jobs {
+                let cores = std::thread::available_parallelism().map_or(1, usize::from);
+                if let Err(e) = check_jobs(j, jobs_max, cores) {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
                 if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(j).build_global() {
                     eprintln!("error: --jobs {j}: {e}");
                     return ExitCode::from(2);
@@ -161,11 +249,22 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 resume,
                 shard,
                 quiet,
+                allow_long,
             };
             let entries: Vec<&dyn Entry> = match find(&name) {
                 Some(e) => vec![e],
                 None => REPRODUCTIONS.to_vec(),
             };
+            // Every config and plan first, so that options one of them refuses (e.g. --seed
+            // for reachable) stop `all` before anything runs.
+            let refused: Vec<String> = entries
+                .iter()
+                .filter_map(|n| n.check(&opts).err().map(|e| format!("{}: {e}", n.name())))
+                .collect();
+            if !refused.is_empty() {
+                eprintln!("error: nothing was run:\n  {}", refused.join("\n  "));
+                return ExitCode::FAILURE;
+            }
             let started = Instant::now();
             let mut failed = false;
             let mut summary = Vec::new();
@@ -181,7 +280,14 @@ pub fn main_with(cli: Cli) -> ExitCode {
                             opts.dir(n.name()).join("claims.csv").display(),
                             t.elapsed().as_secs_f64()
                         );
-                        summary.push((n, pass, fail, t.elapsed().as_secs_f64()));
+                        summary.push((
+                            n,
+                            SummaryRow::Done {
+                                pass,
+                                fail,
+                                seconds: t.elapsed().as_secs_f64(),
+                            },
+                        ));
                     }
                     Ok(Outcome::AlreadyFinished(claims)) => {
                         let (pass, fail) = tally(&claims);
@@ -201,13 +307,13 @@ pub fn main_with(cli: Cli) -> ExitCode {
                     }
                     Err(e) => {
                         eprintln!("error: {}: {e}", n.name());
+                        summary.push((n, SummaryRow::Skipped(e.to_string())));
                         failed = true;
                     }
                 }
             }
             if summary.len() > 1 {
-                let rows: Vec<(&str, usize, usize, f64)> =
-                    summary.iter().map(|(n, p, f, t)| (n.name(), *p, *f, *t)).collect();
+                let rows: Vec<(&str, SummaryRow)> = summary.iter().map(|(n, r)| (n.name(), r.clone())).collect();
                 for line in summary_lines(&rows, started.elapsed().as_secs_f64()) {
                     println!("{line}");
                 }
@@ -230,11 +336,28 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 ExitCode::FAILURE
             }
         },
-        Command::Verify { dir, report } => {
+        Command::Verify {
+            dir,
+            only,
+            rerun,
+            rerun_seed,
+            report,
+        } => {
             let mut sections = Vec::new();
             let mut broken = Vec::new();
-            for n in REPRODUCTIONS {
-                match n.verify(&dir) {
+            let rerun = runset::Rerun {
+                count: rerun,
+                seed: rerun_seed,
+            };
+            for n in REPRODUCTIONS
+                .iter()
+                .filter(|n| only.is_empty() || only.iter().any(|o| o == n.name()))
+            {
+                let (verified, reran) = n.verify_rerun(&dir, rerun);
+                if !reran.is_empty() {
+                    eprintln!("{}: reran {}: records identical", n.name(), reran.join(", "));
+                }
+                match verified {
                     Verified::Claims(c) => sections.push(claims::Section {
                         name: n.name().to_owned(),
                         claims: Ok(c),
@@ -298,11 +421,17 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
             continue;
         }
         if found.len() != shards.len() {
+            let without: Vec<String> = shards
+                .iter()
+                .filter(|s| !found.iter().any(|(d, _)| *d == s.join(n.name())))
+                .map(|s| s.display().to_string())
+                .collect();
             return Err(runset::RunError::Merge(format!(
-                "{} of the {} directories given hold no shard of {}",
-                shards.len() - found.len(),
+                "{} of the {} directories given hold no shard of {}: {}",
+                without.len(),
                 shards.len(),
-                n.name()
+                n.name(),
+                without.join(", ")
             ))
             .into());
         }

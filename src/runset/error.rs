@@ -51,6 +51,19 @@ pub enum RunError {
         /// The lock file.
         lock: PathBuf,
     },
+    /// A process of another host holds the directory's lock (shared storage): never taken
+    /// over, since its process cannot be seen from here.
+    #[error("{dir} is being written by pid {pid} on host {host}; a lock of another host is never taken over: wait for that run, or remove {lock} if it is gone")]
+    LockedElsewhere {
+        /// The directory.
+        dir: PathBuf,
+        /// The owner's pid (on its host).
+        pid: String,
+        /// The owner's host.
+        host: String,
+        /// The lock file.
+        lock: PathBuf,
+    },
     /// Partial results of another config are in the way of `--resume`.
     #[error("{dir} holds partial results of another config (SHA-256 {theirs}, this run {ours}); resume with the same config and seeds, or run without --resume to start over")]
     ConfigMismatch {
@@ -61,17 +74,33 @@ pub enum RunError {
         /// This run's config hash.
         ours: String,
     },
+    /// `--resume --shard` into a directory that holds finished results.
+    #[error("{dir} holds finished results (run.ron); a shard does not resume into them: give the shard its own --out, or run without --resume to start over")]
+    ShardOverFinished {
+        /// The directory.
+        dir: PathBuf,
+    },
     /// A shard set that cannot be merged.
     #[error("cannot merge: {0}")]
     Merge(String),
     /// The runs cannot fit in memory.
-    #[error("the work cannot fit: about {need_gib:.1} GiB for {threads} runs at once, {have_gib:.1} GiB available; make the population or the number of generations smaller, or run fewer threads (--jobs)")]
+    #[error("the work cannot fit: about {need_gib:.1} GiB for {threads} runs at once, {have_gib:.1} GiB available; make the runs smaller (see the config's sizes), or run fewer at once (--jobs)")]
     TooBig {
         /// Estimated need, GiB.
         need_gib: f64,
         /// Available, GiB.
         have_gib: f64,
         /// Runs at once.
+        threads: usize,
+    },
+    /// The work's estimate exceeds the limit of long work.
+    #[error("the work would take roughly {estimate} ({runs} runs on {threads} threads), more than the 24-hour limit; make it smaller, split it with --shard K/N, or give --allow-long to run it anyway")]
+    TooLong {
+        /// The estimate, in words.
+        estimate: String,
+        /// Runs to do.
+        runs: usize,
+        /// Threads.
         threads: usize,
     },
     /// A `--shard` argument out of range.

@@ -24,6 +24,14 @@ pub fn read_shards(name: &str, shards: &[PathBuf]) -> Result<Vec<(PathBuf, Shard
     Ok(out)
 }
 
+/// Whether `a` and `b` name one directory (compared canonically where they exist).
+fn same_dir(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
+}
+
 /// Merges the shard directories of reproduction `name` into `<out>/<name>/` (module docs of
 /// [`super`]). `plan` must be the plan of `config`, the config the shards name (see
 /// [`ShardManifest::config`]).
@@ -106,6 +114,13 @@ pub fn merge(
         .collect::<Result<_, _>>()?;
     let records = Records::new(works, &hash);
     let dir = out.join(name);
+    if dir.join(SHARD_MANIFEST).exists() || shards.iter().any(|(d, _)| same_dir(d, &dir)) {
+        return Err(bad(format!(
+            "--out {}: {} holds a shard; merge into another directory (a merge there would remove the shard's manifest)",
+            out.display(),
+            dir.display()
+        )));
+    }
     let _lock = DirLock::acquire(&dir)?;
     remove_previous_outputs(&dir)?;
     let work = dir.join(WORK);

@@ -27,7 +27,13 @@ pub struct RunOptions {
     pub shard: Option<(usize, usize)>,
     /// No progress output.
     pub quiet: bool,
+    /// Run work whose estimate exceeds [`LONG_WORK_SECONDS`].
+    pub allow_long: bool,
 }
+
+/// Work estimated longer than this (24 hours, on the threads it gets) is refused unless
+/// `--allow-long`.
+pub const LONG_WORK_SECONDS: f64 = 86_400.0;
 
 impl Default for RunOptions {
     fn default() -> Self {
@@ -39,6 +45,7 @@ impl Default for RunOptions {
             resume: false,
             shard: None,
             quiet: false,
+            allow_long: false,
         }
     }
 }
@@ -76,6 +83,7 @@ impl RunOptions {
             resume: self.resume,
             shard: self.shard,
             quiet: self.quiet,
+            allow_long: self.allow_long,
         }
     }
 }
@@ -89,6 +97,8 @@ pub struct Execution {
     pub shard: Option<(usize, usize)>,
     /// No progress output.
     pub quiet: bool,
+    /// Run work whose estimate exceeds [`LONG_WORK_SECONDS`].
+    pub allow_long: bool,
 }
 
 /// Parses `K/N` (1 ≤ K ≤ N).
