@@ -28,7 +28,7 @@ impl RangeError {
     pub fn new(field: impl Into<String>, value: impl std::fmt::Debug, allowed: impl Into<String>) -> Self {
         Self {
             field: field.into(),
-            value: format!("{value:?}"),
+            value: clip(&format!("{value:?}"), 80),
             allowed: allowed.into(),
         }
     }
@@ -39,6 +39,32 @@ impl RangeError {
         self
     }
 }
+
+/// `text` cut to its first `max` characters, saying how long it was (a value of megabytes
+/// is not echoed whole).
+pub fn clip(text: &str, max: usize) -> String {
+    let n = text.chars().count();
+    if n <= max {
+        text.to_owned()
+    } else {
+        format!("{}… ({n} characters)", text.chars().take(max).collect::<String>())
+    }
+}
+
+/// A bound of a range in words: as written when short, else in scientific notation (so
+/// `f64::MIN_POSITIVE` is `2.2250738585072014e-308`, not 330 digits).
+pub fn bound(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 12 {
+        plain
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The finest angular resolution a move may be checked at, degrees (`max_step_deg`): finer
+/// is no physics but a typo (at 1e-300 a move of the arm would never finish checking).
+pub const MIN_STEP_DEG: f64 = 1e-3;
 
 /// Fails with a [`RangeError`] unless `ok`.
 pub fn require(ok: bool, field: &str, value: impl std::fmt::Debug, allowed: &str) -> Result<(), RangeError> {
@@ -55,7 +81,7 @@ pub fn in_closed(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), RangeE
         value.is_finite() && lo <= value && value <= hi,
         field,
         value,
-        &format!("finite, in [{lo}, {hi}]"),
+        &format!("finite, in [{}, {}]", bound(lo), bound(hi)),
     )
 }
 
@@ -65,7 +91,7 @@ pub fn in_open_closed(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), R
         value.is_finite() && lo < value && value <= hi,
         field,
         value,
-        &format!("finite, in ({lo}, {hi}]"),
+        &format!("finite, in ({}, {}]", bound(lo), bound(hi)),
     )
 }
 
@@ -75,7 +101,7 @@ pub fn in_closed_open(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), R
         value.is_finite() && lo <= value && value < hi,
         field,
         value,
-        &format!("finite, in [{lo}, {hi})"),
+        &format!("finite, in [{}, {})", bound(lo), bound(hi)),
     )
 }
 
@@ -85,7 +111,7 @@ pub fn in_open(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), RangeErr
         value.is_finite() && lo < value && value < hi,
         field,
         value,
-        &format!("finite, in ({lo}, {hi})"),
+        &format!("finite, in ({}, {})", bound(lo), bound(hi)),
     )
 }
 
@@ -157,18 +183,24 @@ fn explain(text: &str, line: usize, column: usize, message: String) -> String {
     }
 }
 
+/// `text` without a leading byte-order mark (which some editors write; RON would stop at it).
+fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
 fn parse_error(path: &str, text: &str, e: ron::error::SpannedError) -> ConfigError {
     let (line, column) = (e.position.line, e.position.col);
     ConfigError::Parse {
         path: path.to_owned(),
         line,
         column,
-        message: explain(text, line, column, e.code.to_string()),
+        message: clip(&explain(text, line, column, e.code.to_string()), 200),
     }
 }
 
 /// Parses `text` (from `path`, used in messages) as a `T` and validates it.
 pub fn parse<T: DeserializeOwned + Validate>(path: &str, text: &str) -> Result<T, ConfigError> {
+    let text = without_bom(text);
     let value: T = ron::from_str(text).map_err(|e| parse_error(path, text, e))?;
     value.validate().map_err(|error| ConfigError::Range {
         path: path.to_owned(),
@@ -190,6 +222,7 @@ pub fn load<T: DeserializeOwned + Validate>(path: &Path) -> Result<T, ConfigErro
 /// error names the line of the file that sets the field (0 if the preset's value is out of
 /// range together with one the file sets).
 pub fn parse_onto<T: DeserializeOwned + Validate>(path: &str, text: &str, preset: &str) -> Result<T, ConfigError> {
+    let text = without_bom(text);
     // The file alone: its own syntax, field names and types.
     let _: T = ron::from_str(text).map_err(|e| parse_error(path, text, e))?;
     let merged = crate::ronmerge::merge(preset, text).map_err(|e| ConfigError::Parse {
@@ -244,7 +277,7 @@ pub fn line_of_field(text: &str, field: &str) -> usize {
 }
 
 /// Seeds run in parallel for the rates.
-#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[derive(Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SeedRange {
     /// First seed.
@@ -256,6 +289,16 @@ pub struct SeedRange {
 impl Default for SeedRange {
     fn default() -> Self {
         Self { first: 1, count: 20 }
+    }
+}
+
+/// In messages: `seeds A..B (N)`, as a config would mean it, not the struct.
+impl std::fmt::Debug for SeedRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.first.checked_add(self.count as u64) {
+            Some(end) => write!(f, "seeds {}..{} ({} seeds)", self.first, end, self.count),
+            None => write!(f, "(first: {}, count: {})", self.first, self.count),
+        }
     }
 }
 

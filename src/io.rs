@@ -57,6 +57,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
 
 /// Reads a whole file as text, naming the path on failure.
 pub fn read_text(path: &Path) -> Result<String, IoError> {
+    // A FIFO or a device would block or never end: only regular files are read.
+    let meta = fs::metadata(path).map_err(|e| IoError::new(path, e))?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a directory"
+        } else {
+            "not a regular file (a FIFO, socket or device)"
+        };
+        return Err(IoError::new(path, std::io::Error::other(what)));
+    }
     fs::read_to_string(path).map_err(|e| IoError::new(path, e))
 }
 

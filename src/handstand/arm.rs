@@ -90,7 +90,7 @@ mod table;
 use table::CosTable;
 pub use table::MAX_TABLE_ENTRIES;
 
-use crate::config::{positive, require, RangeError, Validate};
+use crate::config::{in_closed, positive, require, RangeError, Validate};
 use crate::math;
 
 /// Relative tolerance of the torque-limit test: $|\tau| \le \tau_{\max}(1 + 10^{-9})$ passes.
@@ -179,9 +179,10 @@ impl Validate for ArmParams {
             self.n_links,
             &format!("in 1..={MAX_LINKS}"),
         )?;
-        positive("link_length", self.link_length)?;
-        positive("link_mass", self.link_mass)?;
-        positive("gravity", self.gravity)?;
+        // Physical sizes, bounded so that torques (m g l times a few links) stay finite.
+        in_closed("link_length", self.link_length, 1e-3, 1e3)?;
+        in_closed("link_mass", self.link_mass, 1e-3, 1e3)?;
+        in_closed("gravity", self.gravity, 1e-3, 1e3)?;
         require((2..=256).contains(&self.levels), "levels", self.levels, "in [2, 256]")?;
         require(self.min_deg.is_finite(), "min_deg", self.min_deg, "finite")?;
         positive("step_deg", self.step_deg)?;

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{at_least, in_closed, positive, require, RangeError, SeedRange, Validate};
+use crate::config::{at_least, in_closed, positive, require, RangeError, SeedRange, Validate, MIN_STEP_DEG};
 use crate::engine::QdsegaParams;
 use crate::handstand::arm::{Arm, ArmParams, ReferencePose};
 use crate::handstand::body::TaskParams;
@@ -132,7 +132,7 @@ impl Validate for HandstandConfig {
             "at most 32 (the witness planner packs a level into 5 bits)",
         )?;
         check_reference("reference", &self.reference, &self.arm)?;
-        in_closed("max_step_deg", self.max_step_deg, f64::MIN_POSITIVE, 1.0)?;
+        in_closed("max_step_deg", self.max_step_deg, MIN_STEP_DEG, 1.0)?;
         self.task.validate().map_err(|e| e.within("task"))?;
         self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
         self.seeds.validate().map_err(|e| e.within("seeds"))?;

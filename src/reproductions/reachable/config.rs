@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{at_least, in_closed, RangeError, SeedRange, Validate};
+use crate::config::{at_least, in_closed, RangeError, SeedRange, Validate, MIN_STEP_DEG};
 use crate::engine::QdsegaParams;
 use crate::handstand::body::TaskParams;
 use crate::handstand::critical::Bisect;
@@ -96,7 +96,7 @@ impl Default for ReachableConfig {
 
 impl Validate for ReachableConfig {
     fn validate(&self) -> Result<(), RangeError> {
-        in_closed("max_step_deg", self.max_step_deg, f64::MIN_POSITIVE, 1.0)?;
+        in_closed("max_step_deg", self.max_step_deg, MIN_STEP_DEG, 1.0)?;
         for (i, r) in self.reduced.iter().enumerate() {
             crate::config::require(
                 (1..=4).contains(&r.n_links),

@@ -162,6 +162,12 @@ impl Validate for StudyConfig {
             &self.reduced.seeds,
             "disjoint from dev_seeds (the reduced arm is judged on held-out seeds)",
         )?;
+        require(
+            !self.arms.is_empty(),
+            "arms",
+            &self.arms,
+            "at least one arm (the study compares arms)",
+        )?;
         let base: Option<HandstandConfig> = crate::config::parse("paper_literal.ron", PAPER_LITERAL).ok();
         for (i, a) in self.arms.iter().enumerate() {
             require(
