@@ -29,4 +29,4 @@ mod svg;
 pub use charts::{panels, two_axis_chart, xy_chart};
 pub use data::{Axis, Band, Frame, Panel, PlotError, Series, Style, HEIGHT, WIDTH};
 pub use intervals::{interval_chart, IntervalRow};
-pub use plane::{plane, stick_figures};
+pub use plane::{plane, plane_with_legend, stick_figures, PlaneLegend};

@@ -340,6 +340,55 @@ pub(super) fn axes(svg: &mut Svg, plot: &Plot, x_label: &str, y_label: &str, rig
     }
 }
 
+/// Spacing of the points that stand for drawn lines and bands in legend placement, pixels.
+const INK_STEP: f64 = 2.0;
+
+/// Points every [`INK_STEP`] pixels along the parts of the polyline `pts` inside `rect`
+/// (each segment clipped to it first, Liang–Barsky; NaN points are skipped).
+fn ink_along(pts: &[(f64, f64)], rect: &Rect) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for w in pts.windows(2) {
+        if let Some((a, b)) = clip_segment(w[0], w[1], rect) {
+            out.extend(super::plane::sampled(&[a, b], INK_STEP));
+        }
+    }
+    if let [p] = pts {
+        if rect.contains(*p) {
+            out.push(*p);
+        }
+    }
+    out
+}
+
+/// The part of segment `a`–`b` inside `rect`, if any.
+fn clip_segment(a: (f64, f64), b: (f64, f64), rect: &Rect) -> Option<((f64, f64), (f64, f64))> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - rect.x0),
+        (dx, rect.x1 - a.0),
+        (-dy, a.1 - rect.y0),
+        (dy, rect.y1 - a.1),
+    ] {
+        if !(p.is_finite() && q.is_finite()) {
+            return None;
+        }
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then_some(((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
+}
+
 /// Data is clipped to the plot with this margin, so markers on the edge stay whole.
 const CLIP_MARGIN: f64 = 4.0;
 
@@ -363,12 +412,41 @@ pub(super) fn draw_data(
             opacity: BAND_OPACITY,
         };
         svg.polygon(&pts, Some(&fill), None);
-        drawn.extend(pts);
+        // The band's edges and its inside (a vertical through each point), every few pixels.
+        let mut closed = pts.clone();
+        closed.extend(pts.first().copied());
+        drawn.extend(ink_along(&closed, &plot.rect));
+        let edge = |k: usize| (plot.px([band.x[k], band.lo[k]]), plot.px([band.x[k], band.hi[k]]));
+        let n = band.x.len().min(band.lo.len()).min(band.hi.len());
+        for k in 0..n {
+            let ((ax, alo), (_, ahi)) = edge(k);
+            let ((bx, blo), (_, bhi)) = if k + 1 < n { edge(k + 1) } else { edge(k) };
+            // Only the part over the plot: far-out data must not mean endless samples.
+            let (x0, x1) = (ax.max(plot.rect.x0), bx.min(plot.rect.x1));
+            if x0.is_nan() || x1.is_nan() || x0 > x1 {
+                continue;
+            }
+            let steps = ((x1 - x0) / INK_STEP).ceil().max(1.0) as usize;
+            for j in 0..=steps {
+                let x = x0 + (x1 - x0) * j as f64 / steps as f64;
+                let t = if bx > ax { (x - ax) / (bx - ax) } else { 0.0 };
+                let (lo, hi) = (alo + t * (blo - alo), ahi + t * (bhi - ahi));
+                let (lo, hi) = (
+                    lo.clamp(plot.rect.y0, plot.rect.y1),
+                    hi.clamp(plot.rect.y0, plot.rect.y1),
+                );
+                drawn.extend(ink_along(&[(x, lo), (x, hi)], &plot.rect));
+            }
+        }
     }
     for (i, s) in series.iter().enumerate() {
         let pts: Vec<_> = s.points.iter().map(|&p| plot.px(p)).collect();
         draw_styled(svg, &pts, s.style, colour(first_colour + i));
-        drawn.extend(pts);
+        // A line covers its segments, not only its vertices.
+        match s.style {
+            Style::Circles => drawn.extend(pts),
+            _ => drawn.extend(ink_along(&pts, &plot.rect)),
+        }
     }
     svg.end_group();
     drawn
@@ -483,29 +561,64 @@ fn draw_entry(svg: &mut Svg, e: &Entry, (x, y): (f64, f64), font: f64) {
     );
 }
 
-/// Draws a boxed legend inside `plot`, in whichever corner covers the fewest of the `drawn`
-/// pixel positions (ties go top-right, top-left, bottom-right, bottom-left).
+/// Where a boxed legend of `w` × `h` pixels goes in `plot`: the first place, in order of
+/// preference (the corners top-right, top-left, bottom-right, bottom-left, then along the
+/// top and bottom edges and down the sides), that covers none of the `drawn` pixel
+/// positions (lines and bands sampled every few pixels, [`draw_data`]); where every place
+/// covers some, the one covering fewest. Whether it covers none is returned too.
+pub(super) fn legend_spot(plot: &Rect, w: f64, h: f64, drawn: &[(f64, f64)]) -> (Rect, bool) {
+    let r = plot.inset(8.0);
+    let mut spots = vec![(r.x1 - w, r.y0), (r.x0, r.y0), (r.x1 - w, r.y1 - h), (r.x0, r.y1 - h)];
+    let steps = 8;
+    for k in 1..steps {
+        let t = k as f64 / steps as f64;
+        let x = r.x1 - w - t * (r.x1 - r.x0 - w);
+        let y = r.y0 + t * (r.y1 - r.y0 - h);
+        spots.extend([(x, r.y0), (x, r.y1 - h), (r.x1 - w, y), (r.x0, y)]);
+    }
+    let boxes: Vec<Rect> = spots
+        .into_iter()
+        .filter(|&(x0, y0)| x0 >= r.x0 - 1e-9 && y0 >= r.y0 - 1e-9)
+        .map(|(x0, y0)| Rect {
+            x0,
+            y0,
+            x1: x0 + w,
+            y1: y0 + h,
+        })
+        .collect();
+    let covered = |b: &Rect| drawn.iter().filter(|&&p| b.inset(-3.0).contains(p)).count();
+    let mut best = (boxes.first().copied().unwrap_or(r), usize::MAX);
+    for b in boxes {
+        let c = covered(&b);
+        if c == 0 {
+            return (b, true);
+        }
+        if c < best.1 {
+            best = (b, c);
+        }
+    }
+    (best.0, false)
+}
+
+/// Draws a boxed legend inside `plot` where it covers no data ([`legend_spot`]); where no
+/// such place is, outside the plot, right-aligned on its upper edge.
 pub(super) fn legend_inside(svg: &mut Svg, plot: &Rect, entries: &[Entry], drawn: &[(f64, f64)], font: f64) {
     if entries.is_empty() {
         return;
     }
     let w = entries.iter().map(|e| entry_width(e, font)).fold(0.0, f64::max) + 16.0;
     let h = entries.len() as f64 * row_height(font) + 8.0;
-    let r = plot.inset(8.0);
-    let corners = [(r.x1 - w, r.y0), (r.x0, r.y0), (r.x1 - w, r.y1 - h), (r.x0, r.y1 - h)];
-    let boxes = corners.map(|(x0, y0)| Rect {
-        x0,
-        y0,
-        x1: x0 + w,
-        y1: y0 + h,
-    });
-    let covered = |b: &Rect| drawn.iter().filter(|&&p| b.contains(p)).count();
-    let mut best = boxes[0];
-    for b in &boxes[1..] {
-        if covered(b) < covered(&best) {
-            best = *b;
+    let (best, free) = legend_spot(plot, w, h, drawn);
+    let best = if free {
+        best
+    } else {
+        Rect {
+            x0: plot.x1 - w,
+            y0: plot.y0 - h - 2.0,
+            x1: plot.x1,
+            y1: plot.y0 - 2.0,
         }
-    }
+    };
     let bg = Fill {
         colour: "#ffffff",
         opacity: 0.85,
@@ -563,6 +676,44 @@ const ROW_GAP: f64 = 22.0;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn legends_cover_no_line_between_its_points() {
+        // PLOT.R10 (issue 20, item 7): a legend covers no part of a line, also where the
+        // line only crosses the legend's corner between two points (Fig. 7's Q-table curve
+        // over generations 1-4 ran under the legend); the inside of a band counts as drawn.
+        let plot = Plot {
+            rect: Rect {
+                x0: 0.0,
+                y0: 0.0,
+                x1: 400.0,
+                y1: 300.0,
+            },
+            x: Range { lo: 0.0, hi: 400.0 },
+            y: Range { lo: 0.0, hi: 300.0 },
+        };
+        // Pixel (270, 0) to (400, 60): across the top-right corner, no point inside it.
+        let line = Series::new("q", vec![[270.0, 300.0], [400.0, 240.0]], Style::Line);
+        let mut svg = Svg::new(400.0, 300.0);
+        let drawn = draw_data(&mut svg, &plot, &[line], &[], 0);
+        let (spot, free) = legend_spot(&plot.rect, 100.0, 40.0, &drawn);
+        assert!(free);
+        assert!(
+            spot.x0 < 200.0,
+            "the legend went top-right, over the line: {:?}",
+            (spot.x0, spot.y0)
+        );
+        // A band over the whole top half, with points only at its two ends.
+        let band = Band {
+            name: "iqr".into(),
+            x: vec![0.0, 400.0],
+            lo: vec![150.0, 150.0],
+            hi: vec![300.0, 300.0],
+        };
+        let drawn = draw_data(&mut svg, &plot, &[], &[band], 0);
+        let (spot, free) = legend_spot(&plot.rect, 100.0, 40.0, &drawn);
+        assert!(free && spot.y0 > 150.0, "{:?}", (spot.x0, spot.y0));
+    }
 
     #[test]
     fn steps_are_nice() {

@@ -157,6 +157,32 @@ pub fn plane(
     polygon: Option<&[[f64; 2]]>,
     points: &[[f64; 2]],
 ) -> Result<String, PlotError> {
+    plane_with_legend(title, outlines, path, markers, polygon, points, PlaneLegend::default())
+}
+
+/// The names of [`plane_with_legend`]'s legend entries; an empty name leaves its layer out
+/// of the legend (all empty: no legend).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlaneLegend<'a> {
+    /// The shaded polygon.
+    pub polygon: &'a str,
+    /// The sample points.
+    pub points: &'a str,
+    /// The path.
+    pub path: &'a str,
+}
+
+/// [`plane`] with a legend naming its polygon, points and path, placed where it covers
+/// nothing drawn (or outside the plot where every place inside covers something).
+pub fn plane_with_legend(
+    title: &str,
+    outlines: &[Vec<[f64; 2]>],
+    path: &[[f64; 2]],
+    markers: &[(String, [f64; 2])],
+    polygon: Option<&[[f64; 2]]>,
+    points: &[[f64; 2]],
+    legend: PlaneLegend<'_>,
+) -> Result<String, PlotError> {
     for (i, o) in outlines.iter().enumerate() {
         finite_points(&format!("outline #{i}"), o)?;
     }
@@ -258,6 +284,35 @@ pub fn plane(
         svg.text(spot.at, label, &font, INK);
         ink.extend(box_points(&spot.bounds));
     }
+    let layers = [
+        (legend.polygon, layout::Glyph::Band, blue),
+        (
+            legend.points,
+            layout::Glyph::Series(crate::plot::Style::Circles),
+            "#888888",
+        ),
+        (
+            legend.path,
+            layout::Glyph::Series(crate::plot::Style::Line),
+            layout::colour(1),
+        ),
+    ];
+    let entries: Vec<layout::Entry> = layers
+        .into_iter()
+        .filter(|(name, _, _)| !name.is_empty())
+        .map(|(name, glyph, colour)| layout::Entry {
+            text: name.to_owned(),
+            glyph,
+            colour,
+        })
+        .collect();
+    if !entries.is_empty() {
+        let mut closed = px(polygon);
+        closed.extend(closed.first().copied());
+        ink.extend(sampled(&closed, 2.0));
+        ink.extend(px(points));
+        layout::legend_inside(&mut svg, &rect, &entries, &ink, MAIN_FONTS.legend);
+    }
     Ok(svg.finish())
 }
 
@@ -265,7 +320,7 @@ pub fn plane(
 const FRAME_INK: &str = "#555555";
 
 /// Points along the polyline `pts` at most `every` pixels apart (its vertices included).
-fn sampled(pts: &[(f64, f64)], every: f64) -> Vec<(f64, f64)> {
+pub(super) fn sampled(pts: &[(f64, f64)], every: f64) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = pts.first().copied().into_iter().collect();
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);

@@ -140,12 +140,17 @@ fn figure(bound: &[BoundPoint], samples: &[[f64; 2]], path: &[[f64; 2]], limit: 
             }
         })
         .collect();
-    Ok(plot::plane(
+    Ok(plot::plane_with_legend(
         &format!("10-link tips, |τ| ≤ {limit} m g l: SOCP bound, holdable samples, acquired path"),
         &[],
         path,
         &[("base".into(), [0.0, 0.0])],
         Some(&polygon),
         samples,
+        plot::PlaneLegend {
+            polygon: "SOCP bound on holdable tips",
+            points: "holdable tips (random samples)",
+            path: "acquired behaviour's tip path",
+        },
     )?)
 }
