@@ -412,32 +412,10 @@ pub(super) fn draw_data(
             opacity: BAND_OPACITY,
         };
         svg.polygon(&pts, Some(&fill), None);
-        // The band's edges and its inside (a vertical through each point), every few pixels.
+        // The band's edges, every few pixels (its light inside may lie under a legend).
         let mut closed = pts.clone();
         closed.extend(pts.first().copied());
         drawn.extend(ink_along(&closed, &plot.rect));
-        let edge = |k: usize| (plot.px([band.x[k], band.lo[k]]), plot.px([band.x[k], band.hi[k]]));
-        let n = band.x.len().min(band.lo.len()).min(band.hi.len());
-        for k in 0..n {
-            let ((ax, alo), (_, ahi)) = edge(k);
-            let ((bx, blo), (_, bhi)) = if k + 1 < n { edge(k + 1) } else { edge(k) };
-            // Only the part over the plot: far-out data must not mean endless samples.
-            let (x0, x1) = (ax.max(plot.rect.x0), bx.min(plot.rect.x1));
-            if x0.is_nan() || x1.is_nan() || x0 > x1 {
-                continue;
-            }
-            let steps = ((x1 - x0) / INK_STEP).ceil().max(1.0) as usize;
-            for j in 0..=steps {
-                let x = x0 + (x1 - x0) * j as f64 / steps as f64;
-                let t = if bx > ax { (x - ax) / (bx - ax) } else { 0.0 };
-                let (lo, hi) = (alo + t * (blo - alo), ahi + t * (bhi - ahi));
-                let (lo, hi) = (
-                    lo.clamp(plot.rect.y0, plot.rect.y1),
-                    hi.clamp(plot.rect.y0, plot.rect.y1),
-                );
-                drawn.extend(ink_along(&[(x, lo), (x, hi)], &plot.rect));
-            }
-        }
     }
     for (i, s) in series.iter().enumerate() {
         let pts: Vec<_> = s.points.iter().map(|&p| plot.px(p)).collect();
@@ -600,25 +578,15 @@ pub(super) fn legend_spot(plot: &Rect, w: f64, h: f64, drawn: &[(f64, f64)]) -> 
     (best.0, false)
 }
 
-/// Draws a boxed legend inside `plot` where it covers no data ([`legend_spot`]); where no
-/// such place is, outside the plot, right-aligned on its upper edge.
+/// Draws a boxed legend inside `plot` where it covers no data, or where it covers least
+/// ([`legend_spot`]).
 pub(super) fn legend_inside(svg: &mut Svg, plot: &Rect, entries: &[Entry], drawn: &[(f64, f64)], font: f64) {
     if entries.is_empty() {
         return;
     }
     let w = entries.iter().map(|e| entry_width(e, font)).fold(0.0, f64::max) + 16.0;
     let h = entries.len() as f64 * row_height(font) + 8.0;
-    let (best, free) = legend_spot(plot, w, h, drawn);
-    let best = if free {
-        best
-    } else {
-        Rect {
-            x0: plot.x1 - w,
-            y0: plot.y0 - h - 2.0,
-            x1: plot.x1,
-            y1: plot.y0 - 2.0,
-        }
-    };
+    let (best, _) = legend_spot(plot, w, h, drawn);
     let bg = Fill {
         colour: "#ffffff",
         opacity: 0.85,
@@ -679,9 +647,9 @@ mod tests {
 
     #[test]
     fn legends_cover_no_line_between_its_points() {
-        // PLOT.R10 (issue 20, item 7): a legend covers no part of a line, also where the
-        // line only crosses the legend's corner between two points (Fig. 7's Q-table curve
-        // over generations 1-4 ran under the legend); the inside of a band counts as drawn.
+        // FIG.R1 (issue 20, item 7): a legend covers no part of a line, also where the line
+        // only crosses the legend's corner between two points (Fig. 7's Q-table curve over
+        // generations 1-4 ran under the legend); a band's edges count along their length.
         let plot = Plot {
             rect: Rect {
                 x0: 0.0,
@@ -703,16 +671,17 @@ mod tests {
             "the legend went top-right, over the line: {:?}",
             (spot.x0, spot.y0)
         );
-        // A band over the whole top half, with points only at its two ends.
+        // A band's edge counts along its length too: its upper edge crosses the top-right
+        // corner, with points only at the plot's sides.
         let band = Band {
             name: "iqr".into(),
             x: vec![0.0, 400.0],
-            lo: vec![150.0, 150.0],
-            hi: vec![300.0, 300.0],
+            lo: vec![0.0, 0.0],
+            hi: vec![330.0, 230.0],
         };
         let drawn = draw_data(&mut svg, &plot, &[], &[band], 0);
         let (spot, free) = legend_spot(&plot.rect, 100.0, 40.0, &drawn);
-        assert!(free && spot.y0 > 150.0, "{:?}", (spot.x0, spot.y0));
+        assert!(free && spot.x0 < 200.0, "{:?}", (spot.x0, spot.y0));
     }
 
     #[test]
