@@ -66,7 +66,7 @@ impl Chart<'_> {
             r.check()?;
         }
         let xs = left.xs().chain(right.into_iter().flat_map(|r| r.xs()));
-        let plot = Plot {
+        let mut plot = Plot {
             rect: layout::plot_rect(cell, fonts, true, right.is_some()),
             x: Range::for_axis(x, xs)?,
             y: left.range()?,
@@ -82,6 +82,30 @@ impl Chart<'_> {
             None => None,
         };
 
+        // The data of both axes; what it covers (for the legend) and the legend's entries.
+        let layers = |svg: &mut Svg, plot: &Plot| {
+            let mut drawn = layout::draw_data(svg, plot, left.series, left.bands, 0);
+            let mut entries = layout::entries(left.series, left.bands, 0, "");
+            if let Some((layer, axis)) = &right_axis {
+                let first = left.series.len();
+                let rplot = Plot { y: axis.range, ..*plot };
+                drawn.extend(layout::draw_data(svg, &rplot, layer.series, layer.bands, first));
+                entries.extend(layout::entries(layer.series, layer.bands, first, " (right axis)"));
+            }
+            (drawn, entries)
+        };
+        // Where no place inside the plot is free of data for the legend (drawn first on a
+        // scratch canvas to see), the legend goes in rows above the plot, which makes room.
+        let mut rows_at = None;
+        if let LegendAt::Inside = legend {
+            let (drawn, entries) = layers(&mut Svg::new(WIDTH, HEIGHT), &plot);
+            let (w, h) = layout::legend_size(&entries, fonts.legend);
+            if !entries.is_empty() && !layout::legend_spot(&plot.rect, w, h, &drawn).1 {
+                let rows = layout::LegendRows::new(&entries, cell.x1 - cell.x0, fonts.legend).height();
+                rows_at = Some(plot.rect.y0 - 6.0);
+                plot.rect.y0 += rows;
+            }
+        }
         layout::title(svg, cell, title, fonts.title);
         layout::axes(
             svg,
@@ -91,16 +115,12 @@ impl Chart<'_> {
             right_axis.as_ref().map(|(_, a)| a),
             fonts,
         );
-        let mut drawn = layout::draw_data(svg, &plot, left.series, left.bands, 0);
-        let mut entries = layout::entries(left.series, left.bands, 0, "");
-        if let Some((layer, axis)) = &right_axis {
-            let first = left.series.len();
-            let rplot = Plot { y: axis.range, ..plot };
-            drawn.extend(layout::draw_data(svg, &rplot, layer.series, layer.bands, first));
-            entries.extend(layout::entries(layer.series, layer.bands, first, " (right axis)"));
-        }
+        let (drawn, entries) = layers(svg, &plot);
         if let LegendAt::Inside = legend {
-            layout::legend_inside(svg, &plot.rect, &entries, &drawn, fonts.legend);
+            match rows_at {
+                Some(top) => layout::LegendRows::new(&entries, cell.x1 - cell.x0, fonts.legend).draw(svg, top),
+                None => layout::legend_inside(svg, &plot.rect, &entries, &drawn, fonts.legend),
+            }
         }
         Ok(())
     }

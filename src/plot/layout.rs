@@ -343,13 +343,24 @@ pub(super) fn axes(svg: &mut Svg, plot: &Plot, x_label: &str, y_label: &str, rig
 /// Spacing of the points that stand for drawn lines and bands in legend placement, pixels.
 const INK_STEP: f64 = 2.0;
 
+/// Points along the segment `a`–`b` at most `every` pixels apart (both ends included).
+fn sampled(&[a, b]: &[(f64, f64); 2], every: f64) -> Vec<(f64, f64)> {
+    let n = (crate::math::hypot(b.0 - a.0, b.1 - a.1) / every).ceil().max(1.0) as usize;
+    (0..=n)
+        .map(|k| {
+            let t = k as f64 / n as f64;
+            (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+        })
+        .collect()
+}
+
 /// Points every [`INK_STEP`] pixels along the parts of the polyline `pts` inside `rect`
 /// (each segment clipped to it first, Liang–Barsky; NaN points are skipped).
 fn ink_along(pts: &[(f64, f64)], rect: &Rect) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
     for w in pts.windows(2) {
         if let Some((a, b)) = clip_segment(w[0], w[1], rect) {
-            out.extend(super::plane::sampled(&[a, b], INK_STEP));
+            out.extend(sampled(&[a, b], INK_STEP));
         }
     }
     if let [p] = pts {
@@ -578,14 +589,19 @@ pub(super) fn legend_spot(plot: &Rect, w: f64, h: f64, drawn: &[(f64, f64)]) -> 
     (best.0, false)
 }
 
+/// Width and height of the boxed legend of `entries`, pixels.
+pub(super) fn legend_size(entries: &[Entry], font: f64) -> (f64, f64) {
+    let w = entries.iter().map(|e| entry_width(e, font)).fold(0.0, f64::max) + 16.0;
+    (w, entries.len() as f64 * row_height(font) + 8.0)
+}
+
 /// Draws a boxed legend inside `plot` where it covers no data, or where it covers least
 /// ([`legend_spot`]).
 pub(super) fn legend_inside(svg: &mut Svg, plot: &Rect, entries: &[Entry], drawn: &[(f64, f64)], font: f64) {
     if entries.is_empty() {
         return;
     }
-    let w = entries.iter().map(|e| entry_width(e, font)).fold(0.0, f64::max) + 16.0;
-    let h = entries.len() as f64 * row_height(font) + 8.0;
+    let (w, h) = legend_size(entries, font);
     let (best, _) = legend_spot(plot, w, h, drawn);
     let bg = Fill {
         colour: "#ffffff",

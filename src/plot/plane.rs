@@ -172,8 +172,8 @@ pub struct PlaneLegend<'a> {
     pub path: &'a str,
 }
 
-/// [`plane`] with a legend naming its polygon, points and path, placed where it covers
-/// nothing drawn (or outside the plot where every place inside covers something).
+/// [`plane`] with a legend naming its polygon, points and path, in rows above the plot
+/// (outside it, so it covers nothing drawn).
 pub fn plane_with_legend(
     title: &str,
     outlines: &[Vec<[f64; 2]>],
@@ -204,7 +204,35 @@ pub fn plane_with_legend(
             .chain(points)
     };
     let cell = whole_figure();
-    let rect = layout::plot_rect(&cell, &MAIN_FONTS, true, false);
+    let mut rect = layout::plot_rect(&cell, &MAIN_FONTS, true, false);
+    // The legend goes in rows above the plot (the bound and its samples fill the plot).
+    let layers = [
+        (legend.polygon, layout::Glyph::Band, layout::colour(0)),
+        (
+            legend.points,
+            layout::Glyph::Series(crate::plot::Style::Circles),
+            "#888888",
+        ),
+        (
+            legend.path,
+            layout::Glyph::Series(crate::plot::Style::Line),
+            layout::colour(1),
+        ),
+    ];
+    let entries: Vec<layout::Entry> = layers
+        .into_iter()
+        .filter(|(name, _, _)| !name.is_empty())
+        .map(|(name, glyph, colour)| layout::Entry {
+            text: name.to_owned(),
+            glyph,
+            colour,
+        })
+        .collect();
+    let mut rows_at = None;
+    if !entries.is_empty() {
+        rows_at = Some(rect.y0 - 6.0);
+        rect.y0 += layout::LegendRows::new(&entries, WIDTH, MAIN_FONTS.legend).height();
+    }
     let (mut x, mut y) = (Range::auto(all().map(|p| p[0])), Range::auto(all().map(|p| p[1])));
     layout::equal_aspect(&mut x, &mut y, &rect);
     let plot = Plot { rect, x, y };
@@ -284,34 +312,8 @@ pub fn plane_with_legend(
         svg.text(spot.at, label, &font, INK);
         ink.extend(box_points(&spot.bounds));
     }
-    let layers = [
-        (legend.polygon, layout::Glyph::Band, blue),
-        (
-            legend.points,
-            layout::Glyph::Series(crate::plot::Style::Circles),
-            "#888888",
-        ),
-        (
-            legend.path,
-            layout::Glyph::Series(crate::plot::Style::Line),
-            layout::colour(1),
-        ),
-    ];
-    let entries: Vec<layout::Entry> = layers
-        .into_iter()
-        .filter(|(name, _, _)| !name.is_empty())
-        .map(|(name, glyph, colour)| layout::Entry {
-            text: name.to_owned(),
-            glyph,
-            colour,
-        })
-        .collect();
-    if !entries.is_empty() {
-        let mut closed = px(polygon);
-        closed.extend(closed.first().copied());
-        ink.extend(sampled(&closed, 2.0));
-        ink.extend(px(points));
-        layout::legend_inside(&mut svg, &rect, &entries, &ink, MAIN_FONTS.legend);
+    if let Some(top) = rows_at {
+        layout::LegendRows::new(&entries, WIDTH, MAIN_FONTS.legend).draw(&mut svg, top);
     }
     Ok(svg.finish())
 }
@@ -320,7 +322,7 @@ pub fn plane_with_legend(
 const FRAME_INK: &str = "#555555";
 
 /// Points along the polyline `pts` at most `every` pixels apart (its vertices included).
-pub(super) fn sampled(pts: &[(f64, f64)], every: f64) -> Vec<(f64, f64)> {
+fn sampled(pts: &[(f64, f64)], every: f64) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = pts.first().copied().into_iter().collect();
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
