@@ -1,7 +1,10 @@
-//! Fuzzing the config loader (BAD.R4): the shipped configs, mutated at random (numbers
-//! replaced by extreme, negative, fractional and non-finite values; characters deleted,
-//! inserted and repeated), never make the loader or the planner panic, and every rejection
-//! is a clear error naming the file and either a line or a field. 5 × 3 000 cases.
+//! Fuzzing the config loader (BAD.R4, BAD.R7): the shipped configs, mutated at random
+//! (numbers replaced by extreme, negative, fractional, non-finite and absurdly fine values;
+//! megabyte-long strings; empty lists; a byte-order mark; characters deleted, inserted and
+//! repeated), never make the loader or the planner panic, and every rejection is a short,
+//! clear error naming the file and either a line or a field, without a raw struct in it.
+//! 5 × 1 000 cases in `cargo test`; 5 × 4 000 = 20 000 in the ignored `*_20k` tests
+//! (`cargo test --release --test config_fuzz -- --ignored`).
 
 use proptest::prelude::*;
 use qdsega::config::{parse_onto, ConfigError, Validate};
@@ -18,6 +21,10 @@ enum Edit {
     Insert(f64, char),
     /// Repeat a span at a fraction of the text.
     Repeat(f64, usize),
+    /// Replace the n-th list `[…]` (its brackets and what is between them) with `[]`.
+    EmptyList(usize),
+    /// Put a byte-order mark first.
+    Bom,
 }
 
 fn edits() -> impl Strategy<Value = Vec<Edit>> {
@@ -32,6 +39,11 @@ fn edits() -> impl Strategy<Value = Vec<Edit>> {
         Just("18446744073709551615".to_owned()),
         Just("99999999999999999999999".to_owned()),
         Just("100000000000".to_owned()),
+        Just("1e-300".to_owned()),
+        Just("5e-324".to_owned()),
+        Just("1e300".to_owned()),
+        Just("0.0".to_owned()),
+        Just(format!("\"{}\"", "x".repeat(200_000))),
         (0u64..2000).prop_map(|v| v.to_string()),
         (-10.0f64..10.0).prop_map(|v| format!("{v}")),
     ];
@@ -40,6 +52,8 @@ fn edits() -> impl Strategy<Value = Vec<Edit>> {
         1 => (0.0f64..1.0).prop_map(Edit::Delete),
         1 => ((0.0f64..1.0), prop::sample::select(vec!['(', ')', ',', ':', '"', '[', ']', 'x', '1', '.', '/', '\n'])).prop_map(|(f, c)| Edit::Insert(f, c)),
         1 => ((0.0f64..1.0), 1usize..40).prop_map(|(f, n)| Edit::Repeat(f, n)),
+        1 => (0usize..20).prop_map(Edit::EmptyList),
+        1 => Just(Edit::Bom),
     ];
     prop::collection::vec(edit, 1..4)
 }
@@ -80,10 +94,35 @@ fn apply(text: &str, edits: &[Edit]) -> String {
                 let span: Vec<char> = s[i..(i + n).min(s.len())].to_vec();
                 s.splice(i..i, span);
             }
+            Edit::EmptyList(n) => {
+                let opens: Vec<usize> = (0..s.len()).filter(|&i| s[i] == '[').collect();
+                if let Some(&a) = opens.get(n % opens.len().max(1)) {
+                    let mut depth = 0;
+                    if let Some(b) = (a..s.len()).find(|&i| {
+                        depth += match s[i] {
+                            '[' => 1,
+                            ']' => -1,
+                            _ => 0,
+                        };
+                        depth == 0
+                    }) {
+                        s.splice(a..=b, "[]".chars());
+                    }
+                }
+            }
+            Edit::Bom => s.insert(0, '\u{feff}'),
             _ => {}
         }
     }
     s.into_iter().collect()
+}
+
+/// Whether `msg` shows a value as Rust's `Debug` of a struct does (`Name { … }`).
+fn raw_struct(msg: &str) -> bool {
+    msg.match_indices(" { ").any(|(i, _)| {
+        let word: String = msg[..i].chars().rev().take_while(|c| c.is_alphanumeric()).collect();
+        word.chars().last().is_some_and(|c| c.is_ascii_uppercase())
+    })
 }
 
 /// Loads the mutated text; on error checks the message; on success runs `after`.
@@ -98,6 +137,10 @@ fn check<T: DeserializeOwned + Validate>(
         Err(e) => {
             let msg = e.to_string();
             prop_assert!(msg.starts_with("fuzzed.ron:"), "{msg}");
+            // Short (no value echoed whole, no 330-digit bound) and without raw structs.
+            let head: String = msg.chars().take(300).collect();
+            prop_assert!(msg.len() < 1500, "{} characters: {head}", msg.len());
+            prop_assert!(!raw_struct(&msg), "{head}");
             match e {
                 ConfigError::Parse { .. } => prop_assert!(msg.contains("malformed config"), "{msg}"),
                 ConfigError::Range { error, .. } => {
@@ -119,53 +162,107 @@ fn touch(plan: &dyn qdsega::runset::Plan) {
     }
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
-
-    // BAD.R4
-    #[test]
-    fn the_handstand_config(e in edits()) {
-        check::<qdsega::reproductions::handstand::HandstandConfig>(qdsega::reproductions::handstand::DEFAULT_CONFIG, &e, |cfg| {
+fn handstand(e: &[Edit]) -> Result<(), TestCaseError> {
+    check::<qdsega::reproductions::handstand::HandstandConfig>(
+        qdsega::reproductions::handstand::DEFAULT_CONFIG,
+        e,
+        |cfg| {
             let plan = qdsega::reproductions::handstand::HandstandPlan::new(cfg.clone());
             touch(&plan);
-        })?;
-    }
+        },
+    )
+}
 
-    // BAD.R4
-    #[test]
-    fn the_bodyimage_config(e in edits()) {
-        check::<qdsega::reproductions::bodyimage::BodyImageConfig>(qdsega::reproductions::bodyimage::DEFAULT_CONFIG, &e, |cfg| {
+fn bodyimage(e: &[Edit]) -> Result<(), TestCaseError> {
+    check::<qdsega::reproductions::bodyimage::BodyImageConfig>(
+        qdsega::reproductions::bodyimage::DEFAULT_CONFIG,
+        e,
+        |cfg| {
             let plan = qdsega::reproductions::bodyimage::BodyImagePlan::new(cfg.clone()).unwrap();
             touch(&plan);
-        })?;
-    }
+        },
+    )
+}
 
-    // BAD.R4
-    #[test]
-    fn the_reachable_config(e in edits()) {
-        check::<qdsega::reproductions::reachable::ReachableConfig>(qdsega::reproductions::reachable::DEFAULT_CONFIG, &e, |cfg| {
+fn reachable(e: &[Edit]) -> Result<(), TestCaseError> {
+    check::<qdsega::reproductions::reachable::ReachableConfig>(
+        qdsega::reproductions::reachable::DEFAULT_CONFIG,
+        e,
+        |cfg| {
             let handstand =
                 qdsega::runset::builtin::<qdsega::reproductions::handstand::HandstandReproduction>().unwrap();
-            touch(&qdsega::reproductions::reachable::ReachablePlan::new(cfg.clone(), handstand));
-        })?;
-    }
+            touch(&qdsega::reproductions::reachable::ReachablePlan::new(
+                cfg.clone(),
+                handstand,
+            ));
+        },
+    )
+}
 
-    // BAD.R4
-    #[test]
-    fn the_snake_config(e in edits()) {
-        check::<qdsega::reproductions::snake::SnakeConfig>(qdsega::reproductions::snake::DEFAULT_CONFIG, &e, |cfg| {
-            let plan = qdsega::reproductions::snake::SnakePlan::new(cfg.clone());
+fn snake(e: &[Edit]) -> Result<(), TestCaseError> {
+    check::<qdsega::reproductions::snake::SnakeConfig>(qdsega::reproductions::snake::DEFAULT_CONFIG, e, |cfg| {
+        let plan = qdsega::reproductions::snake::SnakePlan::new(cfg.clone());
+        touch(&plan);
+    })
+}
+
+fn study(e: &[Edit]) -> Result<(), TestCaseError> {
+    check::<qdsega::reproductions::study::StudyConfig>(qdsega::reproductions::study::DEFAULT_CONFIG, e, |cfg| {
+        if let Ok(plan) = qdsega::reproductions::study::StudyPlan::new(cfg.clone()) {
             touch(&plan);
-        })?;
-    }
+        }
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
     // BAD.R4
     #[test]
-    fn the_study_config(e in edits()) {
-        check::<qdsega::reproductions::study::StudyConfig>(qdsega::reproductions::study::DEFAULT_CONFIG, &e, |cfg| {
-            if let Ok(plan) = qdsega::reproductions::study::StudyPlan::new(cfg.clone()) {
-                touch(&plan);
-            }
-        })?;
-    }
+    fn the_handstand_config(e in edits()) { handstand(&e)?; }
+
+    // BAD.R4
+    #[test]
+    fn the_bodyimage_config(e in edits()) { bodyimage(&e)?; }
+
+    // BAD.R4
+    #[test]
+    fn the_reachable_config(e in edits()) { reachable(&e)?; }
+
+    // BAD.R4
+    #[test]
+    fn the_snake_config(e in edits()) { snake(&e)?; }
+
+    // BAD.R4
+    #[test]
+    fn the_study_config(e in edits()) { study(&e)?; }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 4000, ..ProptestConfig::default() })]
+
+    // BAD.R7
+    #[test]
+    #[ignore = "4 000 cases; run in release (README)"]
+    fn the_handstand_config_20k(e in edits()) { handstand(&e)?; }
+
+    // BAD.R7
+    #[test]
+    #[ignore = "4 000 cases; run in release (README)"]
+    fn the_bodyimage_config_20k(e in edits()) { bodyimage(&e)?; }
+
+    // BAD.R7
+    #[test]
+    #[ignore = "4 000 cases; run in release (README)"]
+    fn the_reachable_config_20k(e in edits()) { reachable(&e)?; }
+
+    // BAD.R7
+    #[test]
+    #[ignore = "4 000 cases; run in release (README)"]
+    fn the_snake_config_20k(e in edits()) { snake(&e)?; }
+
+    // BAD.R7
+    #[test]
+    #[ignore = "4 000 cases; run in release (README)"]
+    fn the_study_config_20k(e in edits()) { study(&e)?; }
 }

@@ -359,7 +359,28 @@ fn a_partial_config_keeps_the_preset_everywhere() {
 fn reproduce_all_prints_a_summary() {
     // RUN.R10 (failure 11): the summary of several reproductions lists each one's time and
     // claims and the total.
-    let lines = qdsega::cli::summary_lines(&[("handstand", 6, 6, 12.0), ("reachable", 6, 1, 3.5)], 15.5);
+    use qdsega::cli::SummaryRow::Done;
+    let lines = qdsega::cli::summary_lines(
+        &[
+            (
+                "handstand",
+                Done {
+                    pass: 6,
+                    fail: 6,
+                    seconds: 12.0,
+                },
+            ),
+            (
+                "reachable",
+                Done {
+                    pass: 6,
+                    fail: 1,
+                    seconds: 3.5,
+                },
+            ),
+        ],
+        15.5,
+    );
     assert_eq!(lines.len(), 4);
     assert!(
         lines[1].contains("handstand") && lines[1].contains("6 pass, 6 fail"),
@@ -408,4 +429,417 @@ fn the_slurm_script_maps_array_tasks_onto_shards() {
         assert_eq!(qdsega::runset::parse_shard(&format!("{k}/8")), Ok((k, 8)));
     }
     assert!(!run("1", "8", "0").status.success());
+}
+
+// ---- Run integrity, round 2 (issue 20) ----
+
+/// The manifest of `dir`.
+fn manifest(dir: &Path) -> qdsega::runset::Manifest {
+    ron::from_str(&std::fs::read_to_string(dir.join("run.ron")).unwrap()).unwrap()
+}
+
+fn git(dir: &Path, args: &[&str]) -> String {
+    let out = Command::new("git").arg("-C").arg(dir).args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "git {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).trim().to_owned()
+}
+
+#[test]
+fn the_manifest_names_the_build_not_the_directory() {
+    // RUN.R14 (issue 20, item 1): the manifest records the commit and dirty flag the binary
+    // was built from (embedded by build.rs), and the host and crate version, whether the
+    // run starts inside another git repository or outside any.
+    let root = tempfile::tempdir().unwrap();
+    let other = root.path().join("other-repo");
+    std::fs::create_dir_all(&other).unwrap();
+    git(&other, &["init", "-q"]);
+    git(
+        &other,
+        &[
+            "-c",
+            "user.name=t",
+            "-c",
+            "user.email=t@t",
+            "commit",
+            "-q",
+            "--allow-empty",
+            "-m",
+            "x",
+        ],
+    );
+    let other_head = git(&other, &["rev-parse", "HEAD"]);
+    let cfg = root.path().join("small.ron");
+    std::fs::write(&cfg, SMALL).unwrap();
+    let outside = root.path().join("outside");
+    std::fs::create_dir_all(&outside).unwrap();
+    for cwd in [&other, &outside] {
+        let out = Command::new(env!("CARGO_BIN_EXE_qdsega"))
+            .current_dir(cwd)
+            .env("GIT_CEILING_DIRECTORIES", root.path())
+            .args(["reproduce", "handstand", "-q", "--config"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(cwd.join("out"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let m = manifest(&cwd.join("out/handstand"));
+        assert_eq!(m.commit.as_deref(), qdsega::runset::build_commit(), "{cwd:?}");
+        assert_ne!(m.commit.as_deref(), Some(other_head.as_str()));
+        assert_eq!(m.dirty, qdsega::runset::build_dirty());
+        assert_eq!(m.host, qdsega::runset::host_name());
+        assert!(!m.host.is_empty());
+        assert_eq!(m.version, env!("CARGO_PKG_VERSION"));
+    }
+    // Built in this checkout, the commit is its HEAD (unless built from a source archive).
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    if let Ok(o) = Command::new("git")
+        .arg("-C")
+        .arg(here)
+        .args(["rev-parse", "HEAD"])
+        .output()
+    {
+        if o.status.success() {
+            let head = String::from_utf8_lossy(&o.stdout).trim().to_owned();
+            assert_eq!(qdsega::runset::build_commit(), Some(head.as_str()));
+        }
+    }
+    let (code, stdout, _) = qdsega(&["--version"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains(qdsega::runset::build_description()), "{stdout}");
+}
+
+/// `verify --rerun` of reproduction `name` under `root`.
+fn verify_rerun(name: &str, root: &Path, count: usize) -> (Verified, Vec<String>) {
+    qdsega::registry::find(name)
+        .unwrap()
+        .verify_rerun(root, qdsega::runset::Rerun { count, seed: Some(7) })
+}
+
+#[test]
+fn verify_rederives_figure_data_and_reruns_runs() {
+    // VER.R4 (issue 20, item 2): every table and figure is re-derived from the records file
+    // and compared byte for byte, so one value changed in generations.csv (Fig. 7's data),
+    // seeds.csv, sweep.csv, fig7.svg or behaviour.ron, its hash recomputed in run.ron, is
+    // caught, naming the file and its first differing line; `--rerun` re-executes runs
+    // (the figure run always) and compares their records.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    let (v, reran) = verify_rerun("handstand", root.path(), 3);
+    assert!(matches!(v, Verified::Claims(_)), "{v:?}");
+    assert_eq!(reran.len(), 3, "{reran:?}");
+    assert!(reran[0].starts_with("run 0 (figure"), "{reran:?}");
+    let tamperings: [(&str, &str, &str); 5] = [
+        ("generations.csv", "\n3,", "\n3,1"),
+        ("seeds.csv", ",true", ",false"),
+        ("sweep.csv", "\n", "\n9"),
+        ("fig7.svg", "<polyline", "<polyline stroke-width=\"9\""),
+        ("behaviour.ron", "(", "( "),
+    ];
+    for (file, from, to) in tamperings {
+        let original = std::fs::read_to_string(dir.join(file)).unwrap();
+        let text_before = std::fs::read_to_string(dir.join("run.ron")).unwrap();
+        let tampered = original.replacen(from, to, 1);
+        assert!(tampered != original, "{file}: the tampering changed nothing");
+        std::fs::write(dir.join(file), &tampered).unwrap();
+        rehash(&dir, file);
+        match verify_rerun("handstand", root.path(), 3).0 {
+            Verified::Broken(w) => {
+                assert!(
+                    w.contains(file) && w.contains("line ") && w.contains("re-deriving"),
+                    "{file}: {w}"
+                )
+            }
+            Verified::Claims(_) => panic!("{file}: tampered figure data verified"),
+        }
+        std::fs::write(dir.join(file), original).unwrap();
+        std::fs::write(dir.join("run.ron"), text_before).unwrap();
+    }
+    assert!(matches!(verify("handstand", root.path()), Verified::Claims(_)));
+}
+
+#[test]
+fn verify_rerun_catches_forged_records() {
+    // VER.R5 (issue 20, item 2): records forged before the writers ran (every output and
+    // hash consistent with them) pass the re-derivation but not `--rerun`, which re-executes
+    // the figure run and names the records file, its line and the run.
+    let root = tempfile::tempdir().unwrap();
+    let mut opts = options(SMALL, &root.path().join("shard"));
+    opts.shard = Some((1, 1));
+    reproduce("handstand", &opts).unwrap();
+    let sdir = root.path().join("shard/handstand");
+    let rec = sdir.join("work/runs/00000.ron");
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let forged = text.replacen("goal_episodes: 0", "goal_episodes: 3", 1);
+    assert_ne!(forged, text);
+    std::fs::write(&rec, &forged).unwrap();
+    let sm_path = sdir.join("shard.ron");
+    let mut sm: qdsega::runset::ShardManifest = ron::from_str(&std::fs::read_to_string(&sm_path).unwrap()).unwrap();
+    sm.records[0].1 = qdsega::runset::sha256_hex(forged.as_bytes());
+    std::fs::write(&sm_path, ron::to_string(&sm).unwrap()).unwrap();
+    let merged = root.path().join("merged");
+    qdsega::cli::merge(&merged, &[root.path().join("shard")]).unwrap();
+    assert!(matches!(verify("handstand", &merged), Verified::Claims(_)));
+    match verify_rerun("handstand", &merged, 1).0 {
+        Verified::Broken(w) => assert!(
+            w.contains("records.txt: line 2") && w.contains("rerunning run 0"),
+            "{w}"
+        ),
+        Verified::Claims(_) => panic!("forged records survived a rerun of the figure run"),
+    }
+}
+
+#[test]
+fn verify_exits_3_on_tampered_figure_data_and_checks_one_reproduction_alone() {
+    // VER.R6 (issue 20, items 2 and 7): from the command line, `verify --rerun 3` exits 3
+    // on tampered figure data, naming the file; `--only handstand` checks a directory that
+    // holds only the handstand without failing for the others' absence.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    let r = root.path().to_str().unwrap();
+    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand", "--rerun", "3"]);
+    assert!(code == 0 || code == 1, "{code}: {err}");
+    assert!(err.contains("reran run 0"), "{err}");
+    let (code, _, _) = qdsega(&["verify", r]);
+    assert_eq!(code, 3, "the others are missing");
+    rewrite(&dir.join("generations.csv"), |t| t.replacen("\n3,", "\n3,1", 1));
+    rehash(&dir, "generations.csv");
+    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand", "--rerun", "3"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("generations.csv: line "), "{err}");
+}
+
+#[test]
+fn jobs_are_bounded_by_the_cores() {
+    // CLI.R2 (issue 20, item 3): `--jobs` beyond 4 × the cores is a usage error (exit 2)
+    // naming --jobs-max, before anything runs or is created; --jobs-max lowers the bound.
+    assert!(qdsega::cli::check_jobs(8, None, 2).is_ok());
+    assert!(qdsega::cli::check_jobs(9, None, 2).unwrap_err().contains("--jobs-max"));
+    assert!(qdsega::cli::check_jobs(9, Some(16), 2).is_ok());
+    assert!(qdsega::cli::check_jobs(3, Some(2), 64).is_err());
+    let root = tempfile::tempdir().unwrap();
+    let out = root.path().join("out");
+    let (code, _, err) = qdsega(&[
+        "reproduce",
+        "handstand",
+        "--jobs",
+        "99999999999",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--jobs 99999999999") && err.contains("--jobs-max"),
+        "{err}"
+    );
+    assert!(!out.exists(), "a refused run created {out:?}");
+}
+
+#[test]
+fn long_work_is_refused_unless_allowed_and_leaves_nothing() {
+    // BAD.R5 (issue 20, item 3): work estimated beyond 24 hours (a 1000-link snake) is
+    // refused before it starts, also under -q, with its estimate and --allow-long named; a
+    // refused config leaves no `<out>/<name>/` behind.
+    let root = tempfile::tempdir().unwrap();
+    let opts = options("(robot: (n_links: 1000))", root.path());
+    assert!(opts.quiet);
+    let e = reproduce("snake", &opts).unwrap_err().to_string();
+    assert!(e.contains("--allow-long") && e.contains("24-hour"), "{e}");
+    assert!(!root.path().join("snake").exists(), "a refused run left its directory");
+    // A config refused by validation leaves nothing either.
+    let e = reproduce("handstand", &options("(max_step_deg: 0.0)", root.path()))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("max_step_deg"), "{e}");
+    assert!(!root.path().join("handstand").exists());
+}
+
+#[test]
+fn absurd_resolutions_and_sizes_are_refused_naming_the_field() {
+    // BAD.R6 (issue 20, items 3 and 6): `max_step_deg: 1e-300` and `0.0` are refused by
+    // validation naming the field, with a range in short numbers (not 330 digits); an arm
+    // of absurd size (link_length 1e300) is refused naming `arm.link_length` (it panicked
+    // in the run before); an empty list of study arms names `arms`, not `literal`.
+    let root = tempfile::tempdir().unwrap();
+    for bad in ["1e-300", "0.0"] {
+        let e = reproduce("handstand", &options(&format!("(max_step_deg: {bad})"), root.path()))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("max_step_deg") && e.contains("0.001"), "{e}");
+        assert!(e.len() < 200, "{} characters: {e}", e.len());
+    }
+    let e = reproduce("handstand", &options("(arm: (link_length: 1e300))", root.path()))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("arm.link_length") && e.contains(":1:"), "{e}");
+    let e = reproduce("study", &options("(arms: [])", root.path()))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("field `arms`") && !e.contains("literal"), "{e}");
+    let e = qdsega::config::in_closed("x", 0.0, f64::MIN_POSITIVE, 1.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("2.2250738585072014e-308") && e.len() < 100, "{e}");
+}
+
+#[test]
+fn messages_are_short_plain_and_never_block() {
+    // CFG.R11 (issue 20, item 6): a 5 MB bad value is not echoed whole; a byte-order mark
+    // is read past; a seed range reads as seeds, not as `SeedRange { … }`; the memory
+    // refusal names no field a reproduction may lack; a FIFO given as a config is refused
+    // at once instead of blocking.
+    let root = tempfile::tempdir().unwrap();
+    let huge = format!("(literal: \"{}\")", "x".repeat(5_000_000));
+    let e = reproduce("study", &options(&huge, root.path()))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("literal"), "{}", &e[..200.min(e.len())]);
+    assert!(e.len() < 1000, "{} characters", e.len());
+    let p = root.path().join("bom.ron");
+    std::fs::write(&p, "\u{feff}(qdsega: (ga: (generations: 3)))").unwrap();
+    let cfg: qdsega::reproductions::handstand::HandstandConfig =
+        qdsega::config::load_onto(&p, qdsega::reproductions::handstand::DEFAULT_CONFIG).unwrap();
+    assert_eq!(cfg.qdsega.ga.generations, 3);
+    let e = reproduce(
+        "study",
+        &options(
+            "(dev_seeds: (first: 1, count: 5), heldout_seeds: (first: 3, count: 5))",
+            root.path(),
+        ),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("heldout_seeds") && !e.contains("SeedRange"), "{e}");
+    assert!(e.contains("seeds 3..8"), "{e}");
+    let too_big = qdsega::runset::RunError::TooBig {
+        need_gib: 100.0,
+        have_gib: 1.0,
+        threads: 2,
+    }
+    .to_string();
+    assert!(
+        !too_big.contains("population") && too_big.contains("--jobs"),
+        "{too_big}"
+    );
+    let fifo = root.path().join("fifo.ron");
+    let made = Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success());
+    if made {
+        let (tx, rx) = std::sync::mpsc::channel();
+        let f = fifo.clone();
+        std::thread::spawn(move || {
+            let _ = tx.send(qdsega::io::read_text(&f).map(drop).map_err(|e| e.to_string()));
+        });
+        let r = rx.recv_timeout(std::time::Duration::from_secs(10));
+        let e = r.expect("reading a FIFO blocked").unwrap_err();
+        assert!(e.contains("not a regular file"), "{e}");
+    }
+}
+
+#[test]
+fn reproduce_all_refuses_options_up_front_and_lists_what_it_skipped() {
+    // CLI.R3, RUN.R17 (issue 20, items 4 and 6): `reproduce all --seed 5` is refused before
+    // anything runs (reachable takes no figure seed), leaving nothing; a reproduction skipped
+    // because another run holds its directory is listed in the summary, and the exit code
+    // is non-zero.
+    let root = tempfile::tempdir().unwrap();
+    let out = root.path().join("out");
+    let (code, _, err) = qdsega(&["reproduce", "all", "--seed", "5", "-q", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("reachable") && err.contains("nothing was run"), "{err}");
+    assert!(!out.join("handstand").exists(), "the handstand ran before the refusal");
+    // Every directory held by a live process of this host: each is skipped, and said so.
+    let me = format!("{} {}\n", std::process::id(), qdsega::runset::host_name());
+    for e in qdsega::registry::REPRODUCTIONS {
+        std::fs::create_dir_all(out.join(e.name())).unwrap();
+        std::fs::write(out.join(e.name()).join(".lock"), &me).unwrap();
+    }
+    let (code, stdout, err) = qdsega(&["reproduce", "all", "-q", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    let n = qdsega::registry::REPRODUCTIONS.len();
+    assert_eq!(stdout.matches("SKIPPED").count(), n, "{stdout}");
+    assert!(
+        stdout.contains(&format!("{n} of {n} reproductions skipped")),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn shards_stay_apart_from_finished_results() {
+    // RUN.R18 (issue 20, item 5): `--resume --shard 1/2` into finished results is refused
+    // and writes no shard.ron or work/ beside them; `merge --out` into a shard directory is
+    // refused (the shard keeps its manifest); a directory given to merge without a shard is
+    // named.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    let mut opts = options(SMALL, root.path());
+    opts.resume = true;
+    opts.shard = Some((1, 2));
+    let e = reproduce("handstand", &opts).unwrap_err().to_string();
+    assert!(e.contains("finished results"), "{e}");
+    assert!(!dir.join("shard.ron").exists() && !dir.join("work").exists());
+    assert!(matches!(verify("handstand", root.path()), Verified::Claims(_)));
+
+    let s1 = root.path().join("s1");
+    let mut opts = options(SMALL, &s1);
+    opts.shard = Some((1, 1));
+    reproduce("handstand", &opts).unwrap();
+    let e = qdsega::cli::merge(&s1, std::slice::from_ref(&s1))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("holds a shard"), "{e}");
+    assert!(s1.join("handstand/shard.ron").exists());
+    let empty = root.path().join("nothing-here");
+    std::fs::create_dir_all(&empty).unwrap();
+    let e = qdsega::cli::merge(&root.path().join("m"), &[s1.clone(), empty.clone()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains(&empty.display().to_string()), "{e}");
+}
+
+/// The `y` of every `<text>` of `svg` that shows `label`.
+fn text_y(svg: &str, label: &str) -> Vec<f64> {
+    svg.lines()
+        .filter(|l| l.starts_with("<text") && l.contains(&format!(">{label}</text>")))
+        .filter_map(|l| l.split("y=\"").nth(1)?.split('"').next()?.parse().ok())
+        .collect()
+}
+
+/// The top of the first clip rectangle (the plot area, with its margin) of `svg`.
+fn plot_top(svg: &str) -> f64 {
+    let clip = svg
+        .lines()
+        .find(|l| l.starts_with("<clipPath"))
+        .expect("a clipped plot");
+    clip.split(" y=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn committed_figures_keep_their_legends_off_the_data() {
+    // FIG.R2 (issue 20, item 7): in the committed fig7.svg and fig7_seeds.svg the legend
+    // (which covered the Q-table curve of generations 1-4) is above the plot area, and
+    // reachable.svg has a legend, above its plot too.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions");
+    for (file, label) in [
+        ("handstand/fig7.svg", "Q-table size N_s × N_a (right axis)"),
+        ("handstand/fig7_seeds.svg", "Q-table size (median) (right axis)"),
+        ("reachable/reachable.svg", "SOCP bound on holdable tips"),
+    ] {
+        let svg = std::fs::read_to_string(root.join(file)).unwrap();
+        let ys = text_y(&svg, label);
+        assert!(!ys.is_empty(), "{file}: no legend entry `{label}`");
+        let top = plot_top(&svg);
+        assert!(
+            ys.iter().all(|&y| y < top),
+            "{file}: legend at y {ys:?}, the plot starts at {top}"
+        );
+    }
 }
