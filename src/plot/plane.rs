@@ -158,6 +158,32 @@ pub fn plane(
     polygon: Option<&[[f64; 2]]>,
     points: &[[f64; 2]],
 ) -> Result<String, PlotError> {
+    plane_with_legend(title, outlines, path, markers, polygon, points, PlaneLegend::default())
+}
+
+/// The names of [`plane_with_legend`]'s legend entries; an empty name leaves its layer out
+/// of the legend (all empty: no legend).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlaneLegend<'a> {
+    /// The shaded polygon.
+    pub polygon: &'a str,
+    /// The sample points.
+    pub points: &'a str,
+    /// The path.
+    pub path: &'a str,
+}
+
+/// [`plane`] with a legend naming its polygon, points and path, in rows above the plot
+/// (outside it, so it covers nothing drawn).
+pub fn plane_with_legend(
+    title: &str,
+    outlines: &[Vec<[f64; 2]>],
+    path: &[[f64; 2]],
+    markers: &[(String, [f64; 2])],
+    polygon: Option<&[[f64; 2]]>,
+    points: &[[f64; 2]],
+    legend: PlaneLegend<'_>,
+) -> Result<String, PlotError> {
     for (i, o) in outlines.iter().enumerate() {
         finite_points(&format!("outline #{i}"), o)?;
     }
@@ -179,7 +205,35 @@ pub fn plane(
             .chain(points)
     };
     let cell = whole_figure();
-    let rect = layout::plot_rect(&cell, &MAIN_FONTS, true, false);
+    let mut rect = layout::plot_rect(&cell, &MAIN_FONTS, true, false);
+    // The legend goes in rows above the plot (the bound and its samples fill the plot).
+    let layers = [
+        (legend.polygon, layout::Glyph::Band, layout::colour(0)),
+        (
+            legend.points,
+            layout::Glyph::Series(crate::plot::Style::Circles),
+            "#888888",
+        ),
+        (
+            legend.path,
+            layout::Glyph::Series(crate::plot::Style::Line),
+            layout::colour(1),
+        ),
+    ];
+    let entries: Vec<layout::Entry> = layers
+        .into_iter()
+        .filter(|(name, _, _)| !name.is_empty())
+        .map(|(name, glyph, colour)| layout::Entry {
+            text: name.to_owned(),
+            glyph,
+            colour,
+        })
+        .collect();
+    let mut rows_at = None;
+    if !entries.is_empty() {
+        rows_at = Some(rect.y0 - 6.0);
+        rect.y0 += layout::LegendRows::new(&entries, WIDTH, MAIN_FONTS.legend).height();
+    }
     let (mut x, mut y) = (Range::auto(all().map(|p| p[0])), Range::auto(all().map(|p| p[1])));
     layout::equal_aspect(&mut x, &mut y, &rect);
     let plot = Plot {
@@ -263,6 +317,9 @@ pub fn plane(
         };
         svg.text(spot.at, label, &font, INK);
         ink.extend(box_points(&spot.bounds));
+    }
+    if let Some(top) = rows_at {
+        layout::LegendRows::new(&entries, WIDTH, MAIN_FONTS.legend).draw(&mut svg, top);
     }
     Ok(svg.finish())
 }
