@@ -587,7 +587,7 @@ fn verify_rerun_catches_forged_records() {
     assert!(matches!(verify("handstand", &merged), Verified::Claims(_)));
     match verify_rerun("handstand", &merged, 1).0 {
         Verified::Broken(w) => assert!(
-            w.contains("records.txt: line 2") && w.contains("rerunning run 0"),
+            w.contains("records.txt.gz: line 2") && w.contains("rerunning run 0"),
             "{w}"
         ),
         Verified::Claims(_) => panic!("forged records survived a rerun of the figure run"),

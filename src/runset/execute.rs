@@ -10,8 +10,8 @@ use rayon::prelude::*;
 use super::error::{ReproError, RunError};
 use super::lock::{remove_stale_temp_files, DirLock};
 use super::manifest::{
-    build_commit, build_dirty, checkpoint_path, host_name, io_error, now_rfc3339, read_ron, record_path, ron_text,
-    sha256_hex, Manifest, ShardManifest, WorkPlan, MANIFEST, RECORDS, RECORDS_HEADER, SHARD_MANIFEST, WORK,
+    build_commit, build_dirty, checkpoint_path, gzip, host_name, io_error, now_rfc3339, read_ron, record_path,
+    ron_text, sha256_hex, Manifest, ShardManifest, WorkPlan, MANIFEST, RECORDS, RECORDS_HEADER, SHARD_MANIFEST, WORK,
 };
 use super::options::{Execution, LONG_WORK_SECONDS};
 use super::plan::{order, Group, Plan, Records, RunCost};
@@ -195,7 +195,7 @@ pub(crate) fn finish(
     started: (Instant, String),
 ) -> Result<Vec<Claim>, ReproError> {
     let mut sink = Sink::journaled(dir);
-    sink.text(RECORDS, &records_text(plan, records)?)?;
+    sink.bytes(RECORDS, &gzip(&records_text(plan, records)?)?)?;
     let claims = plan.write(records, &mut sink)?;
     let manifest = Manifest {
         reproduction: name.to_owned(),

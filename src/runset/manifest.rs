@@ -17,8 +17,9 @@ pub const MANIFEST: &str = "run.ron";
 pub const SHARD_MANIFEST: &str = "shard.ron";
 /// The records file among a finished run's outputs: every run's record, one line of RON
 /// each after a header line, in run-set order (what `verify` re-derives every output from
-/// and compares reruns with).
-pub const RECORDS: &str = "records.txt";
+/// and compares reruns with), gzip-compressed ([`gzip`]): the per-generation records of a
+/// thousand learning runs are tens of megabytes as text, a seventh of that compressed.
+pub const RECORDS: &str = "records.txt.gz";
 /// The records file's first line.
 pub(crate) const RECORDS_HEADER: &str = "# qdsega run records: line i + 2 holds run i's record (RON), in run-set order";
 /// The work directory's name.
@@ -91,6 +92,28 @@ pub(crate) struct Stored<S, R> {
     pub index: usize,
     pub spec: S,
     pub record: R,
+}
+
+/// `text` gzip-compressed, the same bytes on every platform: a pure-Rust encoder
+/// (miniz_oxide) at a fixed level, and a header with no time stamp, name or system.
+pub fn gzip(text: &str) -> Result<Vec<u8>, ReproError> {
+    use std::io::Write;
+    let mut enc = flate2::GzBuilder::new()
+        .operating_system(255)
+        .write(Vec::new(), flate2::Compression::new(6));
+    enc.write_all(text.as_bytes())
+        .and_then(|()| enc.finish())
+        .map_err(|e| ReproError::Other(format!("{RECORDS}: cannot compress: {e}")))
+}
+
+/// The text of a gzip file read from `path` (named in the error).
+pub fn gunzip(bytes: &[u8], path: &Path) -> Result<String, ReproError> {
+    use std::io::Read;
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(bytes)
+        .read_to_string(&mut text)
+        .map_err(|e| ReproError::Other(format!("{}: not a gzip-compressed text: {e}", path.display())))?;
+    Ok(text)
 }
 
 /// Hex SHA-256 of `bytes`.

@@ -16,7 +16,9 @@ use rayon::prelude::*;
 
 use super::error::ReproError;
 use super::execute::records_text;
-use super::manifest::{read_ron, sha256_hex, Manifest, MANIFEST, RECORDS, RECORDS_HEADER, SHARD_MANIFEST, WORK};
+use super::manifest::{
+    gunzip, gzip, read_ron, sha256_hex, Manifest, MANIFEST, RECORDS, RECORDS_HEADER, SHARD_MANIFEST, WORK,
+};
 use super::plan::{order, Group, Plan, Records};
 use super::sink::Sink;
 use crate::claims::Claim;
@@ -228,9 +230,12 @@ pub fn verify_rerun<P: Plan>(
             mp.display()
         ));
     }
-    let text = match crate::io::read_text(&rp) {
-        Ok(t) => t,
-        Err(e) => return broken(e.to_string()),
+    let text = match std::fs::read(&rp) {
+        Ok(bytes) => match gunzip(&bytes, &rp) {
+            Ok(t) => t,
+            Err(e) => return broken(e.to_string()),
+        },
+        Err(e) => return broken(format!("{}: {e}", rp.display())),
     };
     let mut lines = text.lines();
     if lines.next() != Some(RECORDS_HEADER) {
@@ -247,7 +252,8 @@ pub fn verify_rerun<P: Plan>(
     let records = Records::from_lines(lines.clone());
     let mut sink = Sink::in_memory(dir);
     let derived = records_text(&plan, &records)
-        .and_then(|t| sink.text(RECORDS, &t))
+        .and_then(|t| gzip(&t))
+        .and_then(|z| sink.bytes(RECORDS, &z))
         .and_then(|()| plan.write(&records, &mut sink));
     if let Err(e) = derived {
         return broken(format!(
