@@ -15,6 +15,9 @@ pub const DEFAULT_CONFIG: &str = include_str!("../../../reproductions/study/conf
 /// The paper-literal handstand config every arm starts from.
 pub const PAPER_LITERAL: &str = include_str!("../../../reproductions/handstand/variants/paper_literal.ron");
 
+/// Every development seed lies below this one (held-out seeds are 1000 and up).
+pub const DEVELOPMENT_END: u64 = 1000;
+
 /// Where an arm's runs go.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Stage {
@@ -38,6 +41,22 @@ pub struct StudyArm {
     pub changes: String,
     /// What the arm tests, and why.
     pub why: String,
+    /// Seeds of a screening arm other than `dev_seeds` (development seeds only, below
+    /// 1000: the round-1 arms rerun on 120–139 and `best`'s own development result);
+    /// `None` = the stage's seeds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<SeedRange>,
+}
+
+impl StudyArm {
+    /// The seeds this arm runs on in `cfg`.
+    pub fn seeds<'a>(&'a self, cfg: &'a StudyConfig) -> &'a SeedRange {
+        match (self.stage, &self.seeds) {
+            (Stage::Screening, Some(s)) => s,
+            (Stage::Screening, None) => &cfg.dev_seeds,
+            (Stage::Judged, _) => &cfg.heldout_seeds,
+        }
+    }
 }
 
 /// The best arm's success rate against the limit.
@@ -176,6 +195,17 @@ impl Validate for StudyConfig {
                     &format!("arms[{i}].changes"),
                     &a.changes,
                     "changes that leave the claim thresholds as pre-registered (no `claims`)",
+                )?;
+            }
+            if let Some(seeds) = &a.seeds {
+                seeds.validate().map_err(|e| e.within(&format!("arms[{i}].seeds")))?;
+                require(
+                    a.stage == Stage::Screening
+                        && seeds.first.saturating_add(seeds.count as u64) <= DEVELOPMENT_END
+                        && disjoint(seeds, &self.heldout_seeds),
+                    &format!("arms[{i}].seeds"),
+                    seeds,
+                    "a screening arm's development seeds (below 1000, none held out)",
                 )?;
             }
             require(

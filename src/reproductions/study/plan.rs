@@ -4,7 +4,7 @@
 //! limit at the paper-literal limit, and the reduced arm (its BFS optimum, then the
 //! reduced study's learner on it).
 
-use super::config::{arm_config, Stage, StudyConfig};
+use super::config::{arm_config, StudyConfig};
 use crate::handstand::arm::{Arm, ArmParams, ReferencePose};
 use crate::handstand::critical::Bisect;
 use crate::handstand::graph::reduced_limit;
@@ -55,10 +55,7 @@ impl StudyPlan {
         };
         let mut runs = Vec::new();
         for (k, (arm, a)) in cfg.arms.iter().zip(&arms).enumerate() {
-            let seeds = match arm.stage {
-                Stage::Screening => cfg.dev_seeds.seeds(),
-                Stage::Judged => cfg.heldout_seeds.seeds(),
-            };
+            let seeds = arm.seeds(&cfg).seeds();
             let mut list = Runs::new(format!("arm {}", arm.name));
             for seed in seeds {
                 list.push(&mut order, run(k, a.reference.clone(), seed));

@@ -66,17 +66,14 @@ pub fn write(plan: &StudyPlan, records: &Records, out: &mut Sink) -> Result<Vec<
                 arm: arm.name.clone(),
                 added: arm.added.clone(),
                 stage: arm.stage,
-                seeds: match arm.stage {
-                    Stage::Screening => format!(
-                        "dev {}..={}",
-                        plan.cfg.dev_seeds.first,
-                        plan.cfg.dev_seeds.first + plan.cfg.dev_seeds.count as u64 - 1
-                    ),
-                    Stage::Judged => format!(
-                        "heldout {}..={}",
-                        plan.cfg.heldout_seeds.first,
-                        plan.cfg.heldout_seeds.first + plan.cfg.heldout_seeds.count as u64 - 1
-                    ),
+                seeds: {
+                    let r = arm.seeds(&plan.cfg);
+                    let kind = if arm.stage == Stage::Screening {
+                        "dev"
+                    } else {
+                        "heldout"
+                    };
+                    format!("{kind} {}..={}", r.first, r.first + r.count as u64 - 1)
                 },
                 runs: mine.len(),
                 success_rate: success.rate,
