@@ -20,7 +20,7 @@ fn the_embedded_default_is_valid_and_equals_default() {
     let merged: HandstandConfig = config::parse_onto("empty.ron", "()", DEFAULT_CONFIG).unwrap();
     assert_eq!(cfg, merged);
     let literal: HandstandConfig =
-        config::parse("paper_literal.ron", qdsega::reproductions::study::PAPER_LITERAL).unwrap();
+        config::parse("first-reading.ron", qdsega::reproductions::study::FIRST_READING).unwrap();
     assert_eq!(literal, HandstandConfig::default());
 }
 

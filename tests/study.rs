@@ -10,7 +10,7 @@ use qdsega::reproductions::handstand::judge::{judge_row, RunRow};
 use qdsega::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG as SHIPPED};
 use qdsega::reproductions::study::config::Stage;
 use qdsega::reproductions::study::judge::ReducedSummary;
-use qdsega::reproductions::study::{arm_config, StudyConfig, StudyPlan, DEFAULT_CONFIG, PAPER_LITERAL};
+use qdsega::reproductions::study::{arm_config, StudyConfig, StudyPlan, DEFAULT_CONFIG, FIRST_READING};
 use qdsega::runs::arm::ArmRecord;
 use qdsega::stats::Rate;
 
@@ -96,7 +96,7 @@ fn a_config_that_bends_the_protocol_is_refused() {
 fn arms_are_the_paper_literal_config_with_their_changes() {
     // STUDY.R5: an arm without changes is the paper-literal config; the shipped handstand
     // config is the study's `best` arm; the paper-literal variant is `HandstandConfig::default`.
-    let literal: HandstandConfig = config::parse("paper_literal.ron", PAPER_LITERAL).unwrap();
+    let literal: HandstandConfig = config::parse("first-reading.ron", FIRST_READING).unwrap();
     assert_eq!(arm_config("()").unwrap(), literal);
     assert_eq!(literal, HandstandConfig::default());
     let study: StudyConfig = config::parse("study", DEFAULT_CONFIG).unwrap();
@@ -107,7 +107,7 @@ fn arms_are_the_paper_literal_config_with_their_changes() {
     assert_eq!(arm_config(&lit.changes).unwrap(), literal);
     // Run with --config (merged onto the shipped best config), the variant is still the
     // paper-literal config: it gives every field.
-    let via_cli: HandstandConfig = config::parse_onto("paper_literal.ron", PAPER_LITERAL, SHIPPED).unwrap();
+    let via_cli: HandstandConfig = config::parse_onto("first-reading.ron", FIRST_READING, SHIPPED).unwrap();
     assert_eq!(via_cli, literal);
 }
 
@@ -176,7 +176,7 @@ fn the_claims_are_judged_from_the_rows() {
     assert_eq!(verdict("H6-literal"), "fail");
     // Every H<k>-<arm>, k = 1..6: the Wilson rate of the per-run claim H<k> over the arm's
     // rows, judged with the paper-literal thresholds.
-    let thresholds = config::parse::<HandstandConfig>("paper_literal.ron", PAPER_LITERAL)
+    let thresholds = config::parse::<HandstandConfig>("first-reading.ron", FIRST_READING)
         .unwrap()
         .claims;
     let mut seen = std::collections::BTreeSet::new();

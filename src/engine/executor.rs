@@ -262,6 +262,9 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             _ => QTable::zeros(n_s, n_a),
         };
         let mut usage = vec![0u64; n_a];
+        // Entries updated this generation (the "visited" size of the table), counted only
+        // for the lens's record.
+        let mut visited = vec![false; if self.lens.is_some() { n_s * n_a } else { 0 }];
         let (mut steps, mut penalties, mut goals, mut task_reward) = (0u64, 0u64, 0u64, 0.0f64);
 
         for _ in 0..lp.episodes {
@@ -270,6 +273,9 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             for _ in 0..lp.max_steps {
                 let a = choose(q.row(s), lp.exploration, &mut self.state.rng_learning);
                 usage[a] += 1;
+                if let Some(v) = visited.get_mut(s * n_a + a) {
+                    *v = true;
+                }
                 steps += 1;
                 match self.body.try_move(&space.states[s], &physical, &space.actions[a]) {
                     MoveResult::Penalty => {
@@ -308,7 +314,12 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
             .collect();
 
         let behaviour = self.greedy(&space, &q);
-        let subset = self.lens.as_mut().map(|l| l.diagnose(&space, &behaviour));
+        let subset = self.lens.as_mut().map(|l| {
+            let mut d = l.diagnose(&space, &behaviour);
+            d.q_visited = visited.iter().filter(|&&v| v).count() as u32;
+            d.unused_actions = usage.iter().filter(|&&u| u == 0).count() as u32;
+            d
+        });
         let greedy_gain = if behaviour.rewards.is_empty() {
             0.0
         } else {

@@ -127,6 +127,7 @@ pub fn next_population(
     if next.len() < params.population {
         let fresh = GaParams {
             population: params.population - next.len(),
+            initial: params.immigrant_initial.unwrap_or(params.initial),
             ..params.clone()
         };
         next.extend(initial_population(&fresh, initial, levels, rng));

@@ -48,6 +48,15 @@ pub struct SubsetDiagnosis {
     /// depends only on the subset, not on what earlier generations cached; not learning
     /// steps).
     pub lens_checks: u64,
+    /// Q-table entries (state, action) that Q-learning updated in this generation: the
+    /// "visited" reading of the size of the Q-table (filled in by the executor, not the
+    /// lens; 0 in records written before it was counted).
+    #[serde(default)]
+    pub q_visited: u32,
+    /// Actions of the Q-table that no episode of this generation used (their fit_u, eq. (5),
+    /// is 0; filled in by the executor).
+    #[serde(default)]
+    pub unused_actions: u32,
 }
 
 /// Something that diagnoses a generation; the executor calls it after learning.
@@ -97,6 +106,8 @@ pub fn closed_subset(space: &Space, oracle: &mut impl MoveOracle) -> SubsetDiagn
         subset_reachable: dist.iter().filter(|d| d.is_some()).count() as u32,
         subset_best_progress: best,
         lens_checks: asked,
+        q_visited: 0,
+        unused_actions: 0,
     }
 }
 

@@ -190,6 +190,11 @@ pub struct GaParams {
     /// elite ones) drawn afresh as the first population is ("random immigrants"), in
     /// [0, 1]. Default 0.
     pub immigrants: f64,
+    /// How the immigrants are drawn when not as the first population (`None`, the default,
+    /// draws them as `initial` says): e.g. a first population around the initial state with
+    /// immigrants drawn uniformly.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub immigrant_initial: Option<InitialPopulation>,
 }
 
 impl Default for GaParams {
@@ -205,6 +210,7 @@ impl Default for GaParams {
             mutation: Mutation::Uniform,
             keep_greedy: false,
             immigrants: 0.0,
+            immigrant_initial: None,
         }
     }
 }
@@ -213,13 +219,21 @@ impl Validate for GaParams {
     fn validate(&self) -> Result<(), RangeError> {
         at_least("population", self.population, 1)?;
         at_least("generations", self.generations, 1)?;
-        match self.initial {
-            InitialPopulation::Uniform => {}
-            InitialPopulation::AroundInitial { gene_rate } => in_closed("initial.gene_rate", gene_rate, 0.0, 1.0)?,
-            InitialPopulation::Mixed { uniform, gene_rate } => {
-                in_closed("initial.uniform", uniform, 0.0, 1.0)?;
-                in_closed("initial.gene_rate", gene_rate, 0.0, 1.0)?;
+        let initial = |field: &str, i: InitialPopulation| -> Result<(), RangeError> {
+            match i {
+                InitialPopulation::Uniform => Ok(()),
+                InitialPopulation::AroundInitial { gene_rate } => {
+                    in_closed(&format!("{field}.gene_rate"), gene_rate, 0.0, 1.0)
+                }
+                InitialPopulation::Mixed { uniform, gene_rate } => {
+                    in_closed(&format!("{field}.uniform"), uniform, 0.0, 1.0)?;
+                    in_closed(&format!("{field}.gene_rate"), gene_rate, 0.0, 1.0)
+                }
             }
+        };
+        initial("initial", self.initial)?;
+        if let Some(i) = self.immigrant_initial {
+            initial("immigrant_initial", i)?;
         }
         if let Selection::Tournament { size } = self.selection {
             at_least("selection.size", size, 1)?;

@@ -96,7 +96,7 @@ pub struct HandstandConfig {
     pub claims: ClaimThresholds,
 }
 
-/// The paper-literal configuration (`reproductions/handstand/variants/paper_literal.ron`);
+/// The first-reading configuration (`reproductions/handstand/variants/first-reading.ron`, round 1's paper-literal);
 /// the shipped `config.ron` is the study's best one (spec/study.md).
 impl Default for HandstandConfig {
     fn default() -> Self {

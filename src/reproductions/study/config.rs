@@ -12,8 +12,9 @@ use crate::runset::ReproError;
 
 /// The embedded study config.
 pub const DEFAULT_CONFIG: &str = include_str!("../../../reproductions/study/config.ron");
-/// The paper-literal handstand config every arm starts from.
-pub const PAPER_LITERAL: &str = include_str!("../../../reproductions/handstand/variants/paper_literal.ron");
+/// The first-reading handstand config every round-1 arm starts from (round 1 called it
+/// paper-literal).
+pub const FIRST_READING: &str = include_str!("../../../reproductions/handstand/variants/first-reading.ron");
 
 /// Every development seed lies below this one (held-out seeds are 1000 and up).
 pub const DEVELOPMENT_END: u64 = 1000;
@@ -136,6 +137,10 @@ pub struct StudyConfig {
     /// Claim: median moves of the best arm's acquired handstand at most this multiple of
     /// the planner's fewest.
     pub max_moves_ratio: f64,
+    /// Round 2 (spec/study.md, *Round 2*): strict claims, screening, selection, fresh
+    /// held-out seeds.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub round2: Option<super::round2::Round2>,
 }
 
 impl Default for StudyConfig {
@@ -150,6 +155,7 @@ impl Default for StudyConfig {
             reduced: ReducedArmStudy::default(),
             witness: WitnessParams::default(),
             max_moves_ratio: 2.0,
+            round2: None,
         }
     }
 }
@@ -181,7 +187,7 @@ impl Validate for StudyConfig {
             &self.reduced.seeds,
             "disjoint from dev_seeds (the reduced arm is judged on held-out seeds)",
         )?;
-        let base: Option<HandstandConfig> = crate::config::parse("paper_literal.ron", PAPER_LITERAL).ok();
+        let base: Option<HandstandConfig> = crate::config::parse("first-reading.ron", FIRST_READING).ok();
         for (i, a) in self.arms.iter().enumerate() {
             require(
                 a.name != "curve",
@@ -270,6 +276,28 @@ impl Validate for StudyConfig {
             ">= 1",
         )?;
         self.witness.validate().map_err(|e| e.within("witness"))?;
+        if let Some(r2) = &self.round2 {
+            r2.validate()?;
+            for (field, seeds) in [
+                ("round2.dev_seeds", &r2.dev_seeds),
+                ("round2.heldout_seeds", &r2.heldout_seeds),
+            ] {
+                for other in [&self.heldout_seeds, &self.curve.seeds, &self.reduced.seeds] {
+                    require(
+                        disjoint(seeds, other),
+                        field,
+                        seeds,
+                        "disjoint from round 1's held-out seeds",
+                    )?;
+                }
+            }
+            require(
+                disjoint(&r2.heldout_seeds, &r2.dev_seeds),
+                "round2.heldout_seeds",
+                &r2.heldout_seeds,
+                "disjoint from round2.dev_seeds",
+            )?;
+        }
         require(
             self.max_moves_ratio >= 1.0,
             "max_moves_ratio",
@@ -281,5 +309,5 @@ impl Validate for StudyConfig {
 
 /// An arm's handstand config: its `changes` merged onto the paper-literal config.
 pub fn arm_config(changes: &str) -> Result<HandstandConfig, ReproError> {
-    Ok(crate::config::parse_onto("an arm's changes", changes, PAPER_LITERAL)?)
+    Ok(crate::config::parse_onto("an arm's changes", changes, FIRST_READING)?)
 }

@@ -114,7 +114,12 @@ impl StudyPlan {
         let runs: Vec<ReducedSeed> = read_csv(&dir.join("reduced_runs.csv"))?;
         let arms: Vec<ArmFewest> = read_csv(&dir.join("study.csv"))?;
         let fewest = arms.first().and_then(|a| a.planner_fewest);
-        Ok(self.claims(&rows, fewest, &self.reduced_summary(optimum, &runs)))
+        let mut claims = self.claims(&rows, fewest, &self.reduced_summary(optimum, &runs));
+        if let Some(r2) = &self.cfg.round2 {
+            let r2_rows: Vec<super::round2::R2Row> = read_csv(&dir.join("round2_runs.csv"))?;
+            claims.extend(super::round2::claims(r2, &r2_rows));
+        }
+        Ok(claims)
     }
 }
 

@@ -17,10 +17,12 @@
 pub mod config;
 pub mod judge;
 pub mod plan;
+pub mod round2;
 pub mod write;
 
-pub use config::{arm_config, StudyConfig, DEFAULT_CONFIG, PAPER_LITERAL};
+pub use config::{arm_config, StudyConfig, DEFAULT_CONFIG, FIRST_READING};
 pub use plan::StudyPlan;
+pub use round2::LITERAL;
 
 use std::path::Path;
 
@@ -28,9 +30,9 @@ use crate::claims::Claim;
 use crate::reproductions::handstand::config::HandstandConfig;
 use crate::runset::{Group, OnBase, Plan, Records, ReproError, Reproduction, RunOptions, Sink};
 
-/// The paper-literal base of every arm, as this build has it.
-pub fn paper_literal() -> Result<HandstandConfig, ReproError> {
-    Ok(crate::config::parse("paper_literal.ron", PAPER_LITERAL)?)
+/// The first-reading base of every round-1 arm, as this build has it.
+pub fn first_reading() -> Result<HandstandConfig, ReproError> {
+    Ok(crate::config::parse("first-reading.ron", FIRST_READING)?)
 }
 
 /// The study: its config on the paper-literal handstand config every arm starts from.
@@ -48,12 +50,12 @@ impl Reproduction for StudyReproduction {
         opts.refuse_seeds("the study's", "dev_seeds, heldout_seeds")?;
         Ok(OnBase {
             config: cfg,
-            base: paper_literal()?,
+            base: first_reading()?,
         })
     }
 
     fn plan(cfg: Self::Config) -> Result<StudyPlan, ReproError> {
-        if cfg.base != paper_literal()? {
+        if cfg.base != first_reading()? {
             return Err(ReproError::Other(
                 "the recorded study ran on another paper-literal base than this build's".into(),
             ));
@@ -68,6 +70,8 @@ impl Plan for StudyPlan {
         v.push(&self.curve_witness);
         v.extend(self.curve.iter().map(|r| r as &dyn Group));
         v.extend([&self.witness as &dyn Group, &self.bounds, &self.optimum, &self.reduced]);
+        // Round 2 after everything of round 1, so round 1's run indices stay as recorded.
+        v.extend(self.r2_runs.iter().map(|r| r as &dyn Group));
         v
     }
 

@@ -5,6 +5,7 @@
 //! reduced study's learner on it).
 
 use super::config::{arm_config, StudyConfig};
+use super::round2::R2Stage;
 use crate::handstand::arm::{Arm, ArmParams, ReferencePose};
 use crate::handstand::critical::Bisect;
 use crate::handstand::graph::reduced_limit;
@@ -34,6 +35,10 @@ pub struct StudyPlan {
     pub optimum: Runs<BfsRun>,
     /// The reduced arm under the reduced study's learner.
     pub reduced: Runs<ReducedArmRun>,
+    /// Round 2's arms (name, stage, config), in run order.
+    pub r2_arms: Vec<(String, R2Stage, HandstandConfig)>,
+    /// Round 2's runs, one list per entry of `r2_arms`.
+    pub r2_runs: Vec<Runs<ArmRun>>,
 }
 
 impl StudyPlan {
@@ -138,7 +143,32 @@ impl StudyPlan {
                 },
             );
         }
+        let r2_arms = match &cfg.round2 {
+            Some(r2) => r2.arms_to_run()?,
+            None => Vec::new(),
+        };
+        let mut r2_runs = Vec::new();
+        if let Some(r2) = &cfg.round2 {
+            for (name, stage, a) in &r2_arms {
+                let setup = a.setup();
+                let mut list = Runs::new(format!("round 2 {name} ({stage:?})"));
+                for seed in r2.seeds(*stage).seeds() {
+                    list.push(
+                        &mut order,
+                        ArmRun {
+                            setup: setup.clone(),
+                            reference: a.reference.clone(),
+                            seed,
+                            checkpointed: false,
+                        },
+                    );
+                }
+                r2_runs.push(list);
+            }
+        }
         Ok(Self {
+            r2_arms,
+            r2_runs,
             cfg,
             arms,
             runs,

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::config::Stage;
 use super::plan::StudyPlan;
+use super::round2::{self, R2Row};
 use crate::claims::Claim;
 use crate::handstand::arm::Arm;
 use crate::plot::{self, Axis, IntervalRow, Series, Style};
@@ -166,7 +167,30 @@ pub fn write(plan: &StudyPlan, records: &Records, out: &mut Sink) -> Result<Vec<
     let summary = plan.reduced_summary(optimum, &reduced);
     out.csv("reduced_runs.csv", &reduced)?;
     out.csv("reduced.csv", std::slice::from_ref(&summary))?;
-    out.claims(plan.claims(&rows, fewest, &summary))
+    let mut claims = plan.claims(&rows, fewest, &summary);
+    if let Some(r2) = &plan.cfg.round2 {
+        let from = r2.claims.h4_from_generation;
+        let mut r2_rows = Vec::new();
+        let mut gen_rows = Vec::new();
+        let mut order = Vec::new();
+        for ((name, stage, _), runs) in plan.r2_arms.iter().zip(&plan.r2_runs) {
+            let recs = records.of(runs)?;
+            for r in &recs {
+                r2_rows.push(R2Row::of(r.index, name, *stage, r.run.seed, &r.record, from));
+            }
+            let mine: Vec<&crate::runs::arm::ArmRecord> = recs.iter().map(|r| &r.record).collect();
+            gen_rows.extend(round2::generation_rows(name, *stage, &mine, 10));
+            order.push((name.clone(), *stage));
+        }
+        out.csv("round2_runs.csv", &r2_rows)?;
+        out.csv(
+            "round2.csv",
+            &round2::summaries(&r2_rows, &order, &r2.claims, r2.size_reading),
+        )?;
+        out.csv("round2_generations.csv", &gen_rows)?;
+        claims.extend(round2::claims(r2, &r2_rows));
+    }
+    out.claims(claims)
 }
 
 /// One row of `study.csv`.
