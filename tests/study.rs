@@ -10,7 +10,8 @@ use qdsega::reproductions::handstand::judge::{judge_row, RunRow};
 use qdsega::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG as SHIPPED};
 use qdsega::reproductions::study::config::Stage;
 use qdsega::reproductions::study::judge::ReducedSummary;
-use qdsega::reproductions::study::{arm_config, StudyConfig, StudyPlan, DEFAULT_CONFIG, FIRST_READING};
+use qdsega::reproductions::study::round2::{self, judge_r2, R2Claims, R2Row, R2Stage, SizeReading};
+use qdsega::reproductions::study::{arm_config, StudyConfig, StudyPlan, DEFAULT_CONFIG, FIRST_READING, LITERAL};
 use qdsega::runs::arm::ArmRecord;
 use qdsega::stats::Rate;
 
@@ -301,4 +302,252 @@ fn merged_study_shards_equal_the_unsharded_study() {
         let b = std::fs::read(root.path().join("merged/study").join(f)).unwrap();
         assert!(a == b, "{f} differs");
     }
+}
+
+#[test]
+fn arms_may_name_development_seeds_only() {
+    // STUDY.R9: a screening arm runs on its own development seeds; seeds of 1000 and up, or
+    // on a judged arm, are refused naming the field.
+    let own = SMALL.replacen(
+        r#"(name: "s-one", added: "2026-12-13", stage: Screening,"#,
+        r#"(name: "s-one", added: "2026-12-13", stage: Screening, seeds: Some((first: 70, count: 3)),"#,
+        1,
+    );
+    assert_ne!(own, SMALL);
+    let plan = StudyPlan::new(config::parse("own", &own).unwrap()).unwrap();
+    let seeds: Vec<u64> = plan.runs[0].specs().map(|r| r.seed).collect();
+    assert_eq!(seeds, vec![70, 71, 72]);
+    for bad in [
+        own.replace("first: 70, count: 3", "first: 999, count: 3"),
+        own.replace("first: 70, count: 3", "first: 59, count: 3"),
+        SMALL.replacen(
+            r#"(name: "best", added: "2026-12-13", stage: Judged,"#,
+            r#"(name: "best", added: "2026-12-13", stage: Judged, seeds: Some((first: 70, count: 3)),"#,
+            1,
+        ),
+    ] {
+        let err = config::parse::<StudyConfig>("bad.ron", &bad).unwrap_err().to_string();
+        assert!(err.contains("seeds"), "{err}");
+    }
+}
+
+fn r2_row(arm: &str, stage: R2Stage) -> R2Row {
+    // A run shaped like Fig. 7: no success in generation 1 on a 3 721-entry table, success in
+    // generation 2 on 9 900 entries, a peak of 10 100, shrinking to 4 000 with a high gain.
+    R2Row {
+        index: 0,
+        arm: arm.into(),
+        stage,
+        seed: 1,
+        generations: 60,
+        first_gain: 0.0,
+        first_goal_episodes: 0,
+        first_success: Some(2),
+        size_first: 3721,
+        size_at_success: Some(9900),
+        size_peak: 10100,
+        size_peak_from: 9000,
+        size_final: 4000,
+        visited_first: 900,
+        visited_at_success: Some(1000),
+        visited_peak: 1500,
+        visited_peak_from: 1400,
+        visited_final: 1200,
+        actions_first: 61,
+        actions_second: Some(99),
+        unused_first: 3,
+        max_gain: 0.2,
+        mean_gain_from: Some(0.15),
+        success: true,
+        moves: 3,
+        learning_steps: 1000,
+    }
+}
+
+#[test]
+fn round2_claims_follow_the_paper_words() {
+    // STUDY.R10: H1r–H6r per run, under either reading of the size.
+    let c = R2Claims::default();
+    let fig7 = r2_row("a", R2Stage::Dev);
+    assert_eq!(judge_r2(&fig7, &c, SizeReading::Dense), [true; 6]);
+    // The visited reading: growth 1000/900 < 1.2, the final 1200 > 0.7 × 1400, peak 1500 far
+    // below 8 000.
+    assert_eq!(
+        judge_r2(&fig7, &c, SizeReading::Visited),
+        [true, false, true, false, false, true]
+    );
+    // A run that never succeeds fails H2r (whatever its growth), H3r, H4r and H6r.
+    let never = R2Row {
+        first_success: None,
+        size_at_success: None,
+        visited_at_success: None,
+        max_gain: 0.0,
+        mean_gain_from: Some(0.0),
+        success: false,
+        ..fig7.clone()
+    };
+    assert_eq!(
+        judge_r2(&never, &c, SizeReading::Dense),
+        [true, false, false, false, true, false]
+    );
+    // Success in generation 3 misses H3r; in generation 1 it misses H1r and (growth 1) H2r.
+    let late = R2Row {
+        first_success: Some(3),
+        ..fig7.clone()
+    };
+    assert!(!judge_r2(&late, &c, SizeReading::Dense)[2]);
+    let early = R2Row {
+        first_success: Some(1),
+        first_goal_episodes: 4,
+        first_gain: 0.01,
+        size_at_success: Some(3721),
+        ..fig7.clone()
+    };
+    assert_eq!(&judge_r2(&early, &c, SizeReading::Dense)[..3], &[false, false, true]);
+    // H4r: a final table above 0.7 × the peak from generation 3, or a low mean gain, fails;
+    // H5r: a peak of 7 999 or 12 001 fails.
+    for bad in [
+        R2Row {
+            size_final: 6301,
+            ..fig7.clone()
+        },
+        R2Row {
+            mean_gain_from: Some(0.09),
+            ..fig7.clone()
+        },
+    ] {
+        assert!(!judge_r2(&bad, &c, SizeReading::Dense)[3]);
+    }
+    for peak in [7999, 12001] {
+        let r = R2Row {
+            size_peak: peak,
+            ..fig7.clone()
+        };
+        assert!(!judge_r2(&r, &c, SizeReading::Dense)[4]);
+    }
+}
+
+fn small_round2(chosen: &str) -> String {
+    SMALL.trim_end().trim_end_matches(')').to_owned()
+        + &format!(
+            r#"    round2: Some((
+        registered: "2026-12-18",
+        dev_seeds: (first: 80, count: 2),
+        heldout_seeds: (first: 2000, count: 3),
+        arms: [
+            (name: "x", added: "2026-12-18", base: Literal, changes: "(qdsega: (ga: (generations: 2, population: 10), learning: (episodes: 10)))", why: "x"),
+            (name: "y", added: "2026-12-18", base: FirstReading, changes: "(qdsega: (ga: (generations: 2, population: 10), learning: (episodes: 10)))", why: "y"),
+        ],
+        chosen: {chosen},
+    )),
+)"#
+        )
+}
+
+#[test]
+fn round2_heldout_runs_wait_for_the_selection() {
+    // STUDY.R12: no held-out seed while `chosen` is None; then the chosen arm, literal and
+    // first-reading on the held-out seeds; overlapping ranges are refused.
+    let plan = StudyPlan::new(config::parse("r2", &small_round2("None")).unwrap()).unwrap();
+    let seeds: Vec<Vec<u64>> = plan
+        .r2_runs
+        .iter()
+        .map(|r| r.specs().map(|s| s.seed).collect())
+        .collect();
+    assert_eq!(seeds, vec![vec![80, 81], vec![80, 81]]);
+    let plan = StudyPlan::new(config::parse("r2", &small_round2(r#"Some("y")"#)).unwrap()).unwrap();
+    let names: Vec<(&str, R2Stage)> = plan.r2_arms.iter().map(|(n, s, _)| (n.as_str(), *s)).collect();
+    assert_eq!(
+        names,
+        vec![
+            ("x", R2Stage::Dev),
+            ("y", R2Stage::Dev),
+            ("y", R2Stage::Heldout),
+            ("literal", R2Stage::Heldout),
+            ("first-reading", R2Stage::Heldout),
+        ]
+    );
+    let literal: HandstandConfig = config::parse("literal.ron", LITERAL).unwrap();
+    assert_eq!(plan.r2_arms[3].2, literal);
+    assert_eq!(
+        plan.r2_arms[4].2,
+        config::parse::<HandstandConfig>("first-reading.ron", FIRST_READING).unwrap()
+    );
+    for r in &plan.r2_runs[2..] {
+        assert_eq!(r.specs().map(|s| s.seed).collect::<Vec<_>>(), vec![2000, 2001, 2002]);
+    }
+    // The literal file differs from first-reading only in its first population and seeds.
+    let first: HandstandConfig = config::parse("first-reading.ron", FIRST_READING).unwrap();
+    let mut lit = literal.clone();
+    lit.qdsega.ga.initial = first.qdsega.ga.initial;
+    lit.seeds = first.seeds.clone();
+    assert_eq!(lit, first);
+    for (bad, field) in [
+        (small_round2(r#"Some("z")"#), "round2.chosen"),
+        (
+            small_round2("None").replace("dev_seeds: (first: 80", "dev_seeds: (first: 60"),
+            "round2.dev_seeds",
+        ),
+        (
+            small_round2("None").replace("heldout_seeds: (first: 2000", "heldout_seeds: (first: 1500"),
+            "round2.heldout_seeds",
+        ),
+    ] {
+        let err = config::parse::<StudyConfig>("bad.ron", &bad).unwrap_err().to_string();
+        assert!(err.contains(field), "{field}: {err}");
+    }
+}
+
+#[test]
+fn round2_selection_follows_the_rule() {
+    // STUDY.R11: most claims passing, then the rate sum, then fewer learning steps, then order.
+    let cfg: StudyConfig = config::parse("r2", &small_round2(r#"Some("x")"#)).unwrap();
+    let r2 = cfg.round2.clone().unwrap();
+    let c = &r2.claims;
+    let good = r2_row("y", R2Stage::Dev);
+    let slow = R2Row {
+        learning_steps: 5000,
+        ..r2_row("x", R2Stage::Dev)
+    };
+    // x and y pass all six; y is cheaper, so y ranks first and `chosen: x` fails SEL-r2.
+    let mut rows: Vec<R2Row> = (0..10).map(|_| slow.clone()).collect();
+    rows.extend((0..10).map(|_| good.clone()));
+    let order = vec![("x".to_owned(), R2Stage::Dev), ("y".to_owned(), R2Stage::Dev)];
+    let s = round2::summaries(&rows, &order, c, SizeReading::Dense);
+    assert_eq!((s[0].rank, s[1].rank), (Some(2), Some(1)));
+    let sel = |r2: &round2::Round2, rows: &[R2Row]| {
+        round2::claims(r2, rows)
+            .into_iter()
+            .find(|c| c.id == "SEL-r2")
+            .unwrap()
+            .verdict
+            .to_string()
+    };
+    assert_eq!(sel(&r2, &rows), "fail");
+    let chose_y = round2::Round2 {
+        chosen: Some("y".into()),
+        ..r2.clone()
+    };
+    assert_eq!(sel(&chose_y, &rows), "pass");
+    // More claims passing beats a larger rate sum and the cost: x fails H3r in 4 of 10 runs
+    // (lower end < 0.5), y fails H5r in every run but passes the other five.
+    let mut rows: Vec<R2Row> = (0..10)
+        .map(|i| R2Row {
+            first_success: Some(if i < 4 { 3 } else { 2 }),
+            learning_steps: 10,
+            ..r2_row("x", R2Stage::Dev)
+        })
+        .collect();
+    rows.extend((0..10).map(|_| R2Row {
+        size_peak: 5000,
+        ..r2_row("y", R2Stage::Dev)
+    }));
+    let s = round2::summaries(&rows, &order, c, SizeReading::Dense);
+    assert_eq!((s[0].passing, s[1].passing), (5, 5));
+    // Equal counts: the larger rate sum (x: 5 + 0.6 = 5.6 > y: 5) wins.
+    assert_eq!(s[0].rank, Some(1));
+    // Held-out claims exist only for the chosen arm and the two beside it.
+    let ids: Vec<String> = round2::claims(&r2, &rows).into_iter().map(|c| c.id).collect();
+    assert!(ids.contains(&"H3-r2".to_owned()) && ids.contains(&"H5-r2-first-reading".to_owned()));
+    assert!(round2::claims(&round2::Round2 { chosen: None, ..r2 }, &rows).is_empty());
 }
