@@ -231,6 +231,15 @@ fn the_lens_changes_no_learning_result() {
         (&a.population, &a.rng_ga, &a.rng_learning),
         (&b.population, &b.rng_ga, &b.rng_learning)
     );
+    // LENS.R3: the executor adds the entries Q-learning updated (at least one, at most one a
+    // step and at most the table) and the actions no episode used.
+    for r in &b.records {
+        let d = r.subset.unwrap();
+        assert!(d.q_visited >= 1 && d.q_visited as u64 <= r.steps && d.q_visited as usize <= r.q_size);
+        assert!(d.unused_actions as usize <= r.q_actions);
+        let used = r.q_actions - d.unused_actions as usize;
+        assert!(used >= 1 && used as u64 <= r.steps);
+    }
 }
 
 /// Stops the run once `after` generations are done.

@@ -233,6 +233,40 @@ mod tests {
     }
 
     #[test]
+    fn immigrants_may_be_drawn_otherwise() {
+        // GA.R7: `immigrant_initial` draws the immigrants as it says (here around the initial
+        // state with gene rate 0: copies of it) while the first population stays uniform;
+        // `None` is GA.R6.
+        let params = GaParams {
+            population: 10,
+            elite: 1,
+            immigrants: 0.3,
+            initial: InitialPopulation::Uniform,
+            immigrant_initial: Some(InitialPopulation::AroundInitial { gene_rate: 0.0 }),
+            ..Default::default()
+        };
+        let pop = vec![vec![1u8, 1]; 4];
+        let next = next_population(&params, &pop, &[1.0; 4], 3, &[], &[2, 0], &mut stream(9, 0));
+        assert!(next[7..].iter().all(|g| g == &vec![2u8, 0]), "{next:?}");
+        let first = initial_population(&params, &[2, 0], 3, &mut stream(9, 1));
+        assert!(
+            first.iter().any(|g| g != &vec![2u8, 0]),
+            "the first population is uniform"
+        );
+        let same = GaParams {
+            immigrant_initial: Some(InitialPopulation::Uniform),
+            ..params.clone()
+        };
+        let as_first = GaParams {
+            immigrant_initial: None,
+            ..same.clone()
+        };
+        let a = next_population(&same, &pop, &[1.0; 4], 3, &[], &[2, 0], &mut stream(9, 0));
+        let b = next_population(&as_first, &pop, &[1.0; 4], 3, &[], &[2, 0], &mut stream(9, 0));
+        assert_eq!(a, b);
+    }
+
+    #[test]
     fn immigrants_are_drawn_as_the_first_population() {
         // GA.R6: with `immigrants` u, the last round(u · P) individuals of the next population
         // are a fresh first population (here: copies of the initial state, gene rate 0); with
