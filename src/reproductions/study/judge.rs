@@ -58,7 +58,11 @@ impl StudyPlan {
                     &format!("H{}-{which}", i + 1),
                     &source,
                     &paper,
-                    format!("{name}, held-out seeds: {rate}"),
+                    format!(
+                        "round 1: {name}, held-out seeds {}–{}: {rate}",
+                        self.cfg.heldout_seeds.first,
+                        self.cfg.heldout_seeds.first + self.cfg.heldout_seeds.count as u64 - 1
+                    ),
                     format!("95% CI lower end ≥ {min_rate}"),
                     rate.lo >= min_rate,
                 ));
@@ -72,7 +76,7 @@ impl StudyPlan {
             "Fig. 6 (ours: quality)",
             "the acquired behaviour is a short handstand",
             format!(
-                "median moves {} over {} successful held-out runs; planner's fewest {}",
+                "round 1: median moves {} over {} successful held-out runs; planner's fewest {}",
                 median.map_or("-".into(), |m| format!("{m}")),
                 moves.len(),
                 fewest.map_or("-".into(), |f| f.to_string())
@@ -86,7 +90,7 @@ impl StudyPlan {
             "Fig. 6 (ours: quality)",
             "QDSEGA acquires a handstand behaviour of realisable moves",
             format!(
-                "{}-link arm, limit {:.4}, learner of `{}`: {}/{} held-out seeds reach the handstand; median moves/optimum {}",
+                "round 1: {}-link arm, limit {:.4}, learner of `{}`: {}/{} held-out seeds reach the handstand; median moves/optimum {}",
                 r.n_links,
                 reduced.limit,
                 r.arm,
