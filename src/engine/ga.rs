@@ -127,6 +127,7 @@ pub fn next_population(
     if next.len() < params.population {
         let fresh = GaParams {
             population: params.population - next.len(),
+            initial: params.immigrant_initial.unwrap_or(params.initial),
             ..params.clone()
         };
         next.extend(initial_population(&fresh, initial, levels, rng));
@@ -229,6 +230,40 @@ mod tests {
         let without = next_population(&smaller, &pop, &fit, 3, &[], &[0, 0], &mut r2);
         assert_eq!(&with[2..], &without[..]);
         assert_eq!(r1, r2, "protection drew from the stream");
+    }
+
+    #[test]
+    fn immigrants_may_be_drawn_otherwise() {
+        // GA.R7: `immigrant_initial` draws the immigrants as it says (here around the initial
+        // state with gene rate 0: copies of it) while the first population stays uniform;
+        // `None` is GA.R6.
+        let params = GaParams {
+            population: 10,
+            elite: 1,
+            immigrants: 0.3,
+            initial: InitialPopulation::Uniform,
+            immigrant_initial: Some(InitialPopulation::AroundInitial { gene_rate: 0.0 }),
+            ..Default::default()
+        };
+        let pop = vec![vec![1u8, 1]; 4];
+        let next = next_population(&params, &pop, &[1.0; 4], 3, &[], &[2, 0], &mut stream(9, 0));
+        assert!(next[7..].iter().all(|g| g == &vec![2u8, 0]), "{next:?}");
+        let first = initial_population(&params, &[2, 0], 3, &mut stream(9, 1));
+        assert!(
+            first.iter().any(|g| g != &vec![2u8, 0]),
+            "the first population is uniform"
+        );
+        let same = GaParams {
+            immigrant_initial: Some(InitialPopulation::Uniform),
+            ..params.clone()
+        };
+        let as_first = GaParams {
+            immigrant_initial: None,
+            ..same.clone()
+        };
+        let a = next_population(&same, &pop, &[1.0; 4], 3, &[], &[2, 0], &mut stream(9, 0));
+        let b = next_population(&as_first, &pop, &[1.0; 4], 3, &[], &[2, 0], &mut stream(9, 0));
+        assert_eq!(a, b);
     }
 
     #[test]
