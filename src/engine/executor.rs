@@ -285,7 +285,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         let mut usage = vec![0u64; n_a];
         // Entries updated this generation (the "visited" size of the table), counted only
         // for the lens's record.
-        let mut visited = vec![false; if self.lens.is_some() { n_s * n_a } else { 0 }];
+        let mut visited = vec![false; if self.lens.is_some() { n_q * n_a } else { 0 }];
         let (mut steps, mut penalties, mut goals, mut task_reward) = (0u64, 0u64, 0u64, 0.0f64);
 
         for _ in 0..lp.episodes {
@@ -302,7 +302,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
                 match self.body.try_move(current, &physical, &space.actions[a]) {
                     MoveResult::Penalty => {
                         // `+ 0.0` for a task without penalty shaping: the penalty bit for bit.
-                        let r = lp.penalty + self.task.penalty_shaping(&physical, &space.states[s]);
+                        let r = lp.penalty + self.task.penalty_shaping(&physical, current);
                         eq1_update::update(&mut q, s, a, r, None, lp.alpha, lp.gamma);
                         penalties += 1;
                         break;
