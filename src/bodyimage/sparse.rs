@@ -145,6 +145,16 @@ impl SparseQ {
         let Some(row) = self.rows.get(&s) else {
             return rng.random_range(0..self.actions);
         };
+        match self.tie_split(row, s, rng) {
+            Ok(a) => a,
+            Err(k) => self.uniform_unvisited(row, k, rng),
+        }
+    }
+
+    /// One draw uniform over the maximal actions of `row` (state `s`), counting the
+    /// unvisited ones (value 0) among them when the maximum is 0: `Ok` a stored maximal
+    /// action, `Err(k)` the k-th unvisited one.
+    fn tie_split(&self, row: &Row, s: u64, rng: &mut Rng) -> Result<u64, u64> {
         let best = self.v_max(s);
         let tied: Vec<u64> = row.with_value(best).collect();
         let unvisited = if best == 0.0 {
@@ -154,9 +164,10 @@ impl SparseQ {
         };
         let k = rng.random_range(0..tied.len() as u64 + unvisited);
         if k < tied.len() as u64 {
-            return tied[k as usize];
+            Ok(tied[k as usize])
+        } else {
+            Err(k - tied.len() as u64)
         }
-        self.uniform_unvisited(row, k - tied.len() as u64, rng)
     }
 
     /// An unvisited action of `row` uniformly at random (`k` is the uniform index already
@@ -184,24 +195,17 @@ impl SparseQ {
         let Some(row) = self.rows.get(&s) else {
             return prior(rng);
         };
-        let best = self.v_max(s);
-        let tied: Vec<u64> = row.with_value(best).collect();
-        let unvisited = if best == 0.0 {
-            self.actions - row.q.len() as u64
-        } else {
-            0
+        let k = match self.tie_split(row, s, rng) {
+            Ok(a) => return a,
+            Err(k) => k,
         };
-        let k = rng.random_range(0..tied.len() as u64 + unvisited);
-        if k < tied.len() as u64 {
-            return tied[k as usize];
-        }
         for _ in 0..PRIOR_TRIES {
             let a = prior(rng);
             if !row.q.contains_key(&a) {
                 return a;
             }
         }
-        self.uniform_unvisited(row, k - tied.len() as u64, rng)
+        self.uniform_unvisited(row, k, rng)
     }
 
     /// The evaluated policy's choice: the lowest action index among the maximal actions.

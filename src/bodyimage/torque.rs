@@ -121,6 +121,30 @@ pub struct TorqueOutcome {
     pub curve: Vec<(f64, f64)>,
 }
 
+impl TorqueOutcome {
+    /// The outcome before any learning (`generations`: `Some(0)` for the GA variant).
+    pub(crate) fn empty(generations: Option<usize>) -> Self {
+        TorqueOutcome {
+            behaviour: TorqueBehaviour {
+                progress: 0.0,
+                intervals: 0,
+                untried: 0,
+                max_angle_deg: 0.0,
+                finite: true,
+            },
+            entries: 0,
+            states: 0,
+            intervals: 0,
+            episodes: 0,
+            generations,
+            diverged: 0,
+            max_torque: 0.0,
+            late_episode_progress: 0.0,
+            curve: Vec::new(),
+        }
+    }
+}
+
 /// Rolls out the policy `choose` (state code → action code) for one episode from the
 /// initial state; `tried(s, a)` says whether the pair was ever updated.
 pub fn rollout(
@@ -254,24 +278,7 @@ impl TorqueQ {
         let evaluations = self.evaluations.max(1) as u64;
         let mut visited = crate::handstand::body::IntMap::<u64, ()>::default();
         let mut levels = Vec::with_capacity(env.n_joints());
-        let mut out = TorqueOutcome {
-            behaviour: TorqueBehaviour {
-                progress: 0.0,
-                intervals: 0,
-                untried: 0,
-                max_angle_deg: 0.0,
-                finite: true,
-            },
-            entries: 0,
-            states: 0,
-            intervals: 0,
-            episodes: 0,
-            generations: None,
-            diverged: 0,
-            max_torque: 0.0,
-            late_episode_progress: 0.0,
-            curve: Vec::new(),
-        };
+        let mut out = TorqueOutcome::empty(None);
         let late_from = episodes - episodes / 10;
         let (mut late_sum, mut late_n) = (0.0, 0u64);
         let mut next_eval = 1u64;

@@ -263,24 +263,7 @@ impl TorqueGa {
     ) -> TorqueOutcome {
         let mut state = self.start(env, seed);
         let generations = self.qdsega.ga.generations;
-        let mut out = TorqueOutcome {
-            behaviour: TorqueBehaviour {
-                progress: 0.0,
-                intervals: 0,
-                untried: 0,
-                max_angle_deg: 0.0,
-                finite: true,
-            },
-            entries: 0,
-            states: 0,
-            intervals: 0,
-            episodes: 0,
-            generations: Some(0),
-            diverged: 0,
-            max_torque: 0.0,
-            late_episode_progress: 0.0,
-            curve: Vec::new(),
-        };
+        let mut out = TorqueOutcome::empty(Some(0));
         let mut visited = IntMap::<u64, ()>::default();
         for _ in 0..generations {
             let g = self.generation(env, &mut state);
