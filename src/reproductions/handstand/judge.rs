@@ -210,6 +210,11 @@ pub fn judge(c: &ClaimThresholds, rows: &[RunRow]) -> Result<Vec<Claim>, ReproEr
         .collect();
     let refs: Vec<&[Claim]> = per_seed.iter().map(Vec::as_slice).collect();
     claims.extend(rate_claims(&claims.clone(), &refs, c.min_rate));
+    // These are round 1's claims (history, spec/handstand.md); round 2's, in the paper's
+    // words, are the study's H1-r2 … H6-r2 (spec/study.md).
+    for x in &mut claims {
+        x.source = format!("{} · round 1", x.source);
+    }
     Ok(claims)
 }
 
@@ -274,6 +279,17 @@ mod tests {
             false,
         );
         assert_eq!(verdicts(&r), [true, true, true, true, true, false]);
+    }
+
+    #[test]
+    fn the_handstands_own_claims_are_labelled_round_1() {
+        // HS.R14: the figure run's claims and their rates carry "round 1" in their source, so
+        // they read as history beside the study's round-2 claims.
+        let mut seed = row(&[(1, 0.0, 4000), (2, 0.2, 9000)], true);
+        seed.role = "seed".into();
+        let c = judge(&ClaimThresholds::default(), &[row(&[(1, 0.0, 4000)], false), seed]).unwrap();
+        assert_eq!(c.len(), 12);
+        assert!(c.iter().all(|x| x.source.ends_with(" · round 1")), "{c:?}");
     }
 
     #[test]
