@@ -551,3 +551,23 @@ fn round2_selection_follows_the_rule() {
     assert!(ids.contains(&"H3-r2".to_owned()) && ids.contains(&"H5-r2-first-reading".to_owned()));
     assert!(round2::claims(&round2::Round2 { chosen: None, ..r2 }, &rows).is_empty());
 }
+
+#[test]
+fn the_chosen_variant_is_the_chosen_arm_on_its_own_seeds() {
+    // STUDY.R13: `variants/round2-chosen.ron` is the study's chosen round-2 arm — its base
+    // with its changes — and differs from it only in the figure seed and the seeds of the
+    // rates, which lie after round 2's held-out seeds.
+    let study: StudyConfig = config::parse("config.ron", DEFAULT_CONFIG).unwrap();
+    let r2 = study.round2.expect("the study has a round 2");
+    let name = r2.chosen.clone().expect("round 2 has chosen its arm");
+    let arm = r2.arms.iter().find(|a| a.name == name).unwrap();
+    let mut from_arm = arm.base.config(&arm.changes).unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("reproductions/handstand/variants/round2-chosen.ron");
+    let variant: HandstandConfig = config::load(&path).unwrap();
+    assert_eq!((variant.seed, variant.seeds.first, variant.seeds.count), (2040, 2040, 40));
+    assert!(variant.seeds.first >= r2.heldout_seeds.first + r2.heldout_seeds.count as u64);
+    from_arm.seed = variant.seed;
+    from_arm.seeds = variant.seeds.clone();
+    assert_eq!(from_arm, variant);
+}
