@@ -453,7 +453,7 @@ fn claims_follow_the_rows() {
         ids.map(|i| (i.to_owned(), Verdict::Fail)).to_vec()
     );
     // Censoring: raw-joints's fit uses the budget for its failures.
-    let (fit, censored) = judge::steps_fit(&world(true), "handstand", LearnerKind::RawJoints, 100_000);
+    let (fit, censored) = judge::steps_fit(&world(true), "handstand", LearnerKind::RawJoints.label(), 100_000);
     let fit = fit.unwrap();
     assert_eq!(censored, 8);
     let (y2, y) = (

@@ -515,8 +515,8 @@ const SMALL_ROUND2: &str = r#"(links: [2], budget: 2000, stage: Development, dev
 #[ignore = "runs QDSEGA on the 3-link snake for its full 10 generations (about 10 s in release, minutes in a debug build); cargo test --release --test bodyimage_torque -- --ignored round_two"]
 fn round_two_is_wired_verified_and_sharded() {
     // BI.R28: with a `round2` section, `reproduce bodyimage` writes snake.csv (one row per
-    // snake arm, N and seed, the arm's name in the learner column), snake_summary.csv and the
-    // variants' rows in bodyimage.csv; it judges exactly BI4, BI4-tuned, BI5, BI3-prior and
+    // snake arm, N and seed, the arm's name in the learner column), snake_summary.csv, the
+    // variants' rows in bodyimage.csv, summary.csv and fits.csv; it judges exactly BI4, BI4-tuned, BI5, BI3-prior and
     // BI3-uniform; `verify` re-judges them from the files; two shards merge to the whole run.
     let root = tempfile::tempdir().unwrap();
     let whole = root.path().join("whole");
@@ -536,6 +536,25 @@ fn round_two_is_wired_verified_and_sharded() {
         assert_eq!(rows.iter().filter(|r| r.learner == label).count(), 2, "{label}");
     }
     assert!(dir.join("snake_summary.csv").exists());
+    // summary.csv and fits.csv cover the variants too, after the shipped learners.
+    // (task, n_links, learner, runs, … in summary.csv; task, learner, runs, … in fits.csv)
+    let column = |file: &str, k: usize| -> Vec<String> {
+        let text = std::fs::read_to_string(dir.join(file)).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(k).unwrap().to_owned())
+            .collect()
+    };
+    let (summary, fits) = (column("summary.csv", 2), column("fits.csv", 1));
+    for label in [
+        "body-image/qdsega-prior",
+        "qdsega/uniform-first",
+        "raw-joints/terminal-shaping",
+    ] {
+        assert_eq!(summary.iter().filter(|l| *l == label).count(), 1, "{label}");
+        assert_eq!(fits.iter().filter(|l| *l == label).count(), 1, "{label}");
+    }
+    assert_eq!(fits.last().unwrap(), "raw-joints/terminal-shaping");
     let written = qdsega::claims::read(&dir.join("claims.csv")).unwrap();
     let ids: Vec<&str> = written.iter().map(|c| c.id.as_str()).collect();
     assert_eq!(ids, ["BI4", "BI4-tuned", "BI5", "BI3-prior", "BI3-uniform"]);

@@ -562,10 +562,13 @@ fn the_chosen_variant_is_the_chosen_arm_on_its_own_seeds() {
     let name = r2.chosen.clone().expect("round 2 has chosen its arm");
     let arm = r2.arms.iter().find(|a| a.name == name).unwrap();
     let mut from_arm = arm.base.config(&arm.changes).unwrap();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("reproductions/handstand/variants/round2-chosen.ron");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/handstand/variants/round2-chosen.ron");
     let variant: HandstandConfig = config::load(&path).unwrap();
-    assert_eq!((variant.seed, variant.seeds.first, variant.seeds.count), (2040, 2040, 40));
+    assert_eq!(
+        (variant.seed, variant.seeds.first, variant.seeds.count),
+        (2040, 2040, 40)
+    );
     assert!(variant.seeds.first >= r2.heldout_seeds.first + r2.heldout_seeds.count as u64);
     from_arm.seed = variant.seed;
     from_arm.seeds = variant.seeds.clone();

@@ -84,13 +84,11 @@ pub fn ols(points: &[(f64, f64)]) -> Option<Fit> {
     })
 }
 
-/// The fit of ln(steps to success) against n for `learner` on `task`, and how many runs
+/// The fit of ln(steps to success) against n for the learner labelled `learner` (a
+/// variant: `learner/variant`) on `task`, and how many runs
 /// were censored at the budget.
-pub fn steps_fit(rows: &[LearnerRow], task: &str, learner: LearnerKind, budget: u64) -> (Option<Fit>, usize) {
-    let mine: Vec<&LearnerRow> = rows
-        .iter()
-        .filter(|r| r.task == task && r.learner == learner.label())
-        .collect();
+pub fn steps_fit(rows: &[LearnerRow], task: &str, learner: &str, budget: u64) -> (Option<Fit>, usize) {
+    let mine: Vec<&LearnerRow> = rows.iter().filter(|r| r.task == task && r.learner == learner).collect();
     let censored = mine.iter().filter(|r| r.steps_to_success.is_none()).count();
     let points: Vec<(f64, f64)> = mine
         .iter()
@@ -183,8 +181,8 @@ pub fn claims(cfg: &BodyImageConfig, rows: &[LearnerRow]) -> Vec<Claim> {
 
     // BI2, per task.
     for st in &c.steps_tasks {
-        let (fc, cc) = steps_fit(rows, st, LearnerKind::RawJoints, cfg.budget);
-        let (fa, ca) = steps_fit(rows, st, LearnerKind::Qdsega, cfg.budget);
+        let (fc, cc) = steps_fit(rows, st, LearnerKind::RawJoints.label(), cfg.budget);
+        let (fa, ca) = steps_fit(rows, st, LearnerKind::Qdsega.label(), cfg.budget);
         let (d_text, pass) = match (fc, fa) {
             (Some(fc), Some(fa)) => {
                 let d = fc.slope - c.bi2_k * fa.slope;

@@ -186,13 +186,24 @@ fn q(values: &[f64], p: f64) -> f64 {
     quantile(values, p).unwrap_or(0.0)
 }
 
-fn rows_of<'a>(rows: &'a [LearnerRow], task: &str, n: usize, learner: LearnerKind) -> Vec<&'a LearnerRow> {
+fn rows_of<'a>(rows: &'a [LearnerRow], task: &str, n: usize, label: &str) -> Vec<&'a LearnerRow> {
     rows.iter()
-        .filter(|r| r.task == task && r.n_links == n && r.learner == learner.label())
+        .filter(|r| r.task == task && r.n_links == n && r.learner == label)
         .collect()
 }
 
-/// `summary.csv`'s rows, in (task, links, learner) order.
+/// The learners' labels in `bodyimage.csv` order: the shipped learners, then round 2's
+/// variants (`learner/variant`), so that `summary.csv` and `fits.csv` cover every row.
+pub fn labels(cfg: &BodyImageConfig) -> Vec<String> {
+    let shipped = cfg.learners.iter().map(|l| l.label().to_owned());
+    let variants = cfg
+        .round2
+        .iter()
+        .flat_map(|r2| r2.variants.iter().map(|(l, v)| format!("{}/{}", l.label(), v.label())));
+    shipped.chain(variants).collect()
+}
+
+/// `summary.csv`'s rows, in (task, links, learner) order, round 2's variants after the learners.
 pub fn summary(cfg: &BodyImageConfig, rows: &[LearnerRow], witness: &[WitnessRow]) -> Vec<SummaryRow> {
     let mut out = Vec::new();
     let budget = cfg.budget as f64;
@@ -202,7 +213,7 @@ pub fn summary(cfg: &BodyImageConfig, rows: &[LearnerRow], witness: &[WitnessRow
                 .iter()
                 .find(|w| w.n_links == n)
                 .and_then(|w| w.bfs_fewest_moves.or(w.witness_moves));
-            for &l in &cfg.learners {
+            for l in &labels(cfg) {
                 let mine = rows_of(rows, &t.name, n, l);
                 let rate = Rate::wilson(mine.iter().filter(|r| r.success).count(), mine.len());
                 let greedy = mine.iter().filter(|r| r.greedy_success).count();
@@ -225,7 +236,7 @@ pub fn summary(cfg: &BodyImageConfig, rows: &[LearnerRow], witness: &[WitnessRow
                 out.push(SummaryRow {
                     task: t.name.clone(),
                     n_links: n,
-                    learner: l.label().into(),
+                    learner: l.clone(),
                     runs: mine.len(),
                     successes: rate.successes,
                     success_rate: round9(rate.rate),
@@ -255,15 +266,15 @@ pub fn summary(cfg: &BodyImageConfig, rows: &[LearnerRow], witness: &[WitnessRow
     out
 }
 
-/// `fits.csv`'s rows, in (task, learner) order.
+/// `fits.csv`'s rows, in (task, learner) order, round 2's variants after the learners.
 pub fn fits(cfg: &BodyImageConfig, rows: &[LearnerRow]) -> Vec<FitRow> {
     let mut out = Vec::new();
     for t in &cfg.tasks {
-        for &l in &cfg.learners {
+        for l in &labels(cfg) {
             let (f, censored) = steps_fit(rows, &t.name, l, cfg.budget);
             out.push(FitRow {
                 task: t.name.clone(),
-                learner: l.label().into(),
+                learner: l.clone(),
                 runs: f.map_or(0, |f| f.points),
                 censored,
                 slope: f.map(|f| round9(f.slope)),
