@@ -85,8 +85,8 @@ pub fn ols(points: &[(f64, f64)]) -> Option<Fit> {
 }
 
 /// The fit of ln(steps to success) against n for the learner labelled `learner` (a
-/// variant: `learner/variant`) on `task`, and how many runs
-/// were censored at the budget.
+/// variant's label is `learner/variant`) on `task`, and how many runs were censored at the
+/// budget.
 pub fn steps_fit(rows: &[LearnerRow], task: &str, learner: &str, budget: u64) -> (Option<Fit>, usize) {
     let mine: Vec<&LearnerRow> = rows.iter().filter(|r| r.task == task && r.learner == learner).collect();
     let censored = mine.iter().filter(|r| r.steps_to_success.is_none()).count();

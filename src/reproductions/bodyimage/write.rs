@@ -192,8 +192,9 @@ fn rows_of<'a>(rows: &'a [LearnerRow], task: &str, n: usize, label: &str) -> Vec
         .collect()
 }
 
-/// The learners' labels in `bodyimage.csv` order: the shipped learners, then round 2's
-/// variants (`learner/variant`), so that `summary.csv` and `fits.csv` cover every row.
+/// Every learner label of `bodyimage.csv`: the shipped learners in config order, then round
+/// 2's variants (`learner/variant`) in config order, so that `summary.csv` and `fits.csv`
+/// cover every row.
 pub fn labels(cfg: &BodyImageConfig) -> Vec<String> {
     let shipped = cfg.learners.iter().map(|l| l.label().to_owned());
     let variants = cfg
