@@ -440,24 +440,34 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
 /// A table for `space` holding `prev`'s value wherever both the state and the action (as
 /// level vectors) were in `prev_space`, zero elsewhere.
 pub fn inherit_q(prev_space: &Space, prev: &QTable, space: &Space) -> QTable {
-    let index: BTreeMap<&[u8], usize> = prev_space
+    let index = state_index(prev_space);
+    let mut q = QTable::zeros(space.states.len(), space.actions.len());
+    for (s, levels) in space.states.iter().enumerate() {
+        if let Some(&ps) = index.get(levels.as_slice()) {
+            inherit_row(&mut q, s, space, prev, ps, prev_space);
+        }
+    }
+    q
+}
+
+/// Each interior state of `space` (as a level vector) and its index.
+pub(crate) fn state_index(space: &Space) -> BTreeMap<&[u8], usize> {
+    space
         .states
         .iter()
         .enumerate()
         .map(|(i, s)| (s.as_slice(), i))
-        .collect();
-    let mut q = QTable::zeros(space.states.len(), space.actions.len());
-    for (s, levels) in space.states.iter().enumerate() {
-        let Some(&ps) = index.get(levels.as_slice()) else {
-            continue;
-        };
-        for (a, action) in space.actions.iter().enumerate() {
-            if let Some(pa) = prev_space.action_index(action) {
-                q.set(s, a, prev.get(ps, pa));
-            }
+        .collect()
+}
+
+/// Row `s` of `q` (over `space`'s actions) takes row `ps` of `prev` (over `prev_space`'s)
+/// for every action in both.
+pub(crate) fn inherit_row(q: &mut QTable, s: usize, space: &Space, prev: &QTable, ps: usize, prev_space: &Space) {
+    for (a, action) in space.actions.iter().enumerate() {
+        if let Some(pa) = prev_space.action_index(action) {
+            q.set(s, a, prev.get(ps, pa));
         }
     }
-    q
 }
 
 /// The exploring choice of an action from a state's row of Q. Allocates nothing.

@@ -20,11 +20,9 @@
 //! rollout) is unchanged; with `Reached` every result is bit for bit what it was before this
 //! option existed (law ENG.R20).
 
-use std::collections::BTreeMap;
-
 use serde::{Deserialize, Serialize};
 
-use super::executor::{inherit_q, QdsegaParams};
+use super::executor::{inherit_q, inherit_row, state_index, QdsegaParams};
 use super::space::Space;
 use crate::config::{require, RangeError};
 use crate::qtable::QTable;
@@ -100,12 +98,7 @@ pub fn inherit(state: QState, prev_space: &Space, prev: &QTable, space: &Space) 
     if state.is_reached() {
         return inherit_q(prev_space, prev, space);
     }
-    let index: BTreeMap<&[u8], usize> = prev_space
-        .states
-        .iter()
-        .enumerate()
-        .map(|(i, s)| (s.as_slice(), i))
-        .collect();
+    let index = state_index(prev_space);
     let (n, pn) = (space.states.len(), prev_space.states.len());
     let mut q = QTable::zeros(state.count(n), space.actions.len());
     for s in 0..state.count(n) {
@@ -116,12 +109,7 @@ pub fn inherit(state: QState, prev_space: &Space, prev: &QTable, space: &Space) 
         ) else {
             continue;
         };
-        let ps = pp * pn + pc;
-        for (a, action) in space.actions.iter().enumerate() {
-            if let Some(pa) = prev_space.action_index(action) {
-                q.set(s, a, prev.get(ps, pa));
-            }
-        }
+        inherit_row(&mut q, s, space, prev, pp * pn + pc, prev_space);
     }
     q
 }
