@@ -34,7 +34,7 @@ fn bench(c: &mut Criterion) {
         b.iter_batched(
             || {
                 let (body, task, _) = cfg.setup().parts(&cfg.reference);
-                Qdsega::new(body, task, cfg.qdsega.clone(), 1)
+                Qdsega::new(body, task, cfg.qdsega.clone(), 1).expect("the shipped config is valid")
             },
             |mut q| q.generation(),
             BatchSize::LargeInput,
@@ -47,7 +47,8 @@ fn bench(c: &mut Criterion) {
     g.bench_function("run/shipped_60_generations/without_lens", |b| {
         b.iter(|| {
             let (body, task, _) = shipped.setup().parts(&shipped.reference);
-            let mut q = Qdsega::new(body, task, shipped.qdsega.clone(), shipped.seed);
+            let mut q =
+                Qdsega::new(body, task, shipped.qdsega.clone(), shipped.seed).expect("the shipped config is valid");
             q.run(&mut []).map(|o| o.map(|o| o.record.q_size))
         })
     });

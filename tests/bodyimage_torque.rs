@@ -478,7 +478,7 @@ fn the_engine_adds_the_tasks_penalty_shaping() {
     )
     .unwrap();
     for (extra, expected) in [(-0.25, -1.25), (0.0, -1.0)] {
-        let mut q = Qdsega::new(Wall, Shaped { extra }, params.clone(), 1);
+        let mut q = Qdsega::new(Wall, Shaped { extra }, params.clone(), 1).unwrap();
         let out = q.generation();
         let tried: Vec<f64> = out.q.row(0).iter().copied().filter(|&v| v != 0.0).collect();
         assert!(!tried.is_empty());

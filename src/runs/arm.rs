@@ -6,7 +6,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use qdsega::engine::observers::Checkpoint;
-use qdsega::engine::{Behaviour, BodyObserver, GenerationRecord, Qdsega, QdsegaParams};
+use qdsega::engine::{Behaviour, GenerationRecord, Observer, Qdsega, QdsegaParams};
 use qdsega_robots::handstand::arm::{Arm, ArmParams, MoveCheck, ReferencePose};
 use qdsega_robots::handstand::body::{ArmBody, Handstand, TaskParams};
 use qdsega_robots::handstand::lens::ArmLens;
@@ -102,12 +102,12 @@ impl ArmRun {
             Some(saved) => Qdsega::resume(body, task, s.qdsega.clone(), saved.state),
             None => Qdsega::new(body, task, s.qdsega.clone(), self.seed),
         };
-        let mut q = q.with_lens(Box::new(lens));
-        let mut watchers: Vec<&mut dyn BodyObserver<ArmBody>> = Vec::new();
+        let mut q = q.map_err(ReproError::domain)?.with_lens(Box::new(lens));
+        let mut watchers: Vec<&mut dyn Observer<ArmBody>> = Vec::new();
         if let Some(c) = saver.as_mut() {
             watchers.push(c);
         }
-        q.run_with(&mut [], &mut watchers)
+        q.run(&mut watchers)
             .map_err(|e| ReproError::Other(format!("saving the checkpoint: {e}")))?;
         let records = q.state().records.clone();
         let behaviour = q

@@ -142,7 +142,9 @@ impl Run for ReducedArmRun {
             self.qdsega.learning.gamma,
         );
         let lens = ArmLens::new(arm, self.limit, self.max_step_deg, task.clone());
-        let mut q = Qdsega::new(body, task, self.qdsega.clone(), self.seed).with_lens(Box::new(lens));
+        let mut q = Qdsega::new(body, task, self.qdsega.clone(), self.seed)
+            .map_err(ReproError::domain)?
+            .with_lens(Box::new(lens));
         let _ = q.run(&mut []);
         let records = &q.state().records;
         let per_gen: Vec<(bool, bool)> = records

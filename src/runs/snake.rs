@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use qdsega::engine::observers::Checkpoint;
-use qdsega::engine::{Behaviour, BodyObserver, GenerationRecord, Levels, Qdsega, QdsegaParams};
+use qdsega::engine::{Behaviour, GenerationRecord, Levels, Observer, Qdsega, QdsegaParams};
 use qdsega::math;
 use qdsega_robots::snake::body::{BodyMemo, Execution, GoalParams, JointLevels, Locomotion, SnakeBody};
 use qdsega_robots::snake::ceiling;
@@ -243,13 +243,14 @@ impl SnakeSeedRun {
         let mut q = match saved {
             Some(c) => Qdsega::resume(body.with_memo(c.body), task, s.qdsega.clone(), c.state),
             None => Qdsega::new(body, task, s.qdsega.clone(), self.seed),
-        };
-        let mut watchers: Vec<&mut dyn BodyObserver<SnakeBody>> = Vec::new();
+        }
+        .map_err(ReproError::domain)?;
+        let mut watchers: Vec<&mut dyn Observer<SnakeBody>> = Vec::new();
         if let Some(c) = saver.as_mut() {
             watchers.push(c);
         }
         let last = q
-            .run_with(&mut [], &mut watchers)
+            .run(&mut watchers)
             .map_err(|e| ReproError::Other(format!("saving the checkpoint: {e}")))?
             .ok_or_else(|| ReproError::Other("the run had no generation left to run".into()))?;
         let records = q.state().records.clone();

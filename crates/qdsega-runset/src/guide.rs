@@ -89,7 +89,9 @@
 //! impl Run for SeedRun {
 //!     type Record = Row;
 //!     fn run(&self, _checkpoint: Option<&Path>) -> Result<Row, ReproError> {
-//!         let mut q = Qdsega::new(PanTilt, LookAt, params(self.generations), self.seed);
+//!         // The engine's own error (a parameter out of range, a body that breaks its
+//!         // contract) is kept as the source.
+//!         let mut q = Qdsega::new(PanTilt, LookAt, params(self.generations), self.seed).map_err(ReproError::domain)?;
 //!         q.run(&mut [])?;
 //!         let b = q.final_behaviour().ok_or_else(|| ReproError::Other("no generation ran".into()))?;
 //!         Ok(Row { seed: self.seed, reached: b.reached_goal, moves: b.states.len() - 1 })

@@ -145,7 +145,7 @@ pub fn params(generations: usize) -> QdsegaParams {
 /// An observer: prints each generation's gain and Q-table size (the loop prints nothing).
 pub struct Log;
 
-impl Observer for Log {
+impl Observer<PlanarArm> for Log {
     fn observe(&mut self, outcome: &GenerationOutcome, _next: &RunState) -> Result<(), ObserverError> {
         let r = &outcome.record;
         let (g, gain, n_s, n_a, goal) = (r.generation, r.gain, r.q_states, r.q_actions, r.greedy_goal);
@@ -168,12 +168,13 @@ pub struct Outcome {
 /// Runs QDSEGA on the arm for `generations` generations from `seed`.
 pub fn run(generations: usize, seed: u64) -> Result<Outcome, Box<dyn Error>> {
     let params = params(generations);
-    params.validate()?; // a bad value names its field and allowed range
     let task = ReachBox {
         gamma: params.learning.gamma,
     };
-    // Every random draw comes from ChaCha streams of `seed` (`qdsega::rng`): same seed, same run.
-    let mut qdsega = Qdsega::new(PlanarArm, task, params, seed);
+    // Every random draw comes from ChaCha streams of `seed` (`qdsega::rng`): same seed, same
+    // run. `new` checks the parameters (a bad value names its field and allowed range) and
+    // the body's contract.
+    let mut qdsega = Qdsega::new(PlanarArm, task, params, seed)?;
     qdsega.run(&mut [&mut Log])?;
     let behaviour = qdsega.final_behaviour().ok_or("no generation ran")?;
     Ok(Outcome {

@@ -223,7 +223,7 @@ fn main() -> anyhow::Result<()> {
                 shaping: arm.shaping,
                 gamma: arm.params.learning.gamma,
             };
-            let mut q = Qdsega::new(PlanarArm, task, arm.params.clone(), seed);
+            let mut q = Qdsega::new(PlanarArm, task, arm.params.clone(), seed)?;
             q.run(&mut [])?;
             let records = &q.state().records;
             let first = records

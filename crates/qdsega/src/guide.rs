@@ -96,10 +96,11 @@
 //! our reading of its Q-table size (Fig. 7).
 //! [`LearningParams`] and [`GaParams`] document each field's meaning, range and default;
 //! the defaults and the reason for each are the table *Defaults* of `spec/engine.md` and
-//! the modules of [`equations`](crate::equations) (`DEFAULT_ALPHA`, …). Where our choices
+//! the modules of [`equations`](crate::equations), whose named constants (`DEFAULT_ALPHA`,
+//! …) the defaults of α, γ, p and k_f are. Where our choices
 //! depart from a reading of the paper (the GA operators, the eq. (4) weights, inherited
 //! Q-values, shaping) the audit list of `REPORT.md` (*Deviations and interpretations*)
-//! says so, and the handstand's `reproductions/handstand/variants/paper_literal.ron` marks
+//! says so, and the handstand's `reproductions/handstand/variants/literal.ron` marks
 //! every value with its source in the paper or `ours: reason`. Defaults that suit the
 //! handstand need not suit your body: `examples/custom_body.rs` keeps the defaults but for
 //! `keep_greedy`, and `spec/engine.md` (*The example body*) shows how that was chosen.
@@ -118,8 +119,9 @@
 //! state every trial starts from (the two must agree, with one level per joint);
 //! [`Body::try_move`] gets the levels the trial is at, its physical state and the desired
 //! levels (one per joint, each below [`Body::levels`], at most 256 since a level is a
-//! `u8`; [`Qdsega::new`] refuses a body that breaks this), and returns the physical state reached or a penalty. For a run to repeat from its
-//! seed, a move may depend only on its arguments and on what the body holds: a body with
+//! `u8`; [`Qdsega::new`] returns a [`QdsegaError`] naming what is wrong for a body that
+//! breaks this, as for a parameter out of range), and returns the physical state reached
+//! or a penalty. For a run to repeat from its seed, a move may depend only on its arguments and on what the body holds: a body with
 //! noise draws it from a seeded stream of its own ([`rng::stream`]), which a checkpoint
 //! must then keep. [`Task::reward`] gets the physical states before and after a realised
 //! move; its `task` part is what the paper's gain counts ([`GenerationRecord::gain`]), its
@@ -194,7 +196,8 @@
 //! params.validate()?; // a value out of range names its field, e.g. `ga.elite`
 //!
 //! // Every random draw comes from ChaCha streams of the seed: the same seed, the same run.
-//! let mut run = Qdsega::new(PanTilt, LookAt, params, 7);
+//! // `new` checks the parameters and the body's contract first.
+//! let mut run = Qdsega::new(PanTilt, LookAt, params, 7)?;
 //! // An observer that prints a line per generation (gain, Q-table size, penalties).
 //! let mut log = Progress::new(std::io::stderr());
 //! run.run(&mut [&mut log])?;
@@ -227,8 +230,9 @@
 //! memo must not change what a move returns, or a resumed run would differ.
 //!
 //! **Errors.** Each fallible function returns its own error type ([`RangeError`] for a
-//! parameter out of range, [`ObserverError`] for an observer that failed,
-//! [`CheckpointError`]); all are `std::error::Error + Send +
+//! parameter out of range, [`QdsegaError`] for a run that cannot be made from its body,
+//! parameters or saved state, [`ObserverError`] for an observer that failed,
+//! [`CheckpointError`]); none of them panics on what it is given. All are `std::error::Error + Send +
 //! Sync + 'static`, so `?` turns them into `Box<dyn std::error::Error>` (as here and in
 //! `examples/custom_body.rs`) or an `anyhow::Error`. The crate has no umbrella error type:
 //! a program that uses it has errors of its own as well, and whichever type it collects
@@ -240,8 +244,9 @@
 //! [`Observer`] sees every generation's [`GenerationOutcome`] (its record, the space, the
 //! learned table, the fitness and usage of every action, the greedy behaviour) and the
 //! [`RunState`] after it, and may ask the run to stop before the next generation
-//! ([`Observer::stop`]; spec/engine.md ENG.R16). A [`BodyObserver`] sees the body too.
-//! The engine ships two: [`Progress`] logs a line per generation, [`Checkpoint`] saves the
+//! ([`Observer::stop`]; spec/engine.md ENG.R16); one that needs the body too (a memo to
+//! save) implements [`Observer::observe_body`]. Every method has a default that does
+//! nothing, so an observer writes only the ones it needs. The engine ships two: [`Progress`] logs a line per generation, [`Checkpoint`] saves the
 //! run after every generation. Observers only read: a watched run learns exactly what an
 //! unwatched one does.
 //!
@@ -278,10 +283,9 @@
 //!     k: usize,
 //! }
 //!
-//! impl Observer for Solved {
-//!     fn observe(&mut self, _outcome: &GenerationOutcome, _next: &RunState) -> Result<(), ObserverError> {
-//!         Ok(()) // all it needs is in the state `stop` is given
-//!     }
+//! // It does not look at the body, so it observes a run on any body `B`; all it needs is
+//! // in the state `stop` is given.
+//! impl<B> Observer<B> for Solved {
 //!     fn stop(&self, state: &RunState) -> bool {
 //!         let r = &state.records;
 //!         r.len() >= self.k && r[r.len() - self.k..].iter().all(|r| r.greedy_goal)
@@ -289,7 +293,7 @@
 //! }
 //!
 //! // `params(g)`: the parameters of the example above with `g` generations.
-//! let mut run = Qdsega::new(PanTilt, LookAt, params(30), 7);
+//! let mut run = Qdsega::new(PanTilt, LookAt, params(30), 7)?;
 //! run.run(&mut [&mut Solved { k: 3 }])?;
 //! let done = run.state().records.len();
 //! assert!(done < 30, "stopped early, after {done} generations");
@@ -301,13 +305,13 @@
 //! let dir = tempfile::tempdir()?;
 //! let path = dir.path().join("checkpoint.ron");
 //! let mut save = Checkpoint::new(&path, "pan-tilt seed 7", 4, |_: &PanTilt| ());
-//! let mut whole = Qdsega::new(PanTilt, LookAt, params(10), 7);
-//! whole.run_with(&mut [], &mut [&mut save])?;
+//! let mut whole = Qdsega::new(PanTilt, LookAt, params(10), 7)?;
+//! whole.run(&mut [&mut save])?;
 //!
 //! // ... later, or after a crash: load the last saved state and continue from it.
 //! let saved: Saved<()> = save.load()?.expect("a checkpoint was written");
 //! assert_eq!(saved.state.generation, 3);
-//! let mut resumed = Qdsega::resume(PanTilt, LookAt, params(10), saved.state);
+//! let mut resumed = Qdsega::resume(PanTilt, LookAt, params(10), saved.state)?;
 //! resumed.run(&mut [])?;
 //! assert_eq!(resumed.state(), whole.state()); // the same records, population and streams
 //! # Ok(())
@@ -359,7 +363,8 @@
 //! [`GenerationRecord`]: crate::engine::GenerationRecord
 //! [`Observer`]: crate::engine::Observer
 //! [`Observer::stop`]: crate::engine::Observer::stop
-//! [`BodyObserver`]: crate::engine::BodyObserver
+//! [`Observer::observe_body`]: crate::engine::Observer::observe_body
+//! [`QdsegaError`]: crate::engine::QdsegaError
 //! [`ObserverError`]: crate::engine::ObserverError
 //! [`Behaviour`]: crate::engine::Behaviour
 //! [`RunState`]: crate::engine::RunState

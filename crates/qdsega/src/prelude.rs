@@ -2,13 +2,14 @@
 //!
 //! * the two roles you implement: [`Body`] (the lower agents) and [`Task`] (reward and
 //!   goal), with [`Levels`], [`MoveResult`] and [`Reward`];
-//! * the upper agent: [`Qdsega`] (new, run, resume) and its parameters [`QdsegaParams`] =
-//!   [`LearningParams`] (eqs. 1–6) + [`GaParams`], their option types, and [`Validate`],
-//!   which checks every range and names the field that is out of it ([`RangeError`]);
+//! * the upper agent: [`Qdsega`] (new, run, resume; [`QdsegaError`] when a run cannot be
+//!   made) and its parameters [`QdsegaParams`] = [`LearningParams`] (eqs. 1–6) +
+//!   [`GaParams`], their option types, and [`Validate`], which checks every range and
+//!   names the field that is out of it ([`RangeError`]);
 //! * what a run produces: [`GenerationRecord`] (one per generation), [`GenerationOutcome`]
 //!   (what observers see), [`Behaviour`] (the greedy rollout), [`Space`], [`QTable`] and
 //!   the resumable [`RunState`];
-//! * observers: the traits [`Observer`] and [`BodyObserver`], [`ObserverError`], and the
+//! * observers: the trait [`Observer`], [`ObserverError`], and the
 //!   two the engine ships, [`Progress`] (a log line per generation) and [`Checkpoint`]
 //!   (save after every generation, resume later; [`Saved`], [`CheckpointError`]);
 //! * the seeded random streams ([`rng::stream`], [`Rng`]) for any draw of your own, and
@@ -21,9 +22,9 @@
 
 pub use crate::config::{RangeError, Validate};
 pub use crate::engine::{
-    Behaviour, Body, BodyObserver, Checkpoint, CheckpointError, Exploration, GaParams, GenerationOutcome,
-    GenerationRecord, InitialPopulation, LearningParams, Levels, MoveResult, Mutation, Observer, ObserverError,
-    Progress, QInit, Qdsega, QdsegaParams, Reward, RunState, Saved, Selection, Space, Task, WeightScheme,
+    Behaviour, Body, Checkpoint, CheckpointError, Exploration, GaParams, GenerationOutcome, GenerationRecord,
+    InitialPopulation, LearningParams, Levels, MoveResult, Mutation, Observer, ObserverError, Progress, QInit, Qdsega,
+    QdsegaError, QdsegaParams, Reward, RunState, Saved, Selection, Space, Task, WeightScheme,
 };
 pub use crate::math;
 pub use crate::qtable::QTable;

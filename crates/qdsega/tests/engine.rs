@@ -1,6 +1,10 @@
 //! Integration tests of the upper agent (spec/engine.md) on a toy body.
 
-use qdsega::engine::{Body, GaParams, LearningParams, MoveResult, QInit, Qdsega, QdsegaParams, Reward, RunState, Task};
+use qdsega::engine::{
+    Body, Exploration, GaParams, LearningParams, MoveResult, QInit, QState, Qdsega, QdsegaParams, Reward, RunState,
+    Space, Task,
+};
+use qdsega::qtable::QTable;
 
 /// Two joints with 5 levels each; a move is realised iff it changes the levels by at most 2
 /// in total (L1), else the lower agents answer with a penalty; the goal is [4, 4].
@@ -69,7 +73,7 @@ fn params(generations: usize) -> QdsegaParams {
 fn same_seed_same_records() {
     // ENG.R5: the same seed and parameters give identical records and populations.
     let run = |seed| {
-        let mut q = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(6), seed);
+        let mut q = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(6), seed).unwrap();
         q.run(&mut []).unwrap();
         q.state().clone()
     };
@@ -81,16 +85,16 @@ fn same_seed_same_records() {
 fn resume_equals_uninterrupted() {
     // ENG.R4: saving the state after generation 3 (through RON, as the checkpoint does) and
     // resuming gives the same final state as running straight through.
-    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11).unwrap();
     straight.run(&mut []).unwrap();
 
-    let mut first = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    let mut first = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11).unwrap();
     for _ in 0..3 {
         first.generation();
     }
     let text = ron::to_string(first.state()).unwrap();
     let state: RunState = ron::from_str(&text).unwrap();
-    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, params(7), state);
+    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, params(7), state).unwrap();
     resumed.run(&mut []).unwrap();
     assert_eq!(resumed.state(), straight.state());
 }
@@ -105,21 +109,21 @@ fn inherited_q_resumes_and_changes_the_run() {
         p.learning.q_init = QInit::Inherit;
         p
     };
-    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, inherit(), 11);
+    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, inherit(), 11).unwrap();
     straight.run(&mut []).unwrap();
     assert!(straight.state().carried.is_some());
 
-    let mut first = Qdsega::new(Grid, Corner { shaping: 1.0 }, inherit(), 11);
+    let mut first = Qdsega::new(Grid, Corner { shaping: 1.0 }, inherit(), 11).unwrap();
     for _ in 0..3 {
         first.generation();
     }
     let text = ron::to_string(first.state()).unwrap();
     let state: RunState = ron::from_str(&text).unwrap();
-    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, inherit(), state);
+    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, inherit(), state).unwrap();
     resumed.run(&mut []).unwrap();
     assert_eq!(resumed.state(), straight.state());
 
-    let mut fresh = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    let mut fresh = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11).unwrap();
     fresh.run(&mut []).unwrap();
     assert!(fresh.state().carried.is_none());
     assert_ne!(fresh.state().records, straight.state().records);
@@ -130,7 +134,7 @@ fn usage_counts_sum_to_steps_and_gain_counts_task_reward_only() {
     // ENG.R3 and ENG.R7: Σ N_u = steps; the gain is task reward per step, so with the goal
     // out of reach (no individual can reach [4, 4] from [0, 0] in one generation unless the
     // population holds a path) shaping alone never makes it positive.
-    let mut q = Qdsega::new(Grid, Corner { shaping: 5.0 }, params(1), 2);
+    let mut q = Qdsega::new(Grid, Corner { shaping: 5.0 }, params(1), 2).unwrap();
     let out = q.generation();
     assert_eq!(out.usage.iter().sum::<u64>(), out.record.steps);
     let goal_reachable = out.record.goal_episodes > 0;
@@ -142,7 +146,7 @@ fn usage_counts_sum_to_steps_and_gain_counts_task_reward_only() {
 fn penalties_end_trials_and_are_learned() {
     // ENG.R2: an action the body cannot realise from the initial state gets Q < 0 there and
     // every penalty ends its trial (so penalties ≤ episodes).
-    let mut q = Qdsega::new(Grid, Corner { shaping: 0.0 }, params(1), 5);
+    let mut q = Qdsega::new(Grid, Corner { shaping: 0.0 }, params(1), 5).unwrap();
     let out = q.generation();
     assert!(out.record.penalties <= 50);
     for (a, levels) in out.space.actions.iter().enumerate() {
@@ -166,7 +170,7 @@ fn the_toy_task_is_learned() {
     // most seeds — a smoke test that learning and structuring work together.
     let solved = (0..10u64)
         .filter(|&seed| {
-            let mut q = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(15), seed);
+            let mut q = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(15), seed).unwrap();
             q.run(&mut []).unwrap();
             q.state().records.iter().any(|r| r.goal_episodes > 0)
         })
@@ -211,9 +215,11 @@ impl qdsega::engine::Lens for GridLens {
 fn the_lens_changes_no_learning_result() {
     // ENG.R13: a run watched by the lens equals the same run without it in every record
     // (but the lens's columns), every population and both random streams.
-    let mut plain = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(8), 21);
+    let mut plain = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(8), 21).unwrap();
     plain.run(&mut []).unwrap();
-    let mut watched = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(8), 21).with_lens(Box::new(GridLens));
+    let mut watched = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(8), 21)
+        .unwrap()
+        .with_lens(Box::new(GridLens));
     watched.run(&mut []).unwrap();
     let (a, b) = (plain.state(), watched.state());
     assert!(b.records.iter().all(|r| r.subset.is_some()));
@@ -247,15 +253,7 @@ struct StopAfter {
     after: usize,
 }
 
-impl qdsega::engine::Observer for StopAfter {
-    fn observe(
-        &mut self,
-        _outcome: &qdsega::engine::GenerationOutcome,
-        _state: &RunState,
-    ) -> Result<(), qdsega::engine::ObserverError> {
-        Ok(())
-    }
-
+impl<B> qdsega::engine::Observer<B> for StopAfter {
     fn stop(&self, state: &RunState) -> bool {
         state.generation >= self.after
     }
@@ -268,17 +266,17 @@ fn observers_stop_a_run_and_a_checkpoint_resumes_it() {
     // what it keeps of the body, and loading it (refused under another tag) and resuming
     // gives the uninterrupted run's final state.
     use qdsega::engine::observers::Checkpoint;
-    let mut stopped = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    let mut stopped = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11).unwrap();
     stopped.run(&mut [&mut StopAfter { after: 2 }]).unwrap();
     assert_eq!((stopped.state().generation, stopped.state().records.len()), (2, 2));
 
-    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
+    let mut straight = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11).unwrap();
     straight.run(&mut []).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cp.ron");
     let mut saver = Checkpoint::new(&path, "tag", 5, |_: &Grid| 42u32);
-    let mut saved_run = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11);
-    saved_run.run_with(&mut [], &mut [&mut saver]).unwrap();
+    let mut saved_run = Qdsega::new(Grid, Corner { shaping: 1.0 }, params(7), 11).unwrap();
+    saved_run.run(&mut [&mut saver]).unwrap();
     assert_eq!(saved_run.state(), straight.state());
     let saved = saver.load::<u32>().unwrap().expect("a checkpoint");
     assert_eq!((saved.state.generation, saved.body), (4, 42));
@@ -288,7 +286,94 @@ fn observers_stop_a_run_and_a_checkpoint_resumes_it() {
         .unwrap_err()
         .to_string()
         .contains("another config or seed"));
-    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, params(7), saved.state);
+    let mut resumed = Qdsega::resume(Grid, Corner { shaping: 1.0 }, params(7), saved.state).unwrap();
     resumed.run(&mut []).unwrap();
     assert_eq!(resumed.state(), straight.state());
+}
+
+/// One joint, three levels, always realised; the physical state remembers the level
+/// before the current one, and a move earns 1 iff it goes back to that level.
+struct Memory;
+impl Body for Memory {
+    type Physical = (u8, u8);
+    fn n_joints(&self) -> usize {
+        1
+    }
+    fn levels(&self) -> usize {
+        3
+    }
+    fn initial(&self) -> (Vec<u8>, (u8, u8)) {
+        (vec![0], (0, 0))
+    }
+    fn try_move(&mut self, _c: &[u8], p: &(u8, u8), d: &[u8]) -> MoveResult<(u8, u8)> {
+        MoveResult::Realised((p.1, d[0]))
+    }
+}
+struct Back;
+impl Task<Memory> for Back {
+    fn reward(&self, from: &(u8, u8), to: &(u8, u8), _l: &[u8]) -> Reward {
+        Reward {
+            task: if to.1 == from.0 && to.1 != from.1 { 1.0 } else { 0.0 },
+            shaping: 0.0,
+        }
+    }
+    fn is_goal(&self, _l: &[u8], _p: &(u8, u8)) -> bool {
+        false
+    }
+}
+
+/// The learned table of one generation on `Memory` (α = 1, γ = 0, random exploration,
+/// the population every level).
+fn learned(state: QState) -> (Space, QTable) {
+    let params = QdsegaParams {
+        learning: LearningParams {
+            alpha: 1.0,
+            gamma: 0.0,
+            exploration: Exploration::EpsilonGreedy { epsilon: 1.0 },
+            episodes: 300,
+            max_steps: 6,
+            state,
+            ..Default::default()
+        },
+        ga: GaParams {
+            population: 3,
+            generations: 1,
+            elite: 0,
+            ..Default::default()
+        },
+    };
+    let run = RunState {
+        generation: 0,
+        population: vec![vec![0], vec![1], vec![2]],
+        rng_ga: qdsega::rng::stream(3, 0),
+        rng_learning: qdsega::rng::stream(3, 1),
+        records: Vec::new(),
+        carried: None,
+        behaviour: None,
+    };
+    let out = Qdsega::resume(Memory, Back, params, run).unwrap().generation();
+    (out.space, out.q)
+}
+
+#[test]
+fn last_two_tells_apart_what_the_levels_reached_cannot() {
+    // ENG.R20: a move's reward depends on the level before the current one. With α = 1,
+    // γ = 0 every entry of a LastTwo table is the reward of its (previous, current,
+    // action), exactly, and the table has 3² states; a Reached table (3 states) holds
+    // only the last reward seen, which for some entry contradicts the previous state.
+    let reward = |p: usize, c: usize, a: usize| if a == p && a != c { 1.0 } else { 0.0 };
+    let (space, q) = learned(QState::LastTwo);
+    assert_eq!(q.n_states(), 9);
+    for s in 0..9 {
+        let (p, c) = QState::LastTwo.interior(3, s);
+        for a in 0..3 {
+            let t = space.state_of_action[a];
+            assert_eq!(q.get(s, a), reward(p, c, t), "state ({p}, {c}) action {a}");
+        }
+    }
+    let (space, q) = learned(QState::Reached);
+    assert_eq!(q.n_states(), 3);
+    let contradicted =
+        (0..3).any(|c| (0..3).any(|a| (0..3).any(|p| q.get(c, a) != reward(p, c, space.state_of_action[a]))));
+    assert!(contradicted);
 }

@@ -118,7 +118,7 @@ fn run(arm: &Arm, seed: u64) -> Qdsega<PanTilt, LookAt> {
         k: arm.k,
         gamma: p.learning.gamma,
     };
-    let mut q = Qdsega::new(PanTilt { limit: arm.limit }, task, p, seed);
+    let mut q = Qdsega::new(PanTilt { limit: arm.limit }, task, p, seed).unwrap();
     q.run(&mut []).unwrap();
     q
 }
@@ -141,7 +141,7 @@ fn a_body_written_against_the_prelude_alone_runs_and_is_observed() {
     assert!(b.reached_goal && b.penalised.is_none() && b.states.len() >= 3, "{b:?}");
 
     let mut log = Progress::new(Vec::new());
-    let mut q = Qdsega::new(PanTilt { limit: 2 }, LookAt { k: 0.0, gamma: 0.9 }, params(&GUIDE), 7);
+    let mut q = Qdsega::new(PanTilt { limit: 2 }, LookAt { k: 0.0, gamma: 0.9 }, params(&GUIDE), 7).unwrap();
     q.run(&mut [&mut log]).unwrap();
     let text = String::from_utf8(log.into_inner()).unwrap();
     let lines: Vec<&str> = text.lines().collect();
@@ -157,15 +157,16 @@ fn a_body_written_against_the_prelude_alone_runs_and_is_observed() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cp.ron");
     let mut save = Checkpoint::new(&path, "guide", 5, |_: &PanTilt| ());
-    let mut whole = Qdsega::new(PanTilt { limit: 2 }, LookAt { k: 0.0, gamma: 0.9 }, params(&GUIDE), 7);
-    whole.run_with(&mut [], &mut [&mut save]).unwrap();
+    let mut whole = Qdsega::new(PanTilt { limit: 2 }, LookAt { k: 0.0, gamma: 0.9 }, params(&GUIDE), 7).unwrap();
+    whole.run(&mut [&mut save]).unwrap();
     let saved: Saved<()> = save.load().unwrap().unwrap();
     let mut resumed = Qdsega::resume(
         PanTilt { limit: 2 },
         LookAt { k: 0.0, gamma: 0.9 },
         params(&GUIDE),
         saved.state,
-    );
+    )
+    .unwrap();
     resumed.run(&mut []).unwrap();
     assert_eq!(resumed.state(), whole.state());
     assert_eq!(whole.state(), q.state(), "observers change no result");

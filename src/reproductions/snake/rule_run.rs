@@ -112,7 +112,7 @@ pub fn run_rule_seed(cfg: &SnakeConfig, seed: u64, opts: &RuleRunOptions) -> Res
         None
     };
     let task = Locomotion::new(&cfg.goal);
-    let mut q = Qdsega::new(body, RuleLocomotion(task.clone()), cfg.qdsega.clone(), seed);
+    let mut q = Qdsega::new(body, RuleLocomotion(task.clone()), cfg.qdsega.clone(), seed).map_err(|e| e.to_string())?;
     let (mut diag, mut greedy_winds, mut last) = (Vec::new(), Vec::new(), None);
     while !q.finished() {
         let outcome = q.generation();

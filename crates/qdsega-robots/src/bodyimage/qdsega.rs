@@ -15,6 +15,10 @@ use super::learner::{Learner, Outcome};
 use qdsega::engine::{Body, GenerationOutcome, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Task};
 
 /// QDSEGA with `params`.
+///
+/// [`Learner::learn`] panics if `params` are out of range or the body breaks the `Body`
+/// contract (the engine's `QdsegaError`): the trait has no error, and its callers pass
+/// validated configurations and the crate's own bodies.
 #[derive(Debug, Clone)]
 pub struct QdsegaLearner {
     /// The engine's parameters.
@@ -41,7 +45,7 @@ struct Accounting<'a> {
     done: bool,
 }
 
-impl Observer for Accounting<'_> {
+impl<B> Observer<B> for Accounting<'_> {
     fn observe(&mut self, g: &GenerationOutcome, _state: &RunState) -> Result<(), ObserverError> {
         let out = &mut *self.out;
         out.generations = Some(out.generations.unwrap_or(0) + 1);
@@ -75,7 +79,10 @@ impl Learner for QdsegaLearner {
             out: &mut out,
             done: false,
         };
-        let mut q = Qdsega::new(&mut env.body, &env.task, self.params.clone(), seed);
+        // The learners' parameters come from validated configs and their bodies keep the
+        // Body contract, so the engine refuses neither (`Learner::learn` has no error).
+        let mut q = Qdsega::new(&mut env.body, &env.task, self.params.clone(), seed)
+            .expect("a validated QDSEGA configuration on a body that keeps its contract");
         // The accounting observer never fails.
         let _ = q.run(&mut [&mut accounting]);
         out

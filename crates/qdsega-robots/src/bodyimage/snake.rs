@@ -27,7 +27,7 @@ use crate::snake::links::{torque_limit, SnakeSetup};
 use crate::snake::lower::{execute_move, MoveOutcome, MoveTrace};
 use crate::snake::torque_env::{Bins, TorqueEnvParams, TorqueSnake};
 use qdsega::config::{positive, require, RangeError, Validate};
-use qdsega::engine::Qdsega;
+use qdsega::engine::{Qdsega, QdsegaError};
 
 /// Which snake learner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -294,8 +294,19 @@ pub struct SnakeRunRow {
     pub wall_s: f64,
 }
 
+/// Why a snake run could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum SnakeRunError {
+    /// A configuration value out of range.
+    #[error(transparent)]
+    Range(#[from] RangeError),
+    /// The engine refused the body or its parameters.
+    #[error(transparent)]
+    Engine(#[from] QdsegaError),
+}
+
 /// One run of `learner` on the `n`-link snake with `seed`.
-pub fn run_one(cfg: &SnakeDevConfig, n: usize, learner: SnakeLearner, seed: u64) -> Result<SnakeRunRow, RangeError> {
+pub fn run_one(cfg: &SnakeDevConfig, n: usize, learner: SnakeLearner, seed: u64) -> Result<SnakeRunRow, SnakeRunError> {
     cfg.validate()?;
     let setup = SnakeSetup::for_links(&cfg.base()?, n)?;
     let episode = setup.episode_seconds();
@@ -327,7 +338,7 @@ pub fn run_one(cfg: &SnakeDevConfig, n: usize, learner: SnakeLearner, seed: u64)
     match learner {
         SnakeLearner::Qdsega => {
             let body = setup.body()?;
-            let mut q = Qdsega::new(body, setup.task(), setup.qdsega.clone(), seed);
+            let mut q = Qdsega::new(body, setup.task(), setup.qdsega.clone(), seed)?;
             let mut greedy = Vec::new();
             while !q.finished() {
                 let g = q.generation();

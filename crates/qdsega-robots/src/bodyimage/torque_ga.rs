@@ -33,7 +33,7 @@ use super::torque::{rollout, TorqueBehaviour, TorqueOutcome};
 use crate::handstand::body::IntMap;
 use crate::snake::torque_env::{TorqueSnake, TORQUE_LEVELS};
 use qdsega::config::{RangeError, Validate};
-use qdsega::engine::executor::choose;
+use qdsega::engine::explore::choose;
 use qdsega::engine::{ga, Levels, QInit, QdsegaParams};
 use qdsega::equations::eq1_update::{q_target, q_update};
 use qdsega::equations::fitness_of_table;

@@ -1,4 +1,9 @@
-//! Observers the engine ships: [`Progress`], a log line per generation, and [`Checkpoint`].
+//! Observers of the generation loop: the trait [`Observer`], and the two the engine ships,
+//! [`Progress`] (a log line per generation) and [`Checkpoint`].
+//!
+//! An observer sees every generation's outcome and the run state after it, may see the
+//! body as the generation left it, and may ask the run to stop before its next generation;
+//! it only reads, so a watched run learns exactly what an unwatched one does.
 //!
 //! Checkpoints, as argmin keeps them: an observer saves the resumable [`RunState`] after
 //! every generation, with what the body must keep for the rest of the run to be the same
@@ -12,8 +17,60 @@ use std::path::{Path, PathBuf};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::executor::{BodyObserver, GenerationOutcome, Observer, ObserverError, RunState};
+use super::record::{GenerationOutcome, RunState};
 use crate::io::{read_text, write_atomic};
+
+/// Watches the generation loop of a run on a body of type `B` (writers, budgets, a
+/// learner's own accounting, checkpoints), as argmin's observers watch its executor.
+///
+/// Every method has a default that does nothing, so an observer writes only what it needs:
+/// [`Observer::observe`] for what a generation produced, [`Observer::observe_body`] when it
+/// must read the body too (a checkpoint keeping the body's memo), [`Observer::stop`] to end
+/// the run early. An observer that does not look at the body implements `Observer<B>` for
+/// every `B`:
+///
+/// ```
+/// use qdsega::prelude::*;
+///
+/// /// Counts the generations that reached the goal.
+/// struct Goals(usize);
+///
+/// impl<B> Observer<B> for Goals {
+///     fn observe(&mut self, outcome: &GenerationOutcome, _next: &RunState) -> Result<(), ObserverError> {
+///         self.0 += usize::from(outcome.record.greedy_goal);
+///         Ok(())
+///     }
+/// }
+/// ```
+pub trait Observer<B> {
+    /// Called after every generation with its outcome and the run state *after* it (the
+    /// next population), from which the run can be resumed. Default: nothing.
+    fn observe(&mut self, _outcome: &GenerationOutcome, _state: &RunState) -> Result<(), ObserverError> {
+        Ok(())
+    }
+
+    /// Called right after [`Observer::observe`], with the body as the generation left it.
+    /// Default: nothing.
+    fn observe_body(
+        &mut self,
+        _outcome: &GenerationOutcome,
+        _state: &RunState,
+        _body: &B,
+    ) -> Result<(), ObserverError> {
+        Ok(())
+    }
+
+    /// Whether the run should stop before its next generation (a budget spent, a goal
+    /// reached); asked before every generation, the first included. Default: never.
+    fn stop(&self, _state: &RunState) -> bool {
+        false
+    }
+}
+
+/// An observer's failure (e.g. a writer's I/O error); it stops the run.
+#[derive(Debug, thiserror::Error)]
+#[error("observer failed: {0}")]
+pub struct ObserverError(#[from] pub Box<dyn std::error::Error + Send + Sync>);
 
 /// Logging: one line per generation written to `out` (e.g. [`std::io::stderr`]): the
 /// generation, its gain (task reward per learning step, §6.3), the Q-table's size
@@ -40,7 +97,7 @@ impl<W: Write> Progress<W> {
     }
 }
 
-impl<W: Write> Observer for Progress<W> {
+impl<B, W: Write> Observer<B> for Progress<W> {
     fn observe(&mut self, outcome: &GenerationOutcome, _state: &RunState) -> Result<(), ObserverError> {
         let r = &outcome.record;
         writeln!(
@@ -128,8 +185,8 @@ impl<F> Checkpoint<F> {
     }
 }
 
-impl<B, M: Serialize, F: Fn(&B) -> M> BodyObserver<B> for Checkpoint<F> {
-    fn observe(&mut self, _outcome: &GenerationOutcome, state: &RunState, body: &B) -> Result<(), ObserverError> {
+impl<B, M: Serialize, F: Fn(&B) -> M> Observer<B> for Checkpoint<F> {
+    fn observe_body(&mut self, _outcome: &GenerationOutcome, state: &RunState, body: &B) -> Result<(), ObserverError> {
         if state.generation >= self.until {
             return Ok(());
         }

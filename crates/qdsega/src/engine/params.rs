@@ -1,8 +1,10 @@
-//! Parameters of the upper agent: Q-learning (§4.8), fitness (§4.9) and the GA (§4.10).
+//! Parameters of the upper agent: Q-learning (§4.8), fitness (§4.9) and the GA (§4.10),
+//! gathered in [`QdsegaParams`].
 //!
 //! Every field documents its meaning, unit and default; the defaults are our choices where
 //! the paper gives none (see `spec/engine.md` and REPORT.md, *Deviations and
-//! interpretations*).
+//! interpretations*). The defaults of α, γ, p and k_f are the equations' named constants
+//! ([`DEFAULT_ALPHA`], [`DEFAULT_GAMMA`], [`DEFAULT_P`], [`DEFAULT_K_F`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -10,7 +12,33 @@ use super::state::QState;
 use crate::config::{
     at_least, in_closed, in_closed_open, in_open, in_open_closed, non_negative, require, RangeError, Validate,
 };
+use crate::equations::eq1_update::{DEFAULT_ALPHA, DEFAULT_GAMMA};
+use crate::equations::eq23_normalise::DEFAULT_P;
 use crate::equations::eq4_fit_q::WeightScheme;
+use crate::equations::eq6_fitness::DEFAULT_K_F;
+
+/// Everything the upper agent is configured by.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct QdsegaParams {
+    /// Q-learning and fitness.
+    pub learning: LearningParams,
+    /// Genetic algorithm.
+    pub ga: GaParams,
+}
+
+impl Validate for QdsegaParams {
+    /// Each part's ranges, then whether a `LastTwo` table fits the population
+    /// ([`QState::check`]).
+    fn validate(&self) -> Result<(), RangeError> {
+        self.learning.validate().map_err(|e| e.within("learning"))?;
+        self.ga.validate().map_err(|e| e.within("ga"))?;
+        self.learning
+            .state
+            .check(self.ga.population)
+            .map_err(|e| e.within("learning"))
+    }
+}
 
 /// How the learner explores during the generation's episodes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -45,9 +73,9 @@ pub enum QInit {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LearningParams {
-    /// Learning rate α of eq. (1), in (0, 1]. Default 0.5.
+    /// Learning rate α of eq. (1), in (0, 1]. Default 0.5 ([`DEFAULT_ALPHA`]).
     pub alpha: f64,
-    /// Discount rate γ of eq. (1), in [0, 1). Default 0.9.
+    /// Discount rate γ of eq. (1), in [0, 1). Default 0.9 ([`DEFAULT_GAMMA`]).
     pub gamma: f64,
     /// Exploration policy. Default ε-greedy with ε = 0.2.
     pub exploration: Exploration,
@@ -58,11 +86,12 @@ pub struct LearningParams {
     /// Reward of a penalty (a move the lower agents cannot realise); ends the trial. < 0.
     /// Default −1.
     pub penalty: f64,
-    /// Ratio p of eqs. (2)–(3): where a zero Q-value lands in [0, 1], in (0, 1). Default 0.5.
+    /// Ratio p of eqs. (2)–(3): where a zero Q-value lands in [0, 1], in (0, 1). Default 0.5
+    /// ([`DEFAULT_P`]).
     pub p: f64,
     /// Weights w_j of eq. (4). Default: see [`WeightScheme::default`].
     pub weights: WeightScheme,
-    /// k_f of eq. (6), ≥ 0: weight of the usage fitness. Default 1.
+    /// k_f of eq. (6), ≥ 0: weight of the usage fitness. Default 1 ([`DEFAULT_K_F`]).
     pub k_f: f64,
     /// How each generation's Q-table starts. Default [`QInit::Fresh`].
     pub q_init: QInit,
@@ -75,15 +104,15 @@ pub struct LearningParams {
 impl Default for LearningParams {
     fn default() -> Self {
         Self {
-            alpha: 0.5,
-            gamma: 0.9,
+            alpha: DEFAULT_ALPHA,
+            gamma: DEFAULT_GAMMA,
             exploration: Exploration::EpsilonGreedy { epsilon: 0.2 },
             episodes: 200,
             max_steps: 20,
             penalty: -1.0,
-            p: 0.5,
+            p: DEFAULT_P,
             weights: WeightScheme::default(),
-            k_f: 1.0,
+            k_f: DEFAULT_K_F,
             q_init: QInit::Fresh,
             state: QState::Reached,
         }
@@ -263,6 +292,39 @@ mod tests {
     fn defaults_are_valid() {
         LearningParams::default().validate().unwrap();
         GaParams::default().validate().unwrap();
+    }
+
+    #[test]
+    fn the_defaults_are_the_named_constants() {
+        // ENG.R24: α, γ, p and k_f default to the equations' constants, which have the
+        // values spec/equations.md's table gives; a default typed again as another
+        // literal fails here.
+        let d = LearningParams::default();
+        assert_eq!(
+            (d.alpha, d.gamma, d.p, d.k_f, d.weights),
+            (
+                DEFAULT_ALPHA,
+                DEFAULT_GAMMA,
+                DEFAULT_P,
+                DEFAULT_K_F,
+                WeightScheme::default()
+            )
+        );
+        assert_eq!(
+            (DEFAULT_ALPHA, DEFAULT_GAMMA, DEFAULT_P, DEFAULT_K_F),
+            (0.5, 0.9, 0.5, 1.0)
+        );
+        assert_eq!(QdsegaParams::default().learning, d);
+    }
+
+    #[test]
+    fn an_oversized_last_two_table_names_learning_state() {
+        // ENG.R23: through the parameters, the field is `learning.state`.
+        let mut p = QdsegaParams::default();
+        p.learning.state = QState::LastTwo;
+        assert!(p.validate().is_ok());
+        p.ga.population = 1000;
+        assert_eq!(p.validate().unwrap_err().field, "learning.state");
     }
 
     #[test]

@@ -65,3 +65,21 @@ pub struct Behaviour {
     /// `states`).
     pub penalised: Option<Levels>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn space_dedupes_and_maps_initial() {
+        // ENG.R1: population {[1,0], [0,0], [1,0], [2,2]} from initial [0,0]: actions are the
+        // 3 distinct phenotypes in lexicographic order; [0,0] is the initial state (0).
+        let pop = vec![vec![1u8, 0], vec![0, 0], vec![1, 0], vec![2, 2]];
+        let s = Space::new(&[0, 0], &pop);
+        assert_eq!(s.actions, vec![vec![0u8, 0], vec![1, 0], vec![2, 2]]);
+        assert_eq!(s.states, vec![vec![0u8, 0], vec![1, 0], vec![2, 2]]);
+        assert_eq!(s.state_of_action, vec![0, 1, 2]);
+        assert_eq!(s.action_index(&[2, 2]), Some(2));
+        assert_eq!(s.action_index(&[3, 3]), None);
+    }
+}

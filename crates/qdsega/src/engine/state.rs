@@ -1,4 +1,5 @@
-//! What a state of the Q-table is (an opt-in extension of §4.7).
+//! What a state of the Q-table is (an opt-in extension of §4.7), and how a table inherits
+//! the previous generation's values (`QInit::Inherit`).
 //!
 //! The paper's states are the interior states: the initial one and those the actions lead
 //! to, so a state is *the levels reached* ([`QState::Reached`], the default). That is a
@@ -17,12 +18,13 @@
 //!   $s' = cN + c'$.
 //!
 //! Everything else (eq. (1), the fitness of eqs. (2)–(6) over the table's rows, the greedy
-//! rollout) is unchanged; with `Reached` every result is bit for bit what it was before this
-//! option existed (law ENG.R20).
+//! rollout) is the same for both; with `Reached` every index map is the identity (law
+//! ENG.R20).
+
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::executor::{inherit_q, inherit_row, state_index, QdsegaParams};
 use super::space::Space;
 use crate::config::{require, RangeError};
 use crate::qtable::QTable;
@@ -41,7 +43,7 @@ pub enum QState {
 }
 
 impl QState {
-    /// Whether this is the default (so configs that do not name it serialise as before).
+    /// Whether this is the default (a config that does not name it serialises without it).
     pub fn is_reached(&self) -> bool {
         matches!(self, Self::Reached)
     }
@@ -70,25 +72,25 @@ impl QState {
             Self::LastTwo => (s / n, s % n),
         }
     }
-}
 
-/// Refuses a `LastTwo` configuration whose table could not fit: (population + 1)² states ×
-/// population actions at most [`MAX_LAST_TWO_ENTRIES`].
-///
-/// # Errors
-/// A [`RangeError`] naming `learning.state`.
-pub fn check(params: &QdsegaParams) -> Result<(), RangeError> {
-    if params.learning.state.is_reached() {
-        return Ok(());
+    /// Refuses a `LastTwo` table that could not fit a population of `population`:
+    /// (population + 1)² states × population actions at most [`MAX_LAST_TWO_ENTRIES`].
+    ///
+    /// # Errors
+    /// A [`RangeError`] naming `state` (the caller puts its own prefix before it).
+    pub fn check(self, population: usize) -> Result<(), RangeError> {
+        if self.is_reached() {
+            return Ok(());
+        }
+        let n = population.saturating_add(1);
+        let entries = n.saturating_mul(n).saturating_mul(population);
+        require(
+            entries <= MAX_LAST_TWO_ENTRIES,
+            "state",
+            "LastTwo",
+            &format!("(population + 1)² × population ≤ {MAX_LAST_TWO_ENTRIES} table entries"),
+        )
     }
-    let n = params.ga.population.saturating_add(1);
-    let entries = n.saturating_mul(n).saturating_mul(params.ga.population);
-    require(
-        entries <= MAX_LAST_TWO_ENTRIES,
-        "learning.state",
-        "LastTwo",
-        &format!("(population + 1)² × population ≤ {MAX_LAST_TWO_ENTRIES} table entries"),
-    )
 }
 
 /// The table of `space` starting from `prev` (of `prev_space`) wherever the table state (as
@@ -112,6 +114,39 @@ pub fn inherit(state: QState, prev_space: &Space, prev: &QTable, space: &Space) 
         inherit_row(&mut q, s, space, prev, pp * pn + pc, prev_space);
     }
     q
+}
+
+/// A table for `space` holding `prev`'s value wherever both the state and the action (as
+/// level vectors) were in `prev_space`, zero elsewhere.
+pub fn inherit_q(prev_space: &Space, prev: &QTable, space: &Space) -> QTable {
+    let index = state_index(prev_space);
+    let mut q = QTable::zeros(space.states.len(), space.actions.len());
+    for (s, levels) in space.states.iter().enumerate() {
+        if let Some(&ps) = index.get(levels.as_slice()) {
+            inherit_row(&mut q, s, space, prev, ps, prev_space);
+        }
+    }
+    q
+}
+
+/// Each interior state of `space` (as a level vector) and its index.
+fn state_index(space: &Space) -> BTreeMap<&[u8], usize> {
+    space
+        .states
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.as_slice(), i))
+        .collect()
+}
+
+/// Row `s` of `q` (over `space`'s actions) takes row `ps` of `prev` (over `prev_space`'s)
+/// for every action in both.
+fn inherit_row(q: &mut QTable, s: usize, space: &Space, prev: &QTable, ps: usize, prev_space: &Space) {
+    for (a, action) in space.actions.iter().enumerate() {
+        if let Some(pa) = prev_space.action_index(action) {
+            q.set(s, a, prev.get(ps, pa));
+        }
+    }
 }
 
 #[cfg(test)]
@@ -156,101 +191,26 @@ mod tests {
         assert!((total - 1.1).abs() < 1e-15);
     }
 
-    /// One joint, three levels, always realised; the physical state remembers the level
-    /// before the current one, and a move earns 1 iff it goes back to that level.
-    struct Memory;
-    impl crate::engine::Body for Memory {
-        type Physical = (u8, u8);
-        fn n_joints(&self) -> usize {
-            1
-        }
-        fn levels(&self) -> usize {
-            3
-        }
-        fn initial(&self) -> (crate::engine::Levels, (u8, u8)) {
-            (vec![0], (0, 0))
-        }
-        fn try_move(&mut self, _c: &[u8], p: &(u8, u8), d: &[u8]) -> crate::engine::MoveResult<(u8, u8)> {
-            crate::engine::MoveResult::Realised((p.1, d[0]))
-        }
-    }
-    struct Back;
-    impl crate::engine::Task<Memory> for Back {
-        fn reward(&self, from: &(u8, u8), to: &(u8, u8), _l: &[u8]) -> crate::engine::Reward {
-            crate::engine::Reward {
-                task: if to.1 == from.0 && to.1 != from.1 { 1.0 } else { 0.0 },
-                shaping: 0.0,
-            }
-        }
-        fn is_goal(&self, _l: &[u8], _p: &(u8, u8)) -> bool {
-            false
-        }
-    }
-
-    /// The learned table of one generation on `Memory` (α = 1, γ = 0, random exploration,
-    /// the population every level).
-    fn learned(state: QState) -> (Space, QTable) {
-        use crate::engine::{Exploration, GaParams, LearningParams, Qdsega, RunState};
-        let params = QdsegaParams {
-            learning: LearningParams {
-                alpha: 1.0,
-                gamma: 0.0,
-                exploration: Exploration::EpsilonGreedy { epsilon: 1.0 },
-                episodes: 300,
-                max_steps: 6,
-                state,
-                ..Default::default()
-            },
-            ga: GaParams {
-                population: 3,
-                generations: 1,
-                elite: 0,
-                ..Default::default()
-            },
-        };
-        let run = RunState {
-            generation: 0,
-            population: vec![vec![0], vec![1], vec![2]],
-            rng_ga: crate::rng::stream(3, 0),
-            rng_learning: crate::rng::stream(3, 1),
-            records: Vec::new(),
-            carried: None,
-            behaviour: None,
-        };
-        let out = Qdsega::resume(Memory, Back, params, run).generation();
-        (out.space, out.q)
-    }
-
     #[test]
-    fn last_two_tells_apart_what_the_levels_reached_cannot() {
-        // ENG.R20: a move's reward depends on the level before the current one. With α = 1,
-        // γ = 0 every entry of a LastTwo table is the reward of its (previous, current,
-        // action), exactly, and the table has 3² states; a Reached table (3 states) holds
-        // only the last reward seen, which for some entry contradicts the previous state.
-        let reward = |p: usize, c: usize, a: usize| if a == p && a != c { 1.0 } else { 0.0 };
-        let (space, q) = learned(QState::LastTwo);
-        assert_eq!(q.n_states(), 9);
-        for s in 0..9 {
-            let (p, c) = QState::LastTwo.interior(3, s);
-            for a in 0..3 {
-                let t = space.state_of_action[a];
-                assert_eq!(q.get(s, a), reward(p, c, t), "state ({p}, {c}) action {a}");
-            }
-        }
-        let (space, q) = learned(QState::Reached);
-        assert_eq!(q.n_states(), 3);
-        let contradicted =
-            (0..3).any(|c| (0..3).any(|a| (0..3).any(|p| q.get(c, a) != reward(p, c, space.state_of_action[a]))));
-        assert!(contradicted);
+    fn inherit_q_copies_shared_entries() {
+        // ENG.R11: previous space from {[0], [1]} (initial [0]): states [0], [1]; actions
+        // [0], [1]; Q = [[0.1, 0.2], [0.3, 0.4]]. New space from {[1], [2]}: states [0],
+        // [1], [2]; actions [1], [2]. Shared (state, action) pairs keep their values:
+        // ([0], [1]) = 0.2 and ([1], [1]) = 0.4; everything involving [2] starts at 0.
+        let prev_space = Space::new(&[0], &[vec![0], vec![1]]);
+        let prev = QTable::from_rows(&[vec![0.1, 0.2], vec![0.3, 0.4]]).unwrap();
+        let space = Space::new(&[0], &[vec![1], vec![2]]);
+        let q = inherit_q(&prev_space, &prev, &space);
+        assert_eq!(q.rows(), vec![vec![0.2, 0.0], vec![0.4, 0.0], vec![0.0, 0.0]]);
+        assert_eq!(inherit(QState::Reached, &prev_space, &prev, &space), q);
     }
 
     #[test]
     fn oversized_last_two_tables_are_refused() {
-        // ENG.R23: a LastTwo table beyond the limit is a config error naming the field.
-        let mut p = QdsegaParams::default();
-        p.learning.state = QState::LastTwo;
-        assert!(check(&p).is_ok());
-        p.ga.population = 1000;
-        assert_eq!(check(&p).unwrap_err().field, "learning.state");
+        // ENG.R23: a LastTwo table beyond the limit is a config error naming the field;
+        // Reached has no limit here.
+        assert!(QState::LastTwo.check(100).is_ok());
+        assert_eq!(QState::LastTwo.check(1000).unwrap_err().field, "state");
+        assert!(QState::Reached.check(1000).is_ok());
     }
 }
