@@ -3,6 +3,7 @@
 //!
 //! ```text
 //! cargo run --release --example custom_body -- [--seed N] [--generations G] [OUT.csv]
+//! cargo run --release --example custom_body -- --help
 //! ```
 //!
 //! The crate guide (`cargo doc --open`, module `guide`) explains every step; in short, a
@@ -14,6 +15,7 @@
 //! it has to fold, swing under the obstacle and unfold: a detour the upper agent must find.
 
 use std::error::Error;
+use std::process::ExitCode;
 
 // Everything a body of your own needs (the crate guide: `cargo doc --open`).
 use qdsega::prelude::*;
@@ -195,29 +197,109 @@ pub fn behaviour_csv(b: &Behaviour) -> String {
     out
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
+/// The command line's usage text.
+pub const USAGE: &str = "\
+usage: custom_body [--seed N] [--generations G] [OUT.csv]
+
+QDSEGA on a 3-link planar arm that must reach a box past an obstacle. Prints one line per
+generation to stderr and the acquired behaviour as CSV (one row per state: joint angles in
+degrees and the tip) to OUT.csv, or to stdout without it.
+
+options:
+  --seed N          the run's seed (default 100)
+  --generations G   generations to run (default 30)
+  -h, --help        print this text and exit
+";
+
+/// What the command line asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Print the usage text.
+    Help,
+    /// Run on `seed` for `generations` generations; write the behaviour to `out` (stdout
+    /// without it).
+    Run {
+        /// The seed.
+        seed: u64,
+        /// Generations.
+        generations: usize,
+        /// The CSV file.
+        out: Option<std::path::PathBuf>,
+    },
+}
+
+/// The command of `args` (without the program's name); an unknown option, a missing or
+/// malformed value or a second output path is an error in words.
+pub fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Command, String> {
     let (mut seed, mut generations, mut out) = (100, 30, None);
-    let mut args = std::env::args().skip(1);
+    let mut args = args.into_iter();
+    let mut options = true;
     while let Some(a) = args.next() {
         let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
         match a.as_str() {
-            "--seed" => seed = value("--seed")?.parse().map_err(|e| format!("--seed: {e}"))?,
-            "--generations" => {
-                generations = value("--generations")?
-                    .parse()
-                    .map_err(|e| format!("--generations: {e}"))?
+            "-h" | "--help" if options => return Ok(Command::Help),
+            "--seed" if options => {
+                let v = value("--seed")?;
+                seed = v.parse().map_err(|e| format!("--seed {v}: {e}"))?;
             }
+            "--generations" if options => {
+                let v = value("--generations")?;
+                generations = v.parse().map_err(|e| format!("--generations {v}: {e}"))?;
+            }
+            "--" if options => options = false,
+            _ if options && a.starts_with('-') => return Err(format!("unknown option {a}")),
+            _ if out.is_some() => return Err(format!("one output file only, not also {a}")),
             _ => out = Some(std::path::PathBuf::from(a)),
         }
     }
-    let outcome = run(generations, seed)?;
-    let csv = behaviour_csv(&outcome.behaviour);
-    match out {
-        // Written to a temporary file and renamed: never half-written.
-        Some(path) => qdsega::io::write_atomic(&path, csv.as_bytes())?,
-        None => print!("{csv}"),
+    Ok(Command::Run { seed, generations, out })
+}
+
+/// `e` and the errors beneath it, one a line (a cause its message already shows is not
+/// repeated).
+pub fn error_chain(e: &dyn Error) -> String {
+    let mut text = format!("error: {e}");
+    let (mut shown, mut source) = (e.to_string(), e.source());
+    while let Some(s) = source {
+        let message = s.to_string();
+        if !shown.contains(&message) {
+            text += &format!("\n  caused by: {message}");
+        }
+        (shown, source) = (message, s.source());
     }
-    let b = &outcome.behaviour;
-    eprintln!("reached the box: {} in {} moves", b.reached_goal, b.states.len() - 1);
-    Ok(())
+    text
+}
+
+fn main() -> ExitCode {
+    let (seed, generations, out) = match parse_args(std::env::args().skip(1)) {
+        Ok(Command::Help) => {
+            print!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        Ok(Command::Run { seed, generations, out }) => (seed, generations, out),
+        Err(e) => {
+            eprintln!("error: {e}\n\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    let written = run(generations, seed).and_then(|outcome| {
+        let csv = behaviour_csv(&outcome.behaviour);
+        match &out {
+            // Written to a temporary file and renamed: never half-written.
+            Some(path) => qdsega::io::write_atomic(path, csv.as_bytes())?,
+            None => print!("{csv}"),
+        }
+        Ok(outcome)
+    });
+    match written {
+        Ok(outcome) => {
+            let b = &outcome.behaviour;
+            eprintln!("reached the box: {} in {} moves", b.reached_goal, b.states.len() - 1);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{}", error_chain(e.as_ref()));
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -117,3 +117,64 @@ fn the_box_takes_a_detour() {
     let at = |n: usize| goals.iter().filter(|g| moves.get(**g) == Some(&n)).count();
     assert_eq!((at(1), at(2)), (0, 14));
 }
+
+#[test]
+fn the_command_line_takes_its_options_or_says_why_not() {
+    // ENG.R27: `--help` and `-h` ask for the usage text (so nothing is written to a file
+    // of that name); the options and one output path parse; an unknown option, a missing
+    // or malformed value and a second output path are errors naming the argument.
+    use custom_body::{parse_args, Command};
+    let args = |a: &[&str]| parse_args(a.iter().map(|s| (*s).to_owned()));
+    assert_eq!(args(&["--help"]), Ok(Command::Help));
+    assert_eq!(args(&["out.csv", "-h"]), Ok(Command::Help));
+    assert_eq!(
+        args(&["--seed", "7", "--generations", "3", "b.csv"]),
+        Ok(Command::Run {
+            seed: 7,
+            generations: 3,
+            out: Some("b.csv".into())
+        })
+    );
+    assert_eq!(
+        args(&[]),
+        Ok(Command::Run {
+            seed: 100,
+            generations: 30,
+            out: None
+        })
+    );
+    assert_eq!(
+        args(&["--", "--help"]),
+        Ok(Command::Run {
+            seed: 100,
+            generations: 30,
+            out: Some("--help".into())
+        })
+    );
+    for (bad, says) in [
+        (&["--out", "a.csv"][..], "unknown option --out"),
+        (&["-x"][..], "unknown option -x"),
+        (&["--seed"][..], "--seed needs a value"),
+        (&["--seed", "x"][..], "--seed x: invalid digit"),
+        (&["a.csv", "b.csv"][..], "not also b.csv"),
+    ] {
+        let err = args(bad).unwrap_err();
+        assert!(err.contains(says), "{bad:?}: {err}");
+    }
+}
+
+#[test]
+fn errors_print_as_their_messages_and_causes() {
+    // ENG.R27: an error prints as its message (Display, not Debug) and each cause beneath
+    // it that the message does not already show.
+    #[derive(Debug, thiserror::Error)]
+    #[error("writing the behaviour")]
+    struct Outer(#[source] std::io::Error);
+    let e = Outer(std::io::Error::other("disk full"));
+    assert_eq!(
+        custom_body::error_chain(&e),
+        "error: writing the behaviour\n  caused by: disk full"
+    );
+    let observer = qdsega::engine::ObserverError(Box::new(std::io::Error::other("disk full")));
+    assert_eq!(custom_body::error_chain(&observer), "error: observer failed: disk full");
+}
