@@ -69,7 +69,7 @@ pub trait Task<B: Body + ?Sized> {
 
     /// A shaping term added to the learner's penalty when a move from `from` (at interior
     /// state `from_levels`) is penalised. Default 0: the penalty alone, as the paper's
-    /// §4.3 has it (a task may shape every terminal transition alike, audit item 23).
+    /// §4.3 has it (a task may shape every terminal transition alike; REPORT.md, audit 23).
     fn penalty_shaping(&self, _from: &B::Physical, _from_levels: &[u8]) -> f64 {
         0.0
     }

@@ -50,7 +50,7 @@ pub struct SubsetDiagnosis {
     pub lens_checks: u64,
     /// Q-table entries (state, action) that Q-learning updated in this generation: the
     /// "visited" reading of the size of the Q-table (filled in by the executor, not the
-    /// lens; 0 in records written before it was counted).
+    /// lens; 0 in a record that does not carry it).
     #[serde(default)]
     pub q_visited: u32,
     /// Actions of the Q-table that no episode of this generation used (their fit_u, eq. (5),
