@@ -16,7 +16,7 @@
 //!   [`math`], the platform-independent elementary functions (`sin`, `hypot`, …) to use
 //!   instead of `f64`'s methods so that a run gives the same bits on every machine.
 //!
-//! The crate guide ([`crate::guide`]) shows them at work. Everything here is re-exported
+//! The crate guide (the module `guide`) shows them at work. Everything here is re-exported
 //! from [`crate::engine`], [`crate::config`], [`crate::qtable`], [`crate::rng`] and
 //! [`crate::math`]; the reproductions' own types (handstand, snake, …) are not part of it.
 

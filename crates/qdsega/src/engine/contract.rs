@@ -12,8 +12,7 @@ use crate::config::{clip, RangeError, Validate};
 /// The most levels a joint may have: a level is a `u8`.
 pub const MAX_LEVELS: usize = 256;
 
-/// Why a run could not be made ([`Qdsega::new`](super::executor::Qdsega::new),
-/// [`Qdsega::resume`](super::executor::Qdsega::resume)).
+/// Why a run could not be made (`Qdsega::new`, `Qdsega::resume`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum QdsegaError {
     /// A parameter out of range (the error names the field).
