@@ -96,11 +96,11 @@
 //! our reading of its Q-table size (Fig. 7).
 //! [`LearningParams`] and [`GaParams`] document each field's meaning, range and default;
 //! the defaults and the reason for each are the table *Defaults* of `spec/engine.md` and
-//! the modules of [`equations`](crate::equations), whose named constants (`DEFAULT_ALPHA`,
-//! …) the defaults of α, γ, p and k_f are. Where our choices
-//! depart from a reading of the paper (the GA operators, the eq. (4) weights, inherited
-//! Q-values, shaping) the audit list of `REPORT.md` (*Deviations and interpretations*)
-//! says so, and the handstand's `reproductions/handstand/variants/literal.ron` marks
+//! the modules of [`equations`](crate::equations), which name the defaults of α, γ, p and
+//! $k_f$ as constants (`DEFAULT_ALPHA`, …) that `LearningParams::default()` takes. Where
+//! our choices depart from a reading of the paper (the GA operators, the eq. (4) weights,
+//! inherited Q-values, shaping) the audit list of `REPORT.md` (*Deviations and
+//! interpretations*) says so, and the handstand's `reproductions/handstand/variants/literal.ron` marks
 //! every value with its source in the paper or `ours: reason`. Defaults that suit the
 //! handstand need not suit your body: `examples/custom_body.rs` keeps the defaults but for
 //! `keep_greedy`, and `spec/engine.md` (*The example body*) shows how that was chosen.
@@ -121,8 +121,8 @@
 //! levels (one per joint, each below [`Body::levels`], at most 256 since a level is a
 //! `u8`; [`Qdsega::new`] returns a [`QdsegaError`] naming what is wrong for a body that
 //! breaks this, as for a parameter out of range), and returns the physical state reached
-//! or a penalty. For a run to repeat from its seed, a move may depend only on its arguments and on what the body holds: a body with
-//! noise draws it from a seeded stream of its own ([`rng::stream`]), which a checkpoint
+//! or a penalty. For a run to repeat from its seed, a move may depend only on its
+//! arguments and on what the body holds: a body with noise draws it from a seeded stream of its own ([`rng::stream`]), which a checkpoint
 //! must then keep. [`Task::reward`] gets the physical states before and after a realised
 //! move; its `task` part is what the paper's gain counts ([`GenerationRecord::gain`]), its
 //! `shaping` part only steers the learner. [`Task::is_goal`] ends the trial when it holds.
@@ -232,9 +232,10 @@
 //! **Errors.** Each fallible function returns its own error type ([`RangeError`] for a
 //! parameter out of range, [`QdsegaError`] for a run that cannot be made from its body,
 //! parameters or saved state, [`ObserverError`] for an observer that failed,
-//! [`CheckpointError`]); none of them panics on what it is given. All are `std::error::Error + Send +
-//! Sync + 'static`, so `?` turns them into `Box<dyn std::error::Error>` (as here and in
-//! `examples/custom_body.rs`) or an `anyhow::Error`. The crate has no umbrella error type:
+//! [`CheckpointError`]); none of them panics on what it is given. All are
+//! `std::error::Error + Send + Sync + 'static`, so `?` turns them into
+//! `Box<dyn std::error::Error>` (as here and in `examples/custom_body.rs`) or an
+//! `anyhow::Error`. The crate has no umbrella error type:
 //! a program that uses it has errors of its own as well, and whichever type it collects
 //! them in takes ours unchanged; anyhow stays the caller's choice, not a dependency.
 //!
@@ -246,9 +247,10 @@
 //! [`RunState`] after it, and may ask the run to stop before the next generation
 //! ([`Observer::stop`]; spec/engine.md ENG.R16); one that needs the body too (a memo to
 //! save) implements [`Observer::observe_body`]. Every method has a default that does
-//! nothing, so an observer writes only the ones it needs. The engine ships two: [`Progress`] logs a line per generation, [`Checkpoint`] saves the
-//! run after every generation. Observers only read: a watched run learns exactly what an
-//! unwatched one does.
+//! nothing, so an observer writes only the ones it needs. The engine ships two:
+//! [`Progress`] logs a line per generation, [`Checkpoint`] saves the run after every
+//! generation. Observers only read: a watched run learns exactly what an unwatched one
+//! does.
 //!
 //! ```
 //! # use qdsega::prelude::*;

@@ -306,7 +306,7 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
     }
 
     /// The greedy rollout on `q` (ties: lowest action index, [`QTable::argmax`]).
-    pub fn greedy(&mut self, space: &Space, q: &QTable) -> Behaviour {
+    fn greedy(&mut self, space: &Space, q: &QTable) -> Behaviour {
         let (initial, mut physical) = self.body.initial();
         let mut b = Behaviour {
             states: vec![initial],

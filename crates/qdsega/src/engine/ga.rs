@@ -13,6 +13,10 @@ use crate::rng::Rng;
 
 /// The first population: `params.population` individuals of `n_joints` genes with levels
 /// `0..levels`, drawn as [`InitialPopulation`] says around `initial`.
+///
+/// # Panics
+/// If `levels` is 0 with a uniform draw, or a level of `initial` is not below `levels`
+/// under a step mutation (`Qdsega::new` checks both before it calls this).
 pub fn initial_population(params: &GaParams, initial: &[u8], levels: usize, rng: &mut Rng) -> Vec<Levels> {
     let uniform = |rng: &mut Rng| -> Levels { initial.iter().map(|_| rng.random_range(0..levels) as u8).collect() };
     let around = |gene_rate: f64, rng: &mut Rng| -> Levels {
@@ -43,6 +47,9 @@ pub fn initial_population(params: &GaParams, initial: &[u8], levels: usize, rng:
 }
 
 /// One gene's mutation; the result always differs from `level` when `levels ≥ 2`.
+///
+/// # Panics
+/// Under a step mutation, if `level` is not below `levels`.
 pub fn mutate_gene(level: u8, levels: usize, mutation: Mutation, rng: &mut Rng) -> u8 {
     if levels < 2 {
         return level;
@@ -77,6 +84,9 @@ pub fn mutate_gene(level: u8, levels: usize, mutation: Mutation, rng: &mut Rng) 
 /// order); the rest are children of selected parents, crossed over with probability
 /// `params.crossover` and mutated per gene. Protection draws no random number, so an empty
 /// `protected` gives exactly the populations of a GA without it.
+///
+/// # Panics
+/// If `population` is empty or `fitness` is shorter than it.
 pub fn next_population(
     params: &GaParams,
     population: &[Levels],
@@ -136,6 +146,9 @@ pub fn next_population(
 }
 
 /// Index of one selected parent.
+///
+/// # Panics
+/// If `fitness` is empty.
 pub fn select(selection: Selection, fitness: &[f64], rng: &mut Rng) -> usize {
     let n = fitness.len();
     match selection {
