@@ -265,6 +265,28 @@ impl TorqueSnake {
             *u = tau * level_sign(l);
             self.max_torque = self.max_torque.max(u.abs());
         }
+        self.hold(s)
+    }
+
+    /// Holds the joint torques `torques` \[N·m\] (one per joint, each clamped to ±τ_max) for
+    /// one interval from `s`, integrated as [`Self::step`] integrates its levels. As
+    /// [`Self::step`].
+    ///
+    /// # Panics
+    /// If `torques` has not one entry per joint or holds NaN.
+    pub fn step_torques(&mut self, s: &mut SnakeState, torques: &[f64]) -> Option<f64> {
+        assert_eq!(torques.len(), self.n_joints(), "one torque per joint");
+        let tau = self.params.torque_limit;
+        for (u, &t) in self.u.iter_mut().zip(torques) {
+            assert!(!t.is_nan(), "a joint torque is NaN");
+            *u = t.clamp(-tau, tau);
+            self.max_torque = self.max_torque.max(u.abs());
+        }
+        self.hold(s)
+    }
+
+    /// Integrates the held torques `self.u` over one interval from `s`.
+    fn hold(&mut self, s: &mut SnakeState) -> Option<f64> {
         let before = self.goal.distance(s);
         let n = self.params.steps_per_interval();
         let h = self.params.interval / n as f64;
