@@ -6,7 +6,8 @@
 //! # Layers
 //!
 //! A module imports only from its own layer or those below, and no two modules import each
-//! other; the crate itself depends only on the library [`qdsega`] (and Clarabel).
+//! other; the crate itself depends only on the library [`qdsega`] (and Clarabel, and the
+//! `cmaes` crate for one learner).
 //!
 //! 1. **Robots** — [`handstand`] (the 10-link manipulator of §6: statics, stepping-motor
 //!    moves, its lower agents, the feasibility witness and the critical limit) and

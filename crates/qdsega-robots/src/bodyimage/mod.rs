@@ -15,6 +15,12 @@
 //! * [`random`] — (d) random desired states, the floor;
 //! * [`torque`] — (e) the snake with no lower agents: tabular Q-learning over joint torques;
 //! * [`torque_ga`] — (f) the same with QDSEGA's GA structuring its torque actions;
+//! * [`policy`] — the linear torque policy of the learners without a body image: its
+//!   observation, its clipped action, one episode;
+//! * [`policy_run`] — a policy learner's budget in simulated seconds, learning curve and
+//!   outcome;
+//! * [`ars`] — Augmented Random Search (V2-t) on that policy;
+//! * [`cma`] — CMA-ES (the `cmaes` crate) on that policy;
 //! * [`snake`] — the round-2 snake runs: QDSEGA with its PD agents and (e), (f) on N-link
 //!   snakes under one per-N rule;
 //! * [`qdsega`] — (a) QDSEGA as shipped, the engine behind the same trait;
@@ -24,11 +30,15 @@
 //! * [`diagnosis`] — what the shared reward pays along a known solution, to the goal or
 //!   ending in a penalty part way.
 
+pub mod ars;
+pub mod cma;
 pub mod confounds;
 pub mod diagnosis;
 pub mod env;
 pub mod learner;
 pub mod limit;
+pub mod policy;
+pub mod policy_run;
 pub mod qdsega;
 pub mod random;
 pub mod snake;
