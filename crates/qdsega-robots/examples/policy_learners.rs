@@ -4,7 +4,12 @@
 //!
 //! ```text
 //! cargo run --release -p qdsega-robots --example policy_learners -- ars 5 [budget_s] [seed] [clock]
+//! cargo run --release -p qdsega-robots --example policy_learners -- sensitivity 5 [budget_s] [seed]
 //! ```
+//!
+//! `sensitivity` learns with ARS, then runs the learned policy θ and θ + εu for three random
+//! unit-variance directions u and ε from 10⁻⁸ to 10⁻¹: how far the return moves under a tiny
+//! change of the parameters (a smooth return moves by O(ε)).
 //!
 //! The snake is the round-2 one: the shipped robot and goal, τ_max(N) by the per-N rule,
 //! Δt 0.05 s, RK4 steps of 5 ms, 20-s episodes. Default budget 40 200 s, seed 100 (a
@@ -13,9 +18,9 @@
 use std::time::Instant;
 
 use qdsega::config::RangeError;
-use qdsega_robots::bodyimage::ars::{Ars, ArsParams};
+use qdsega_robots::bodyimage::ars::{fill_standard_normal, Ars, ArsParams};
 use qdsega_robots::bodyimage::cma::{Cma, CmaParams};
-use qdsega_robots::bodyimage::policy::Inputs;
+use qdsega_robots::bodyimage::policy::{run_episode, Inputs, LinearPolicy};
 use qdsega_robots::bodyimage::policy_run::{PolicyBudget, QDSEGA_SECONDS};
 use qdsega_robots::snake::body::GoalParams;
 use qdsega_robots::snake::dynamics::{SnakeModel, SnakeParams};
@@ -76,7 +81,18 @@ fn main() -> Result<(), RangeError> {
             },
         }
         .learn_seeded(&mut env, seed)?,
-        other => return Err(RangeError::new("learner", other, "ars or cma")),
+        "sensitivity" => {
+            let out = Ars {
+                params: ArsParams {
+                    inputs,
+                    budget,
+                    ..ArsParams::default()
+                },
+            }
+            .learn_seeded(&mut env, seed)?;
+            return sensitivity(&mut env, &out.policy, seed);
+        }
+        other => return Err(RangeError::new("learner", other, "ars, cma or sensitivity")),
     };
     let cpu = cpu_seconds().zip(cpu0).map(|(a, b)| a - b);
     let wall = wall0.elapsed().as_secs_f64();
@@ -119,5 +135,27 @@ fn main() -> Result<(), RangeError> {
         curve.join(" "),
         out.initial_progress_m
     );
+    Ok(())
+}
+
+/// The return of `policy` and of `policy` + εu along three random directions u.
+fn sensitivity(env: &mut TorqueSnake, policy: &LinearPolicy, seed: u64) -> Result<(), RangeError> {
+    let mut rng = qdsega::rng::stream(seed, 99);
+    let mut u = vec![0.0; policy.theta.len()];
+    for k in 0..3 {
+        fill_standard_normal(&mut rng, &mut u);
+        for eps in [0.0, 1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 1e-1] {
+            let mut p = policy.clone();
+            for (t, x) in p.theta.iter_mut().zip(&u) {
+                *t += eps * x;
+            }
+            let p = LinearPolicy::new(p.joints, p.inputs, p.theta, p.shift, p.scale)?;
+            let e = run_episode(env, &p, None);
+            println!(
+                "direction {k} eps {eps:.0e}: progress {:.4} m, max |phi| {:.0} deg",
+                e.progress, e.max_angle_deg
+            );
+        }
+    }
     Ok(())
 }
