@@ -18,7 +18,7 @@ const CRATES: [(&str, &[&str]); 5] = [
 ];
 
 /// The file a test lives in and its function name. Accepted forms: `file.rs::…::name`
-/// (explicit file, from the workspace root), `bin::name` (an integration test
+/// (explicit file, from the workspace root or a crate's directory), `bin::name` (an integration test
 /// `tests/bin.rs` of any crate), `a::b::tests::name` (a unit test in `src/a/b.rs` or
 /// `src/a/b/mod.rs` of any crate, the crate's name or old module name optionally first),
 /// or a bare `name` found in exactly one file under a crate's `src/` or `tests/`. Of
@@ -29,7 +29,11 @@ fn place(path: &str) -> Option<(PathBuf, String)> {
     let name = (*name).to_owned();
     let defines = |f: &PathBuf| std::fs::read_to_string(f).is_ok_and(|t| t.contains(&format!("fn {name}(")));
     if let Some(file) = modules.first().filter(|m| m.ends_with(".rs")) {
-        return Some((root().join(file), name));
+        // From the workspace root, or from the crate that defines the test.
+        let mut paths = vec![root().join(file)];
+        paths.extend(CRATES.iter().map(|(dir, _)| root().join(dir).join(file)));
+        let found = paths.iter().find(|p| defines(p)).cloned();
+        return Some((found.unwrap_or_else(|| paths.swap_remove(0)), name));
     }
     if modules.is_empty() {
         let hits: Vec<PathBuf> = sources().into_iter().filter(defines).collect();
@@ -110,7 +114,10 @@ fn every_spec_row_names_an_existing_test_carrying_its_id() {
                     errors.push(format!("{}: {id}: cannot place `{test}`", spec.display()));
                     continue;
                 };
-                let src = std::fs::read_to_string(&file).unwrap();
+                let Ok(src) = std::fs::read_to_string(&file) else {
+                    errors.push(format!("{}: {id}: no file {}", spec.display(), rel(&file)));
+                    continue;
+                };
                 let Some(at) = src.find(&format!("fn {name}(")) else {
                     errors.push(format!("{}: {id}: no fn {name} in {}", spec.display(), rel(&file)));
                     continue;
