@@ -9,7 +9,7 @@ use clap::{Parser, Subcommand};
 use crate::registry::{find, REPRODUCTIONS};
 use qdsega_runset::claims::{self, Claim, Verdict};
 use qdsega_runset::config::parse_seed_range;
-use qdsega_runset::{Entry, Outcome, ReproError, RunOptions, Verified};
+use qdsega_runset::{Entry, MergeError, Outcome, ReproError, Rerun, RunOptions, Verified, VerifyOptions};
 
 /// `--version`: the crate version and the commit the binary was built from.
 static VERSION: std::sync::LazyLock<String> =
@@ -101,10 +101,12 @@ pub enum Command {
     },
     /// Check every reproduction's results: the manifest, every file's SHA-256, every claim
     /// re-judged from the records, every table and figure re-derived from the records file
-    /// and compared byte for byte, and with --rerun K, K runs re-executed and their records
+    /// and compared byte for byte, where the results were made (commit, dirty flag, host,
+    /// beside this binary's), and with --rerun K, K runs re-executed and their records
     /// compared byte for byte. Exit codes: 0 every claim passes; 1 some claim fails; 2
-    /// usage; 3 results missing, incomplete, corrupt or tampered (the message names the
-    /// file and its first differing line).
+    /// usage; 3 results missing, incomplete, corrupt, tampered, of shards of different
+    /// commits, or made by a dirty build without --allow-dirty (the message names the file
+    /// and its first differing line).
     Verify {
         /// The output root the reproductions wrote to.
         #[arg(default_value = "reproductions")]
@@ -112,18 +114,33 @@ pub enum Command {
         /// Check only these reproductions (repeatable); the others' absence is not an error.
         #[arg(long, value_name = "NAME", value_parser = only_parser())]
         only: Vec<String>,
-        /// Re-execute K runs of each reproduction, drawn from its manifest (the figure run
-        /// always among them), and compare their records byte for byte.
-        #[arg(long, value_name = "K", default_value_t = 0)]
+        /// Re-execute K runs of each reproduction (the figure run always among them, the
+        /// others drawn at random), or `all` of them, and compare their records byte for
+        /// byte.
+        #[arg(long, value_name = "K|all", default_value = "0", value_parser = parse_rerun)]
         rerun: usize,
-        /// Seed of the --rerun draw (default: drawn from each manifest's SHA-256).
+        /// Seed of the --rerun draw, to repeat one (default: from the operating system's
+        /// entropy, printed).
         #[arg(long, value_name = "S", requires = "rerun")]
         rerun_seed: Option<u64>,
+        /// Check results made by a dirty build (uncommitted changes) too, instead of exit 3.
+        #[arg(long)]
+        allow_dirty: bool,
         /// Also regenerate the claims table between the markers of this Markdown file
         /// (refused when any result is missing or broken).
         #[arg(long)]
         report: Option<PathBuf>,
     },
+}
+
+/// `--rerun`: a number of runs, or `all`.
+pub fn parse_rerun(s: &str) -> Result<usize, String> {
+    match s {
+        "all" => Ok(Rerun::ALL),
+        _ => s
+            .parse::<usize>()
+            .map_err(|e| format!("not a number of runs (or `all`): {e}")),
+    }
 }
 
 /// `--jobs`: a thread count of at least 1.
@@ -151,7 +168,7 @@ pub fn check_jobs(jobs: usize, jobs_max: Option<usize>, cores: usize) -> Result<
 
 /// What became of one reproduction of `reproduce all`, for the summary.
 #[derive(Debug, Clone, PartialEq)]
-pub enum SummaryRow {
+pub enum ReproductionStatus {
     /// Finished: claims passing and failing, wall time in seconds.
     Done {
         /// Claims that pass.
@@ -167,17 +184,17 @@ pub enum SummaryRow {
 
 /// The summary of `reproduce all`: per reproduction its wall time and claims, or why it was
 /// skipped, then the total (and how many were skipped).
-pub fn summary_lines(rows: &[(&str, SummaryRow)], total_seconds: f64) -> Vec<String> {
+pub fn summary_lines(rows: &[(&str, ReproductionStatus)], total_seconds: f64) -> Vec<String> {
     let mut out = vec!["summary:".to_owned()];
     let (mut p, mut f, mut skipped) = (0, 0, 0);
     for (n, row) in rows {
         match row {
-            SummaryRow::Done { pass, fail, seconds } => {
+            ReproductionStatus::Done { pass, fail, seconds } => {
                 out.push(format!("  {n:<10} {seconds:>7.1} s  {pass} pass, {fail} fail"));
                 p += pass;
                 f += fail;
             }
-            SummaryRow::Skipped(why) => {
+            ReproductionStatus::Skipped(why) => {
                 out.push(format!("  {n:<10} SKIPPED: {}", short(why, 200)));
                 skipped += 1;
             }
@@ -286,7 +303,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
                         );
                         summary.push((
                             n,
-                            SummaryRow::Done {
+                            ReproductionStatus::Done {
                                 pass,
                                 fail,
                                 seconds: t.elapsed().as_secs_f64(),
@@ -311,13 +328,14 @@ pub fn main_with(cli: Cli) -> ExitCode {
                     }
                     Err(e) => {
                         eprintln!("error: {}: {e}", n.name());
-                        summary.push((n, SummaryRow::Skipped(e.to_string())));
+                        summary.push((n, ReproductionStatus::Skipped(e.to_string())));
                         failed = true;
                     }
                 }
             }
             if summary.len() > 1 {
-                let rows: Vec<(&str, SummaryRow)> = summary.iter().map(|(n, r)| (n.name(), r.clone())).collect();
+                let rows: Vec<(&str, ReproductionStatus)> =
+                    summary.iter().map(|(n, r)| (n.name(), r.clone())).collect();
                 for line in summary_lines(&rows, started.elapsed().as_secs_f64()) {
                     println!("{line}");
                 }
@@ -345,23 +363,40 @@ pub fn main_with(cli: Cli) -> ExitCode {
             only,
             rerun,
             rerun_seed,
+            allow_dirty,
             report,
         } => {
             let mut sections = Vec::new();
             let mut broken = Vec::new();
-            let rerun = qdsega_runset::Rerun {
-                count: rerun,
-                seed: rerun_seed,
+            let rerun = match rerun_seed {
+                Some(seed) => Rerun { count: rerun, seed },
+                None => Rerun::drawn(rerun),
             };
+            if rerun.count > 0 && rerun.count != Rerun::ALL {
+                eprintln!(
+                    "verify: reruns drawn with seed {} (repeat this draw with --rerun-seed {})",
+                    rerun.seed, rerun.seed
+                );
+            }
+            let opts = VerifyOptions { rerun, allow_dirty };
             for n in REPRODUCTIONS
                 .iter()
                 .filter(|n| only.is_empty() || only.iter().any(|o| o == n.name()))
             {
-                let (verified, reran) = n.verify_rerun(&dir, rerun);
-                if !reran.is_empty() {
-                    eprintln!("{}: reran {}: records identical", n.name(), reran.join(", "));
+                let v = n.verify_with(&dir, &opts);
+                if let Some(p) = &v.provenance {
+                    eprintln!("{}: {}", n.name(), p.line());
+                    if let Some(w) = p.warning() {
+                        eprintln!("warning: {}: {w}", n.name());
+                    }
                 }
-                match verified {
+                for note in &v.notes {
+                    eprintln!("note: {}: {note}", n.name());
+                }
+                if !v.reran.is_empty() {
+                    eprintln!("{}: reran {}: records identical", n.name(), v.reran.join(", "));
+                }
+                match v.verified {
                     Verified::Claims(c) => sections.push(claims::Section {
                         name: n.name().to_owned(),
                         claims: Ok(c),
@@ -430,13 +465,11 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
                 .filter(|s| !found.iter().any(|(d, _)| *d == s.join(n.name())))
                 .map(|s| s.display().to_string())
                 .collect();
-            return Err(qdsega_runset::RunError::Merge(format!(
-                "{} of the {} directories given hold no shard of {}: {}",
-                without.len(),
-                shards.len(),
-                n.name(),
-                without.join(", ")
-            ))
+            return Err(MergeError::NotShards {
+                name: n.name().to_owned(),
+                given: shards.len(),
+                without,
+            }
             .into());
         }
         let claims = n.merge(&found, out)?;
@@ -449,9 +482,7 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
         ));
     }
     if lines.is_empty() {
-        return Err(
-            qdsega_runset::RunError::Merge("no shard manifest (shard.ron) in the directories given".into()).into(),
-        );
+        return Err(MergeError::NoShardManifest.into());
     }
     Ok(lines)
 }

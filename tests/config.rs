@@ -126,3 +126,39 @@ fn the_embedded_reachable_config_is_valid_and_equals_default() {
     assert_eq!(cfg.qdsega, hs.qdsega);
     assert_eq!(cfg.task.shaping, hs.task.shaping);
 }
+
+#[test]
+fn parse_errors_name_the_field_and_say_what_to_do() {
+    // CFG.R12: a malformed value names the dotted field it is the value of (found from the
+    // error's position in the file), says what is wrong in words and what to write instead;
+    // an unknown field is named with its block and the nearest known field, in a short
+    // message (at most a few of the block's fields, not all of them).
+    let cases: [(&str, &[&str]); 5] = [
+        (
+            "(qdsega:(ga:(population:99999999999999999999)))",
+            &["c.ron:1:", "`qdsega.ga.population`", "whole number"],
+        ),
+        ("(seeds:(first:-1))", &["c.ron:1:", "`seeds.first`", "whole number"]),
+        (
+            "(qdsega:(ga:(population:\"x\")))",
+            &["c.ron:1:", "`qdsega.ga.population`", "integer"],
+        ),
+        (
+            "(qdsega:(ga:(popul:3)))",
+            &["c.ron:1:", "`popul`", "`qdsega.ga`", "did you mean `population`"],
+        ),
+        (
+            "(\n  qdsega: (learning: (alpha: 0.5,, )),\n)",
+            &["c.ron:2:", "`qdsega.learning`"],
+        ),
+    ];
+    for (text, wanted) in cases {
+        let msg = config::parse_onto::<HandstandConfig>("c.ron", text, DEFAULT_CONFIG)
+            .unwrap_err()
+            .to_string();
+        for w in wanted {
+            assert!(msg.contains(w), "{text}: `{w}` not in: {msg}");
+        }
+        assert!(msg.chars().count() < 200, "{} characters: {msg}", msg.chars().count());
+    }
+}

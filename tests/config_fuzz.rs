@@ -126,15 +126,22 @@ fn raw_struct(msg: &str) -> bool {
     })
 }
 
-/// Loads the mutated text; on error checks the message; on success runs `after`.
+/// Loads the mutated text; on error checks the message; on success runs `after`, then the
+/// reproduction's own check of the config, its plan and its budget. A refusal (of the file
+/// or of the work) is then given to the command line, which must refuse it too and leave
+/// no output directory behind.
 fn check<T: DeserializeOwned + Validate>(
+    name: &str,
     preset: &str,
     edits: &[Edit],
     after: impl Fn(&T),
 ) -> Result<(), TestCaseError> {
     let text = apply(preset, edits);
-    match parse_onto::<T>("fuzzed.ron", &text, preset) {
-        Ok(cfg) => after(&cfg),
+    let refused = match parse_onto::<T>("fuzzed.ron", &text, preset) {
+        Ok(cfg) => {
+            after(&cfg);
+            false
+        }
         Err(e) => {
             let msg = e.to_string();
             prop_assert!(msg.starts_with("fuzzed.ron:"), "{msg}");
@@ -143,13 +150,50 @@ fn check<T: DeserializeOwned + Validate>(
             prop_assert!(msg.len() < 1500, "{} characters: {head}", msg.len());
             prop_assert!(!raw_struct(&msg), "{head}");
             match e {
-                ConfigError::Parse { .. } => prop_assert!(msg.contains("malformed config"), "{msg}"),
-                ConfigError::Range { error, .. } => {
-                    prop_assert!(!error.field.is_empty() && msg.contains("out of range"), "{msg}")
-                }
+                // A line of the file, or the field.
+                ConfigError::Parse { line, .. } => prop_assert!(
+                    msg.contains("malformed config")
+                        && ((line >= 1 && msg.starts_with(&format!("fuzzed.ron:{line}:"))) || msg.contains("field `")),
+                    "{msg}"
+                ),
+                ConfigError::Range { error, .. } => prop_assert!(
+                    !error.field.is_empty() && msg.contains(&error.field) && msg.contains("out of range"),
+                    "{msg}"
+                ),
                 ConfigError::Io(_) => prop_assert!(false, "no I/O here: {msg}"),
             }
+            true
         }
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("fuzzed.ron");
+    std::fs::write(&file, &text).unwrap();
+    let out = dir.path().join("out");
+    let entry = qdsega_harness::registry::find(name).unwrap();
+    let opts = qdsega_runset::RunOptions {
+        out: out.clone(),
+        config: Some(file.clone()),
+        quiet: true,
+        ..Default::default()
+    };
+    let refused = refused || entry.check(&opts).is_err();
+    prop_assert!(!out.exists(), "checking the config created {}", out.display());
+    if refused {
+        use clap::Parser;
+        let cli = qdsega_harness::cli::Cli::try_parse_from([
+            "qdsega",
+            "reproduce",
+            name,
+            "-q",
+            "--config",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .unwrap();
+        let code = qdsega_harness::cli::main_with(cli);
+        prop_assert!(code != std::process::ExitCode::SUCCESS, "a refused config ran");
+        prop_assert!(!out.exists(), "a refused run left {}", out.display());
     }
     Ok(())
 }
@@ -165,6 +209,7 @@ fn touch(plan: &dyn qdsega_runset::Plan) {
 
 fn handstand(e: &[Edit]) -> Result<(), TestCaseError> {
     check::<qdsega_harness::reproductions::handstand::HandstandConfig>(
+        "handstand",
         qdsega_harness::reproductions::handstand::DEFAULT_CONFIG,
         e,
         |cfg| {
@@ -176,6 +221,7 @@ fn handstand(e: &[Edit]) -> Result<(), TestCaseError> {
 
 fn bodyimage(e: &[Edit]) -> Result<(), TestCaseError> {
     check::<qdsega_harness::reproductions::bodyimage::BodyImageConfig>(
+        "bodyimage",
         qdsega_harness::reproductions::bodyimage::DEFAULT_CONFIG,
         e,
         |cfg| {
@@ -187,6 +233,7 @@ fn bodyimage(e: &[Edit]) -> Result<(), TestCaseError> {
 
 fn reachable(e: &[Edit]) -> Result<(), TestCaseError> {
     check::<qdsega_harness::reproductions::reachable::ReachableConfig>(
+        "reachable",
         qdsega_harness::reproductions::reachable::DEFAULT_CONFIG,
         e,
         |cfg| {
@@ -202,6 +249,7 @@ fn reachable(e: &[Edit]) -> Result<(), TestCaseError> {
 
 fn snake(e: &[Edit]) -> Result<(), TestCaseError> {
     check::<qdsega_harness::reproductions::snake::SnakeConfig>(
+        "snake",
         qdsega_harness::reproductions::snake::DEFAULT_CONFIG,
         e,
         |cfg| {
@@ -213,6 +261,7 @@ fn snake(e: &[Edit]) -> Result<(), TestCaseError> {
 
 fn study(e: &[Edit]) -> Result<(), TestCaseError> {
     check::<qdsega_harness::reproductions::study::StudyConfig>(
+        "study",
         qdsega_harness::reproductions::study::DEFAULT_CONFIG,
         e,
         |cfg| {

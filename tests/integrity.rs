@@ -157,7 +157,8 @@ type ManifestEdit = Box<dyn Fn(&mut qdsega_runset::Manifest)>;
 #[test]
 fn verify_checks_the_manifest_against_the_run_set() {
     // VER.R3: a manifest that claims another reproduction, another number of runs, or that
-    // leaves an output out (hashes of the files it lists all correct) is refused.
+    // leaves out an output the writers write (hashes of the files it lists all correct) is
+    // refused.
     let root = tempfile::tempdir().unwrap();
     let dir = finished(root.path());
     let text = std::fs::read_to_string(dir.join("run.ron")).unwrap();
@@ -363,7 +364,7 @@ fn a_partial_config_keeps_the_preset_everywhere() {
 fn reproduce_all_prints_a_summary() {
     // RUN.R10 (failure 11): the summary of several reproductions lists each one's time and
     // claims and the total.
-    use qdsega_harness::cli::SummaryRow::Done;
+    use qdsega_harness::cli::ReproductionStatus::Done;
     let lines = qdsega_harness::cli::summary_lines(
         &[
             (
@@ -519,9 +520,12 @@ fn the_manifest_names_the_build_not_the_directory() {
 
 /// `verify --rerun` of reproduction `name` under `root`.
 fn verify_rerun(name: &str, root: &Path, count: usize) -> (Verified, Vec<String>) {
-    qdsega_harness::registry::find(name)
-        .unwrap()
-        .verify_rerun(root, qdsega_runset::Rerun { count, seed: Some(7) })
+    let opts = qdsega_runset::VerifyOptions {
+        rerun: qdsega_runset::Rerun { count, seed: 7 },
+        allow_dirty: true,
+    };
+    let v = qdsega_harness::registry::find(name).unwrap().verify_with(root, &opts);
+    (v.verified, v.reran)
 }
 
 #[test]
@@ -605,14 +609,14 @@ fn verify_exits_3_on_tampered_figure_data_and_checks_one_reproduction_alone() {
     let root = tempfile::tempdir().unwrap();
     let dir = finished(root.path());
     let r = root.path().to_str().unwrap();
-    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand", "--rerun", "3"]);
+    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand", "--rerun", "3", "--allow-dirty"]);
     assert!(code == 0 || code == 1, "{code}: {err}");
     assert!(err.contains("reran run 0"), "{err}");
     let (code, _, _) = qdsega(&["verify", r]);
     assert_eq!(code, 3, "the others are missing");
     rewrite(&dir.join("generations.csv"), |t| t.replacen("\n3,", "\n3,1", 1));
     rehash(&dir, "generations.csv");
-    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand", "--rerun", "3"]);
+    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand", "--rerun", "3", "--allow-dirty"]);
     assert_eq!(code, 3, "{err}");
     assert!(err.contains("generations.csv: line "), "{err}");
 }
@@ -696,8 +700,9 @@ fn absurd_resolutions_and_sizes_are_refused_naming_the_field() {
 fn messages_are_short_plain_and_never_block() {
     // CFG.R11 (issue 20, item 6): a 5 MB bad value is not echoed whole; a byte-order mark
     // is read past; a seed range reads as seeds, not as `SeedRange { … }`; the memory
-    // refusal names no field a reproduction may lack; a FIFO given as a config is refused
-    // at once instead of blocking.
+    // refusal names no field unless it found the one that drives it, and suggests --jobs K
+    // only where K runs at once fit; a FIFO given as a config is refused at once instead
+    // of blocking.
     let root = tempfile::tempdir().unwrap();
     let huge = format!("(literal: \"{}\")", "x".repeat(5_000_000));
     let e = reproduce("study", &options(&huge, root.path()))
@@ -721,16 +726,22 @@ fn messages_are_short_plain_and_never_block() {
     .to_string();
     assert!(e.contains("heldout_seeds") && !e.contains("SeedRange"), "{e}");
     assert!(e.contains("seeds 3..8"), "{e}");
-    let too_big = qdsega_runset::RunError::TooBig {
-        need_gib: 100.0,
-        have_gib: 1.0,
-        threads: 2,
-    }
-    .to_string();
+    let too_big = |fits| {
+        qdsega_runset::RunError::TooBig {
+            need_gib: 100.0,
+            have_gib: 1.0,
+            threads: 2,
+            fits,
+            driver: None,
+        }
+        .to_string()
+    };
     assert!(
-        !too_big.contains("population") && too_big.contains("--jobs"),
-        "{too_big}"
+        !too_big(1).contains("population") && too_big(1).contains("--jobs 1"),
+        "{}",
+        too_big(1)
     );
+    assert!(!too_big(0).contains("--jobs"), "{}", too_big(0));
     let fifo = root.path().join("fifo.ron");
     let made = Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success());
     if made {
@@ -847,5 +858,345 @@ fn committed_figures_keep_their_legends_off_the_data() {
             ys.iter().all(|&y| y < top),
             "{file}: legend at y {ys:?}, the plot starts at {top}"
         );
+    }
+}
+
+// ---- Forgers, provenance, leftovers and messages ----
+
+/// `run.ron` of `dir` with every `dirty: true` made `dirty: false`: results as a clean
+/// build would have written them, so that these tests do not depend on the state of the
+/// checkout they are built from.
+fn clean(dir: &Path) {
+    rewrite(&dir.join("run.ron"), |t| t.replace("dirty: true", "dirty: false"));
+}
+
+/// The runs a verify reran, as its stderr lists them (`reran run 0 (…), run 3 (…)`).
+fn reran(stderr: &str) -> String {
+    stderr
+        .lines()
+        .find_map(|l| l.split_once("reran ").map(|(_, r)| r.to_owned()))
+        .unwrap_or_default()
+}
+
+/// The seed a verify says it drew its reruns with (`--rerun-seed S`).
+fn drawn_seed(stderr: &str) -> Option<u64> {
+    let at = stderr.find("--rerun-seed ")?;
+    stderr[at + "--rerun-seed ".len()..]
+        .split(|c: char| !c.is_ascii_digit())
+        .next()?
+        .parse()
+        .ok()
+}
+
+#[test]
+fn verify_rerun_all_catches_a_forged_record_of_any_run() {
+    // VER.R7: a record forged in a shard (run 1, not the figure run; every output merged
+    // from it, so every hash and every re-derived file agrees) survives a draw that misses
+    // it, and is caught by `--rerun all`, which re-executes every run.
+    let root = tempfile::tempdir().unwrap();
+    let mut opts = options(SMALL, &root.path().join("shard"));
+    opts.shard = Some((1, 1));
+    reproduce("handstand", &opts).unwrap();
+    let sdir = root.path().join("shard/handstand");
+    let rec = sdir.join("work/runs/00001.ron");
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let forged = text.replacen("lens_checks: ", "lens_checks: 1", 1);
+    assert_ne!(forged, text);
+    std::fs::write(&rec, &forged).unwrap();
+    let sm_path = sdir.join("shard.ron");
+    let sm_text = std::fs::read_to_string(&sm_path).unwrap();
+    let old_sha = qdsega_runset::sha256_hex(text.as_bytes());
+    std::fs::write(
+        &sm_path,
+        sm_text.replace(&old_sha, &qdsega_runset::sha256_hex(forged.as_bytes())),
+    )
+    .unwrap();
+    let merged = root.path().join("merged");
+    qdsega_harness::cli::merge(&merged, &[root.path().join("shard")]).unwrap();
+    clean(&merged.join("handstand"));
+    let m = merged.to_str().unwrap();
+    let (code, _, err) = qdsega(&["verify", m, "--only", "handstand", "--rerun", "1"]);
+    assert!(code == 0 || code == 1, "the figure run alone: {code}: {err}");
+    let (code, _, err) = qdsega(&["verify", m, "--only", "handstand", "--rerun", "all"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("records.txt.gz: line 3") && err.contains("rerunning run 1"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_rerun_draw_is_seeded_from_entropy_not_from_the_files() {
+    // VER.R8: without --rerun-seed the draw's seed comes from the operating system and is
+    // printed; two verifies of the same files draw different seeds; --rerun-seed S repeats
+    // a draw exactly, also after an unhashed field of run.ron (wall_seconds) was changed;
+    // two seeds that pick different runs (by the same seeded draw) pick them from the
+    // command line too.
+    let root = tempfile::tempdir().unwrap();
+    let many = SMALL.replace("count: 2", "count: 8");
+    reproduce("handstand", &options(&many, root.path())).unwrap();
+    let dir = root.path().join("handstand");
+    clean(&dir);
+    let r = root.path().to_str().unwrap();
+    let verify = |extra: &[&str]| {
+        let mut args = vec!["verify", r, "--only", "handstand", "--rerun", "3"];
+        args.extend_from_slice(extra);
+        let (code, _, err) = qdsega(&args);
+        assert!(code == 0 || code == 1, "{code}: {err}");
+        err
+    };
+    let first = verify(&[]);
+    let second = verify(&[]);
+    let (s1, s2) = (drawn_seed(&first), drawn_seed(&second));
+    assert!(s1.is_some() && s2.is_some(), "no seed printed:\n{first}\n{second}");
+    assert_ne!(s1, s2, "two draws from the operating system gave one seed");
+    let s1 = s1.unwrap().to_string();
+    assert_eq!(reran(&verify(&["--rerun-seed", &s1])), reran(&first));
+    rewrite(&dir.join("run.ron"), |t| {
+        let at = t.find("wall_seconds: ").unwrap() + "wall_seconds: ".len();
+        format!("{}9{}", &t[..at], &t[at..])
+    });
+    assert_eq!(reran(&verify(&["--rerun-seed", &s1])), reran(&first));
+    // Two seeds whose draws differ (the draw is a function of the seed alone).
+    let cfg: qdsega_harness::reproductions::handstand::HandstandConfig =
+        qdsega_runset::config::parse_onto("m", &many, qdsega_harness::reproductions::handstand::DEFAULT_CONFIG)
+            .unwrap();
+    let plan = qdsega_harness::reproductions::handstand::HandstandPlan::new(cfg);
+    let order = qdsega_runset::order(&plan).unwrap();
+    let b = (2..100u64)
+        .find(|&s| qdsega_runset::rerun_picks(&order, 3, s) != qdsega_runset::rerun_picks(&order, 3, 1))
+        .unwrap();
+    assert_ne!(
+        reran(&verify(&["--rerun-seed", "1"])),
+        reran(&verify(&["--rerun-seed", &b.to_string()]))
+    );
+}
+
+#[test]
+fn verify_reports_provenance_and_refuses_dirty_results() {
+    // VER.R9: verify prints the manifest's commit, dirty flag and host beside the binary's
+    // and warns when they differ; results made by a dirty build exit 3 naming
+    // --allow-dirty, which lets them through.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    clean(&dir);
+    let forged_commit = "0123456789abcdef0123456789abcdef01234567";
+    rewrite(&dir.join("run.ron"), |t| {
+        let t = match t.find("commit: ") {
+            Some(at) => {
+                let end = at + t[at..].find('\n').unwrap();
+                format!("{}commit: Some(\"{forged_commit}\"),{}", &t[..at], &t[end..])
+            }
+            None => t,
+        };
+        let at = t.find("host: \"").unwrap();
+        let end = at + t[at..].find('\n').unwrap();
+        format!("{}host: \"elsewhere\",{}", &t[..at], &t[end..])
+    });
+    let r = root.path().to_str().unwrap();
+    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand"]);
+    assert!(code == 0 || code == 1, "{code}: {err}");
+    assert!(
+        err.contains("0123456789ab") && err.contains("elsewhere") && err.contains("warning"),
+        "{err}"
+    );
+    assert!(err.contains(&qdsega_runset::host_name()), "{err}");
+    if let Some(mine) = qdsega_runset::build_commit() {
+        assert!(err.contains(&mine[..12]), "{err}");
+    }
+    rewrite(&dir.join("run.ron"), |t| t.replace("dirty: false", "dirty: true"));
+    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("dirty") && err.contains("--allow-dirty"), "{err}");
+    let (code, _, err) = qdsega(&["verify", r, "--only", "handstand", "--allow-dirty"]);
+    assert!(code == 0 || code == 1, "{code}: {err}");
+}
+
+/// The text of `run.ron`'s `shards: [ … ]` field, if it has one.
+fn shards_field(text: &str) -> Option<&str> {
+    let at = text.find("\n    shards: [")?;
+    let end = at + 1 + text[at + 1..].find("\n    ],")? + "\n    ],".len();
+    Some(&text[at..end])
+}
+
+#[test]
+fn a_merged_manifest_keeps_where_each_shard_ran() {
+    // VER.R10: a merge of two shards records each shard's commit, dirty flag, host, start,
+    // end and wall time in run.ron; verify refuses shards of two commits (exit 3) and
+    // verifies a manifest without the field (older results), noting that where its shards
+    // ran is unknown.
+    let root = tempfile::tempdir().unwrap();
+    let parts = common::shards("handstand", root.path(), 2, SMALL);
+    let merged = root.path().join("merged");
+    qdsega_harness::cli::merge(&merged, &parts).unwrap();
+    let dir = merged.join("handstand");
+    clean(&dir);
+    let text = std::fs::read_to_string(dir.join("run.ron")).unwrap();
+    let field = shards_field(&text).unwrap_or_else(|| panic!("no shards in\n{text}"));
+    for key in [
+        "shard: ",
+        "commit: ",
+        "dirty: ",
+        "host: ",
+        "started: ",
+        "finished: ",
+        "wall_seconds: ",
+    ] {
+        assert_eq!(field.matches(key).count(), 2, "{key}: {field}");
+    }
+    let m = merged.to_str().unwrap();
+    let (code, _, err) = qdsega(&["verify", m, "--only", "handstand"]);
+    assert!(code == 0 || code == 1, "{code}: {err}");
+    // The second shard said to have run on another commit.
+    let at = text.rfind("commit: ").unwrap();
+    let end = at + text[at..].find('\n').unwrap();
+    let forged = format!(
+        "{}commit: Some(\"ffffffffffffffffffffffffffffffffffffffff\"),{}",
+        &text[..at],
+        &text[end..]
+    );
+    std::fs::write(dir.join("run.ron"), &forged).unwrap();
+    let (code, _, err) = qdsega(&["verify", m, "--only", "handstand"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("ffffffffffff") && err.contains("commit"), "{err}");
+    // Without the field, as older manifests are.
+    std::fs::write(dir.join("run.ron"), text.replace(field, "")).unwrap();
+    let (code, _, err) = qdsega(&["verify", m, "--only", "handstand"]);
+    assert!(code == 0 || code == 1, "{code}: {err}");
+    assert!(err.contains("shard") && err.contains("unknown"), "{err}");
+}
+
+#[test]
+fn verify_judges_only_the_listed_outputs() {
+    // VER.R11: a file of the user's in a results directory (not among the outputs the
+    // manifest lists and the writers write) is ignored, and verify says so naming it.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    clean(&dir);
+    std::fs::write(dir.join("my-notes.txt"), "what I saw").unwrap();
+    assert!(matches!(verify("handstand", root.path()), Verified::Claims(_)));
+    let (code, _, err) = qdsega(&["verify", root.path().to_str().unwrap(), "--only", "handstand"]);
+    assert!(code == 0 || code == 1, "{code}: {err}");
+    assert!(err.contains("my-notes.txt") && err.contains("ignored"), "{err}");
+}
+
+#[test]
+fn a_refused_run_leaves_no_out_directory() {
+    // BAD.R8: a run refused for its config or for its memory creates no --out directory
+    // (nor any parent of it); an --out that cannot be created is named as --out.
+    let root = tempfile::tempdir().unwrap();
+    let cfg = |name: &str, text: &str| {
+        let p = root.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_owned()
+    };
+    let bad = cfg("bad.ron", "(qdsega: (ga: (population: -1)))");
+    let big = cfg("big.ron", "(qdsega: (ga: (population: 100000000000)))");
+    for (i, c) in [bad, big].iter().enumerate() {
+        let out = root.path().join(format!("new{i}/deeper"));
+        let (code, _, err) = qdsega(&[
+            "reproduce",
+            "handstand",
+            "--config",
+            c,
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ]);
+        assert_eq!(code, 1, "{err}");
+        assert!(
+            !root.path().join(format!("new{i}")).exists(),
+            "{c}: --out was left behind"
+        );
+    }
+    let file = root.path().join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let out = file.join("sub");
+    let (code, _, err) = qdsega(&["reproduce", "reachable", "--out", out.to_str().unwrap(), "-q"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("--out"), "{err}");
+}
+
+#[test]
+fn budget_refusals_name_the_field_that_drives_them() {
+    // BAD.R9: work refused for its memory names the config field that drives the estimate,
+    // with the file's line, and suggests --jobs only where fewer runs at once would fit
+    // (never at --jobs 1); work refused for its time (a million seeds) names its field too.
+    let root = tempfile::tempdir().unwrap();
+    let p = root.path().join("big.ron");
+    std::fs::write(&p, "(\n  qdsega: (ga: (population: 100000000000)),\n)").unwrap();
+    let out = root.path().join("out");
+    let (code, _, err) = qdsega(&[
+        "reproduce",
+        "handstand",
+        "--jobs",
+        "1",
+        "-q",
+        "--config",
+        p.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("qdsega.ga.population") && err.contains("big.ron:2"),
+        "{err}"
+    );
+    assert!(!err.contains("--jobs"), "{err}");
+    let e = reproduce(
+        "handstand",
+        &options("(seeds: (first: 1, count: 1000000))", &root.path().join("t")),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("--allow-long") && e.contains("`seeds.count` = 1000000"),
+        "{e}"
+    );
+}
+
+#[test]
+fn merging_shards_of_two_configs_names_the_field_that_differs() {
+    // RUN.R19: shards of two configs are refused naming the field where the configs differ.
+    let root = tempfile::tempdir().unwrap();
+    let a = common::shards("handstand", &root.path().join("a"), 2, SMALL);
+    let b = common::shards(
+        "handstand",
+        &root.path().join("b"),
+        2,
+        &SMALL.replace("count: 2", "count: 3"),
+    );
+    let e = qdsega_harness::cli::merge(&root.path().join("m"), &[a[0].clone(), b[1].clone()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("another config") && e.contains("seeds.count"), "{e}");
+}
+
+#[test]
+fn a_records_mismatch_shows_the_differing_line_of_text() {
+    // VER.R12: records.txt.gz whose text differs from what the records re-derive (a line
+    // with a space added, recompressed, its hash recomputed) is reported with the line of
+    // text, not with compressed bytes.
+    let root = tempfile::tempdir().unwrap();
+    let dir = finished(root.path());
+    let gz = std::fs::read(dir.join("records.txt.gz")).unwrap();
+    let text = qdsega_runset::manifest::gunzip(&gz, &dir.join("records.txt.gz")).unwrap();
+    let forged = text.replacen("(generation:1,", "(generation: 1,", 1);
+    assert_ne!(forged, text);
+    std::fs::write(
+        dir.join("records.txt.gz"),
+        qdsega_runset::manifest::gzip(&forged).unwrap(),
+    )
+    .unwrap();
+    rehash(&dir, "records.txt.gz");
+    match verify("handstand", root.path()) {
+        Verified::Broken(w) => {
+            assert!(
+                w.contains("records.txt.gz: line 2") && w.contains("generation: 1"),
+                "{w}"
+            );
+            assert!(!w.contains('\u{fffd}'), "{w}");
+        }
+        Verified::Claims(_) => panic!("a changed records file verified"),
     }
 }

@@ -19,7 +19,7 @@ pub enum ConfigError {
     #[error("cannot read config: {0}")]
     Io(#[from] qdsega::io::IoError),
     /// The file is not valid RON for this configuration.
-    #[error("{path}:{line}:{column}: malformed config: {message}")]
+    #[error("{}: malformed config: {message}", place(path, *line, *column))]
     Parse {
         /// The file.
         path: String,
@@ -42,20 +42,156 @@ pub enum ConfigError {
     },
 }
 
-/// The parser's message, in plainer words where RON's is misleading: a fraction where a
-/// whole number is expected stops the integer parser at the `.`, which RON reports as a
-/// missing comma.
-fn explain(text: &str, line: usize, column: usize, message: String) -> String {
+/// `path:line:column`, without the parts that are unknown (0).
+fn place(path: &str, line: usize, column: usize) -> String {
+    match (line, column) {
+        (0, _) => path.to_owned(),
+        (l, 0) => format!("{path}:{l}"),
+        (l, c) => format!("{path}:{l}:{c}"),
+    }
+}
+
+/// The number that ends just before character `end` of `chars` (or starts there).
+fn number_near(chars: &[char], end: usize) -> String {
+    let num = |c: &char| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '+' | '_');
+    let end = end.min(chars.len());
+    let start = (0..end).rev().take_while(|&j| num(&chars[j])).last().unwrap_or(end);
+    let stop = (end..chars.len())
+        .take_while(|&j| num(&chars[j]))
+        .last()
+        .map_or(end, |j| j + 1);
+    chars[start..stop].iter().collect()
+}
+
+/// The value that starts at character `at` of `chars` (a token, or a quoted string), short
+/// and quoted.
+fn token_at(chars: &[char], at: usize) -> String {
+    let rest = &chars[at.min(chars.len())..];
+    let len = match rest.first() {
+        Some('"') => rest
+            .iter()
+            .skip(1)
+            .position(|&c| c == '"')
+            .map_or(rest.len(), |p| p + 2),
+        _ => rest
+            .iter()
+            .position(|c| c.is_whitespace() || matches!(c, ',' | ')' | ']' | '}'))
+            .unwrap_or(rest.len()),
+    };
+    let t: String = rest[..len.max(1).min(rest.len())].iter().collect();
+    if t.trim().is_empty() {
+        return "the end of the line".to_owned();
+    }
+    format!("`{}`", clip(&t, 24))
+}
+
+/// Of `names`, the one `found` most likely misspells: one that contains it or that it
+/// contains, else the nearest by edit distance (if near at all).
+fn nearest<'a>(found: &str, names: &[&'a str]) -> Option<&'a str> {
+    fn distance(a: &str, b: &str) -> usize {
+        let b: Vec<char> = b.chars().collect();
+        let mut row: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.chars().enumerate() {
+            let mut prev = row[0];
+            row[0] = i + 1;
+            for (j, &cb) in b.iter().enumerate() {
+                let cur = row[j + 1];
+                row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+                prev = cur;
+            }
+        }
+        row[b.len()]
+    }
+    let (f, n) = (found.to_lowercase(), found.chars().count());
+    names
+        .iter()
+        .map(|&c| {
+            let contains = !f.is_empty() && (c.contains(f.as_str()) || f.contains(c));
+            (!contains, distance(&f, c), c)
+        })
+        .filter(|&(far, d, _)| !far || d <= (n / 2).max(2))
+        .min()
+        .map(|(_, _, c)| c)
+}
+
+/// `names` as `a, b, c and N more`.
+fn some_of(names: &[&str]) -> String {
+    let shown: Vec<&str> = names.iter().take(3).copied().collect();
+    match names.len() {
+        n if n > 3 => format!("{} and {} more", shown.join(", "), n - 3),
+        _ => shown.join(", "),
+    }
+}
+
+/// The parser's error at `line` and `column` of `text`, in words that say which field, what
+/// is wrong and what to write instead. The field comes from the error's position in the
+/// text ([`crate::ronfields::field_at`]).
+fn explain(text: &str, line: usize, column: usize, code: &ron::Error) -> String {
+    use ron::Error as E;
+    let at = crate::ronfields::field_at(text, line, column);
     let chars: Vec<char> = text.lines().nth(line.saturating_sub(1)).unwrap_or("").chars().collect();
     let i = column.saturating_sub(1);
+    let place = match (&at.field(), at.in_field()) {
+        (Some(f), true) => format!("field `{f}`: "),
+        (Some(b), false) => format!("in `{b}`: "),
+        (None, _) => String::new(),
+    };
     let digit = |j: usize| chars.get(j).is_some_and(|c| c.is_ascii_digit());
     if chars.get(i) == Some(&'.') && i > 0 && digit(i - 1) && digit(i + 1) {
-        let start = (0..i).rev().take_while(|&j| digit(j)).last().unwrap_or(i);
-        let end = (i + 1..chars.len()).take_while(|&j| digit(j)).last().unwrap_or(i);
-        let number: String = chars[start..=end].iter().collect();
-        format!("a whole number is expected here, found the fraction {number}")
-    } else {
-        message
+        // A fraction where a whole number is expected stops the integer parser at the `.`,
+        // which RON reports as a missing comma.
+        return format!(
+            "{place}a whole number is expected here, found the fraction {}",
+            number_near(&chars, i)
+        );
+    }
+    match code {
+        E::IntegerOutOfBounds => format!(
+            "{place}{} is not a whole number this field can hold (negative, or too large); give one in its range",
+            clip(&number_near(&chars, i), 30)
+        ),
+        E::ExpectedInteger => format!(
+            "{place}expected an integer (a whole number, e.g. 20), found {}",
+            token_at(&chars, i)
+        ),
+        E::ExpectedFloat => format!("{place}expected a number (e.g. 0.5), found {}", token_at(&chars, i)),
+        E::ExpectedBoolean => format!("{place}expected true or false, found {}", token_at(&chars, i)),
+        E::ExpectedString => format!(
+            "{place}expected a string in double quotes, found {}",
+            token_at(&chars, i)
+        ),
+        E::NoSuchStructField { expected, found, .. } => {
+            let block = at
+                .block()
+                .map_or("at the top level".to_owned(), |b| format!("in `{b}`"));
+            let hint = nearest(found, expected).map_or(String::new(), |n| format!(": did you mean `{n}`?"));
+            format!(
+                "unknown field `{}` {block}{hint} (its fields: {}; the built-in config shows them all)",
+                clip(found, 40),
+                some_of(expected)
+            )
+        }
+        E::NoSuchEnumVariant { expected, found, .. } => {
+            let hint = nearest(found, expected).map_or(String::new(), |n| format!("did you mean `{n}`? "));
+            format!(
+                "{place}unknown variant `{}`; {hint}(one of: {})",
+                clip(found, 40),
+                some_of(expected)
+            )
+        }
+        E::MissingStructField { field, .. } => {
+            let block = at.field().map_or(String::new(), |b| format!("{b}."));
+            format!("field `{block}{field}` is missing: give it a value")
+        }
+        E::DuplicateStructField { field, .. } => {
+            let block = at.block().map_or(String::new(), |b| format!("{b}."));
+            format!("field `{block}{field}` is given twice: keep one")
+        }
+        E::ExpectedComma => format!(
+            "{place}expected `,` or a closing bracket here, found {}",
+            token_at(&chars, i)
+        ),
+        other => format!("{place}{other}"),
     }
 }
 
@@ -70,8 +206,20 @@ fn parse_error(path: &str, text: &str, e: ron::error::SpannedError) -> ConfigErr
         path: path.to_owned(),
         line,
         column,
-        message: clip(&explain(text, line, column, e.code.to_string()), 200),
+        message: clip(&explain(text, line, column, &e.code), 200),
     }
+}
+
+/// The 1-based line and column (in characters) of byte `at` of `text`.
+fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
 }
 
 /// Parses `text` (from `path`, used in messages) as a `T` and validates it.
@@ -101,17 +249,31 @@ pub fn parse_onto<T: DeserializeOwned + Validate>(path: &str, text: &str, preset
     let text = without_bom(text);
     // The file alone: its own syntax, field names and types.
     let _: T = ron::from_str(text).map_err(|e| parse_error(path, text, e))?;
-    let merged = crate::ronmerge::merge(preset, text).map_err(|e| ConfigError::Parse {
-        path: path.to_owned(),
-        line: 0,
-        column: 0,
-        message: e.to_string(),
+    let merged = crate::ronmerge::merge(preset, text).map_err(|e| {
+        // Where in the file (the preset is ours and merges).
+        let (line, column) = if e.over { line_column(text, e.at) } else { (0, 0) };
+        let place = crate::ronfields::field_at(text, line, column)
+            .field()
+            .map_or(String::new(), |f| format!("in `{f}`: "));
+        ConfigError::Parse {
+            path: path.to_owned(),
+            line,
+            column,
+            message: clip(&format!("{place}cannot merge it onto the preset: {}", e.what), 200),
+        }
     })?;
-    let value: T = ron::from_str(&merged).map_err(|e| ConfigError::Parse {
-        path: path.to_owned(),
-        line: 0,
-        column: 0,
-        message: format!("merged onto the preset: {}", e.code),
+    // Each text alone parsed; a value that does not fit where it lands in the preset is
+    // named by its field in the merged text.
+    let value: T = ron::from_str(&merged).map_err(|e| {
+        let field = crate::ronfields::field_at(&merged, e.position.line, e.position.col).field();
+        let line = field.as_deref().map_or(0, |f| line_of_field(text, f));
+        let place = field.map_or(String::new(), |f| format!("field `{f}`: "));
+        ConfigError::Parse {
+            path: path.to_owned(),
+            line,
+            column: 0,
+            message: clip(&format!("{place}merged onto the preset: {}", e.code), 200),
+        }
     })?;
     value.validate().map_err(|error| ConfigError::Range {
         path: path.to_owned(),

@@ -75,8 +75,31 @@ pub enum RunError {
         /// The lock file.
         lock: PathBuf,
     },
+    /// The lock file does not say who holds it (`PID HOST`), and it is too young to be
+    /// taken over ([`crate::lock`]).
+    #[error("{lock}: a corrupt lock file (it holds `{text}`, not `PID HOST`); it is taken over once it is {} old (it is {age} old): remove it now if no run is writing into its directory", crate::lock::age_text(crate::lock::CORRUPT_LOCK_AGE))]
+    LockCorrupt {
+        /// The lock file.
+        lock: PathBuf,
+        /// What it holds (clipped).
+        text: String,
+        /// Its age, in words.
+        age: String,
+    },
+    /// Writers kept replacing the lock while this one tried to take it.
+    #[error("{lock}: the lock changed hands while this run tried to take it; try again")]
+    LockContested {
+        /// The lock file.
+        lock: PathBuf,
+    },
+    /// The lock no longer names this run: another writer took the directory over.
+    #[error("{lock} no longer names this run (another writer took the directory over); these results were not finished: run again when that writer is done")]
+    LockLost {
+        /// The lock file.
+        lock: PathBuf,
+    },
     /// Partial results of another config are in the way of `--resume`.
-    #[error("{dir} holds partial results of another config (SHA-256 {theirs}, this run {ours}); resume with the same config and seeds, or run without --resume to start over")]
+    #[error("{dir} holds partial results of another config{} (SHA-256 {theirs}, this run {ours}); resume with the same config and seeds, or run without --resume to start over", fields_text(.fields))]
     ConfigMismatch {
         /// The work directory.
         dir: PathBuf,
@@ -84,6 +107,9 @@ pub enum RunError {
         theirs: String,
         /// This run's config hash.
         ours: String,
+        /// The fields where the two configs differ (empty where the other config's text is
+        /// not kept).
+        fields: Vec<String>,
     },
     /// `--resume --shard` into a directory that holds finished results.
     #[error("{dir} holds finished results (run.ron); a shard does not resume into them: give the shard its own --out, or run without --resume to start over")]
@@ -93,9 +119,10 @@ pub enum RunError {
     },
     /// A shard set that cannot be merged.
     #[error("cannot merge: {0}")]
-    Merge(String),
+    Merge(Box<crate::merge::MergeError>),
     /// The runs cannot fit in memory.
-    #[error("the work cannot fit: about {need_gib:.1} GiB for {threads} runs at once, {have_gib:.1} GiB available; make the runs smaller (see the config's sizes), or run fewer at once (--jobs)")]
+    #[error("the work cannot fit in memory: about {} for {threads} run(s) at once, {} available; {}",
+        crate::budget::gib(*.need_gib), crate::budget::gib(*.have_gib), crate::budget::memory_advice(.driver, *.fits, *.threads))]
     TooBig {
         /// Estimated need, GiB.
         need_gib: f64,
@@ -103,9 +130,14 @@ pub enum RunError {
         have_gib: f64,
         /// Runs at once.
         threads: usize,
+        /// The most runs at once that would fit (0: not even one).
+        fits: usize,
+        /// The config field that drives the estimate, in words ([`crate::budget`]).
+        driver: Option<String>,
     },
     /// The work's estimate exceeds the limit of long work.
-    #[error("the work would take roughly {estimate} ({runs} runs on {threads} threads), more than the 24-hour limit; make it smaller, split it with --shard K/N, or give --allow-long to run it anyway")]
+    #[error("the work would take roughly {estimate} ({runs} runs on {threads} threads), more than the 24-hour limit; {}",
+        crate::budget::time_advice(.driver))]
     TooLong {
         /// The estimate, in words.
         estimate: String,
@@ -113,8 +145,80 @@ pub enum RunError {
         runs: usize,
         /// Threads.
         threads: usize,
+        /// The config field that drives the estimate, in words ([`crate::budget`]).
+        driver: Option<String>,
     },
     /// A `--shard` argument out of range.
     #[error("--shard {0}: write K/N with 1 <= K <= N, e.g. 3/8")]
     Shard(String),
+    /// `--seed` or `--seeds` given to a reproduction whose seeds its config fixes.
+    #[error("{whose} seeds are pre-registered in its config ({fields}); --seed and --seeds do not apply")]
+    SeedsPreRegistered {
+        /// Whose seeds.
+        whose: String,
+        /// The config's fields that hold them.
+        fields: String,
+    },
+    /// `--out` names something that is not a directory.
+    #[error("--out {out}: exists and is not a directory; give a directory (it is created if missing)")]
+    OutNotDir {
+        /// The output root.
+        out: PathBuf,
+    },
+    /// `--out` cannot be created.
+    #[error("--out {out}: cannot be created ({source}); give a directory that exists or can be created")]
+    OutUncreatable {
+        /// The output root.
+        out: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A run's record could not be run, stored or read back.
+    #[error(transparent)]
+    Record(#[from] crate::plan::RecordError),
+    /// An output could not be written.
+    #[error(transparent)]
+    Sink(#[from] crate::sink::SinkError),
+    /// A file of the run-set machinery (manifest, records file) could not be written or
+    /// read.
+    #[error(transparent)]
+    File(#[from] crate::manifest::FileError),
 }
+
+/// `: they differ in `a`, `b``, or nothing.
+pub(crate) fn fields_text(fields: &[String]) -> String {
+    if fields.is_empty() {
+        return String::new();
+    }
+    let shown: Vec<String> = fields.iter().take(4).map(|f| format!("`{f}`")).collect();
+    let more = fields.len().saturating_sub(4);
+    let more = if more > 0 {
+        format!(" and {more} more")
+    } else {
+        String::new()
+    };
+    format!(": they differ in {}{more}", shown.join(", "))
+}
+
+/// The error kinds of the run-set machinery, each a [`ReproError`] through [`RunError`].
+macro_rules! into_repro {
+    ($($t:ty),*) => {$(
+        impl From<$t> for ReproError {
+            fn from(e: $t) -> Self {
+                Self::Run(e.into())
+            }
+        }
+    )*};
+}
+impl From<crate::merge::MergeError> for RunError {
+    fn from(e: crate::merge::MergeError) -> Self {
+        Self::Merge(Box::new(e))
+    }
+}
+
+into_repro!(
+    crate::merge::MergeError,
+    crate::plan::RecordError,
+    crate::sink::SinkError,
+    crate::manifest::FileError
+);

@@ -11,12 +11,14 @@ use super::error::{ReproError, RunError};
 use super::lock::{remove_stale_temp_files, DirLock};
 use super::manifest::{
     build_commit, build_dirty, checkpoint_path, gzip, host_name, io_error, now_rfc3339, read_ron, record_path,
-    ron_text, sha256_hex, Manifest, ShardManifest, WorkPlan, MANIFEST, RECORDS, RECORDS_HEADER, SHARD_MANIFEST, WORK,
+    ron_text, sha256_hex, Manifest, ShardManifest, ShardRun, WorkPlan, MANIFEST, RECORDS, RECORDS_HEADER,
+    SHARD_MANIFEST, WORK,
 };
-use super::options::{Execution, LONG_WORK_SECONDS};
-use super::plan::{order, Group, Plan, Records, RunCost};
+use super::options::{first_missing, remove_empty_up_to, ExecuteOptions};
+use super::plan::{order, Plan, RecordError, Records};
 use super::sink::{remove_previous_outputs, Sink};
 use crate::claims::Claim;
+use crate::ronfields::differing_fields;
 use qdsega::io::write_atomic;
 
 /// What [`execute`] did.
@@ -34,36 +36,57 @@ pub enum Outcome {
 }
 
 /// The run-set indices a shard runs (all of them without `--shard`).
-fn shard_of(n: usize, shard: Option<(usize, usize)>) -> Vec<usize> {
+pub(crate) fn shard_of(n: usize, shard: Option<(usize, usize)>) -> Vec<usize> {
     (0..n).filter(|i| shard.is_none_or(|(k, m)| i % m == k - 1)).collect()
 }
 
 /// Runs `plan` of reproduction `name`, whose effective config is `config` (RON), into
 /// `<out>/<name>/` as `exec` says (module docs of [`super`]).
 ///
-/// Work refused before it starts (too long, too big) leaves nothing behind: a directory
-/// this call created is removed again when it is still empty.
-pub fn execute(name: &str, config: &str, plan: &dyn Plan, out: &Path, exec: &Execution) -> Result<Outcome, ReproError> {
+/// Work refused before it starts (too long, too big, locked) leaves nothing behind: the
+/// directories this call created (`<out>/<name>/`, and `<out>` itself and its parents if
+/// they were missing) are removed again while they are empty.
+pub fn execute(
+    name: &str,
+    config: &str,
+    plan: &dyn Plan,
+    out: &Path,
+    exec: &ExecuteOptions,
+) -> Result<Outcome, ReproError> {
     let dir = out.join(name);
-    let existed = dir.exists();
+    let created = first_missing(&dir);
     let result = execute_in(name, config, plan, &dir, exec);
-    if result.is_err() && !existed {
-        // Only an empty directory goes (a work directory with records stays, to resume).
-        let _ = std::fs::remove_dir(&dir);
+    if let (Err(_), Some(top)) = (&result, created) {
+        // Only empty directories go (a work directory with records stays, to resume).
+        remove_empty_up_to(&dir, &top);
     }
     result
 }
 
-fn execute_in(name: &str, config: &str, plan: &dyn Plan, dir: &Path, exec: &Execution) -> Result<Outcome, ReproError> {
+/// What a run of `plan` checks before it starts: the budget of the runs this shard runs
+/// (for a fresh run; a resumed one checks what is left once it knows).
+pub(crate) fn check_start(name: &str, plan: &dyn Plan, exec: &ExecuteOptions, print: bool) -> Result<(), ReproError> {
+    if exec.resume {
+        return Ok(());
+    }
+    let runs = order(plan)?;
+    crate::budget::check(name, &runs, &shard_of(runs.len(), exec.shard), exec, print)
+}
+
+fn execute_in(
+    name: &str,
+    config: &str,
+    plan: &dyn Plan,
+    dir: &Path,
+    exec: &ExecuteOptions,
+) -> Result<Outcome, ReproError> {
     let started = (Instant::now(), now_rfc3339());
     let dir = dir.to_path_buf();
     let runs = order(plan)?;
     let mine = shard_of(runs.len(), exec.shard);
-    if !exec.resume {
-        // Refuse work that cannot fit before the directory is even locked.
-        check_budget(name, &runs, &mine, exec)?;
-    }
-    let _lock = DirLock::acquire(&dir)?;
+    // Refuse work that cannot fit before the directory is even locked.
+    check_start(name, plan, exec, true)?;
+    let lock = DirLock::acquire(&dir)?;
     remove_stale_temp_files(&dir);
     let hash = sha256_hex(config.as_bytes());
     let work = dir.join(WORK);
@@ -71,17 +94,21 @@ fn execute_in(name: &str, config: &str, plan: &dyn Plan, dir: &Path, exec: &Exec
         reproduction: name.to_owned(),
         config_sha256: hash.clone(),
         runs: runs.len(),
+        config: config.to_owned(),
     };
 
     if exec.resume {
         let wp = work.join("plan.ron");
         if wp.exists() {
             let theirs: WorkPlan = read_ron(&wp)?;
-            if theirs != work_plan {
+            if (&theirs.reproduction, &theirs.config_sha256, theirs.runs)
+                != (&work_plan.reproduction, &hash, runs.len())
+            {
                 return Err(RunError::ConfigMismatch {
                     dir: work,
                     theirs: theirs.config_sha256,
                     ours: hash,
+                    fields: differing_fields(&theirs.config, config).unwrap_or_default(),
                 }
                 .into());
             }
@@ -95,6 +122,7 @@ fn execute_in(name: &str, config: &str, plan: &dyn Plan, dir: &Path, exec: &Exec
                     dir: dir.clone(),
                     theirs: m.config_sha256,
                     ours: hash,
+                    fields: differing_fields(&m.config, config).unwrap_or_default(),
                 }
                 .into());
             }
@@ -117,7 +145,7 @@ fn execute_in(name: &str, config: &str, plan: &dyn Plan, dir: &Path, exec: &Exec
         }
     }
     if exec.resume {
-        check_budget(name, &runs, &todo, exec)?;
+        crate::budget::check(name, &runs, &todo, exec, true)?;
     }
     if exec.resume && !exec.quiet && todo.len() < mine.len() {
         eprintln!(
@@ -167,24 +195,43 @@ fn execute_in(name: &str, config: &str, plan: &dyn Plan, dir: &Path, exec: &Exec
             shards: n,
             runs: runs.len(),
             records,
+            ran: this_run(k, n, &started),
         };
+        lock.ensure_held()?;
         write_atomic(&dir.join(SHARD_MANIFEST), ron_text(&sm)?.as_bytes())?;
         return Ok(Outcome::Shard { runs: mine.len() });
     }
 
     for (i, &(g, k)) in runs.iter().enumerate() {
         if !g.is_stored(k, &work, &hash)? {
-            return Err(ReproError::Other(format!("run {i} has no record after running")));
+            return Err(RecordError::Missing { index: i }.into());
         }
     }
     let records = Records::new(vec![work.clone(); runs.len()], &hash);
-    let claims = finish(name, config, plan, &records, &dir, runs.len(), started)?;
+    lock.ensure_held()?;
+    let claims = finish(name, config, plan, &records, &dir, runs.len(), started, None)?;
     std::fs::remove_dir_all(&work).map_err(io_error(&work))?;
     Ok(Outcome::Finished(claims))
 }
 
+/// Where and when this process ran shard `k` of `n`, started at `started`, until now.
+pub(crate) fn this_run(k: usize, n: usize, started: &(Instant, String)) -> ShardRun {
+    ShardRun {
+        shard: k,
+        shards: n,
+        commit: build_commit().map(str::to_owned),
+        dirty: build_dirty(),
+        host: host_name(),
+        started: started.1.clone(),
+        finished: now_rfc3339(),
+        wall_seconds: (started.0.elapsed().as_secs_f64() * 1000.0).round() / 1000.0,
+    }
+}
+
 /// Writers (through a journaled sink in `dir`, whose work directory exists), then the
-/// manifest (last), listing what the sink wrote.
+/// manifest (last), listing what the sink wrote and where the shards ran (`shards`; `None`:
+/// this process ran the whole run set).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn finish(
     name: &str,
     config: &str,
@@ -193,23 +240,26 @@ pub(crate) fn finish(
     dir: &Path,
     runs: usize,
     started: (Instant, String),
+    shards: Option<Vec<ShardRun>>,
 ) -> Result<Vec<Claim>, ReproError> {
     let mut sink = Sink::journaled(dir);
     sink.bytes(RECORDS, &gzip(&records_text(plan, records)?)?)?;
     let claims = plan.write(records, &mut sink)?;
+    let me = this_run(1, 1, &started);
     let manifest = Manifest {
         reproduction: name.to_owned(),
         version: env!("CARGO_PKG_VERSION").to_owned(),
-        commit: build_commit().map(str::to_owned),
-        dirty: build_dirty(),
-        host: host_name(),
+        commit: me.commit.clone(),
+        dirty: me.dirty,
+        host: me.host.clone(),
         config_sha256: sha256_hex(config.as_bytes()),
         config: config.to_owned(),
         runs,
-        started: started.1,
-        finished: now_rfc3339(),
-        wall_seconds: (started.0.elapsed().as_secs_f64() * 1000.0).round() / 1000.0,
+        started: me.started.clone(),
+        finished: me.finished.clone(),
+        wall_seconds: me.wall_seconds,
         files: sink.files(),
+        shards: shards.unwrap_or_else(|| vec![me]),
     };
     write_atomic(&dir.join(MANIFEST), ron_text(&manifest)?.as_bytes())?;
     Ok(claims)
@@ -224,74 +274,6 @@ pub(crate) fn records_text(plan: &dyn Plan, records: &Records) -> Result<String,
         text.push('\n');
     }
     Ok(text)
-}
-
-/// Memory the machine can give (MemAvailable of `/proc/meminfo`), bytes, where it tells.
-pub fn available_memory() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024.0)
-}
-
-/// Checks that the runs `todo` fit in memory with every thread busy and, unless
-/// `--allow-long`, that their estimate is within [`LONG_WORK_SECONDS`]; prints the time
-/// estimate of long work (over a minute).
-fn check_budget(name: &str, runs: &[(&dyn Group, usize)], todo: &[usize], exec: &Execution) -> Result<(), ReproError> {
-    let quiet = exec.quiet;
-    let threads = rayon::current_num_threads().max(1) as f64;
-    let costs: Vec<RunCost> = todo.iter().map(|&i| runs[i].0.cost(runs[i].1)).collect();
-    let mut peak: Vec<f64> = costs.iter().map(|c| c.bytes).collect();
-    peak.sort_by(|a, b| b.total_cmp(a));
-    let need: f64 = peak.iter().take(threads as usize).sum();
-    if let Some(have) = available_memory() {
-        if !need.is_finite() || need > 0.8 * have {
-            return Err(RunError::TooBig {
-                need_gib: need / f64::from(1u32 << 30),
-                have_gib: have / f64::from(1u32 << 30),
-                threads: threads as usize,
-            }
-            .into());
-        }
-    }
-    let seconds: f64 = costs.iter().map(|c| c.seconds).sum::<f64>() / threads;
-    if !exec.allow_long && (seconds.is_nan() || seconds > LONG_WORK_SECONDS) {
-        return Err(RunError::TooLong {
-            estimate: human_duration(seconds),
-            runs: todo.len(),
-            threads: threads as usize,
-        }
-        .into());
-    }
-    if !quiet && seconds > 60.0 {
-        eprintln!(
-            "{name}: {} runs on {} threads: roughly {} (a coarse estimate; --shard K/N splits the work, --resume continues it)",
-            todo.len(),
-            threads,
-            human_duration(seconds)
-        );
-    }
-    Ok(())
-}
-
-/// `seconds` in minutes, hours, days or years, to one decimal.
-fn human_duration(seconds: f64) -> String {
-    let (v, unit) = if !seconds.is_finite() {
-        return "forever".to_owned();
-    } else if seconds > 2.0 * 365.0 * 86_400.0 {
-        (seconds / (365.0 * 86_400.0), "years")
-    } else if seconds > 2.0 * 86_400.0 {
-        (seconds / 86_400.0, "days")
-    } else if seconds > 2.0 * 3600.0 {
-        (seconds / 3600.0, "hours")
-    } else {
-        (seconds / 60.0, "minutes")
-    };
-    if v >= 1e6 {
-        format!("{v:.1e} {unit}")
-    } else {
-        format!("{v:.1} {unit}")
-    }
 }
 
 /// A progress bar over runs, shown only on a terminal and without `quiet`.

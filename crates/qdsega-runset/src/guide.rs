@@ -78,6 +78,11 @@
 //!     generations: usize,
 //! }
 //!
+//! /// A run that ran no generation (its config asked for none): the run kind's own error.
+//! #[derive(Debug, thiserror::Error)]
+//! #[error("no generation ran: give `generations` of at least 1")]
+//! struct NoGeneration;
+//!
 //! /// Its record, and one row of `runs.csv`.
 //! #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 //! struct Row {
@@ -91,7 +96,7 @@
 //!     fn run(&self, _checkpoint: Option<&Path>) -> Result<Row, ReproError> {
 //!         let mut q = Qdsega::new(PanTilt, LookAt, params(self.generations), self.seed);
 //!         q.run(&mut [])?;
-//!         let b = q.final_behaviour().ok_or_else(|| ReproError::Other("no generation ran".into()))?;
+//!         let b = q.final_behaviour().ok_or_else(|| ReproError::domain(NoGeneration))?;
 //!         Ok(Row { seed: self.seed, reached: b.reached_goal, moves: b.states.len() - 1 })
 //!     }
 //!     fn cost(&self) -> RunCost {

@@ -56,6 +56,32 @@ pub struct Manifest {
     /// Every output file (relative path) with its SHA-256, in name order: what the writers
     /// wrote ([`super::Sink`]).
     pub files: Vec<(String, String)>,
+    /// Where and when each shard of the run set ran, in shard order: the shards a merge
+    /// merged, or the run itself as shard 1 of 1. Empty in manifests written before it was
+    /// kept (where a merge's shards ran is unknown then).
+    #[serde(default)]
+    pub shards: Vec<ShardRun>,
+}
+
+/// Where and when one shard of a run set ran ([`Manifest::shards`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShardRun {
+    /// The shard, 1-based.
+    pub shard: usize,
+    /// Shards in all.
+    pub shards: usize,
+    /// The commit of the binary that ran it ([`build_commit`]).
+    pub commit: Option<String>,
+    /// Whether that binary's code had uncommitted changes.
+    pub dirty: bool,
+    /// The machine it ran on.
+    pub host: String,
+    /// Start (RFC 3339, UTC).
+    pub started: String,
+    /// End.
+    pub finished: String,
+    /// Wall time, seconds.
+    pub wall_seconds: f64,
 }
 
 /// The manifest of one shard (`shard.ron`).
@@ -75,6 +101,8 @@ pub struct ShardManifest {
     pub runs: usize,
     /// The run indices of this shard with the SHA-256 of each record file.
     pub records: Vec<(usize, String)>,
+    /// Where and when this shard ran.
+    pub ran: ShardRun,
 }
 
 /// What the work directory says it belongs to (`work/plan.ron`).
@@ -83,6 +111,9 @@ pub(crate) struct WorkPlan {
     pub reproduction: String,
     pub config_sha256: String,
     pub runs: usize,
+    /// The config itself, to say where another config differs (empty in older work).
+    #[serde(default)]
+    pub config: String,
 }
 
 /// One stored record (`work/runs/NNNNN.ron`).
@@ -94,6 +125,33 @@ pub(crate) struct Stored<S, R> {
     pub record: R,
 }
 
+/// A file of the run-set machinery that could not be written or read.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// The records could not be compressed.
+    #[error("{RECORDS}: cannot compress: {0}")]
+    Compress(String),
+    /// A file that should be gzip-compressed text is not.
+    #[error("{path}: not a gzip-compressed text: {message}")]
+    NotGzip {
+        /// The file.
+        path: PathBuf,
+        /// The decoder's message.
+        message: String,
+    },
+    /// A value RON cannot write.
+    #[error("cannot write RON: {0}")]
+    Ron(String),
+    /// A RON file that does not read as what it should be.
+    #[error("{path}: unreadable: {message} (written by another version of qdsega, or edited?)")]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+}
+
 /// `text` gzip-compressed, the same bytes on every platform: a pure-Rust encoder
 /// (miniz_oxide) at a fixed level, and a header with no time stamp, name or system.
 pub fn gzip(text: &str) -> Result<Vec<u8>, ReproError> {
@@ -103,7 +161,7 @@ pub fn gzip(text: &str) -> Result<Vec<u8>, ReproError> {
         .write(Vec::new(), flate2::Compression::new(6));
     enc.write_all(text.as_bytes())
         .and_then(|()| enc.finish())
-        .map_err(|e| ReproError::Other(format!("{RECORDS}: cannot compress: {e}")))
+        .map_err(|e| FileError::Compress(e.to_string()).into())
 }
 
 /// The text of a gzip file read from `path` (named in the error).
@@ -112,7 +170,10 @@ pub fn gunzip(bytes: &[u8], path: &Path) -> Result<String, ReproError> {
     let mut text = String::new();
     flate2::read::GzDecoder::new(bytes)
         .read_to_string(&mut text)
-        .map_err(|e| ReproError::Other(format!("{}: not a gzip-compressed text: {e}", path.display())))?;
+        .map_err(|e| FileError::NotGzip {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
     Ok(text)
 }
 
@@ -158,13 +219,17 @@ pub fn host_name() -> String {
 
 /// Pretty RON of `value`.
 pub(crate) fn ron_text<T: Serialize>(value: &T) -> Result<String, ReproError> {
-    ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default()).map_err(|e| ReproError::Other(e.to_string()))
+    Ok(ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default())
+        .map_err(|e| FileError::Ron(e.to_string()))?)
 }
 
 /// A RON file read back.
 pub(crate) fn read_ron<T: DeserializeOwned>(path: &Path) -> Result<T, ReproError> {
     let text = read_text(path)?;
-    ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: unreadable: {e}", path.display())))
+    Ok(ron::from_str(&text).map_err(|e| FileError::Unreadable {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?)
 }
 
 /// An I/O error naming `path`.

@@ -9,7 +9,6 @@ use serde::de::DeserializeOwned;
 use super::error::{ReproError, RunError};
 use crate::config::{self, ConfigError, SeedRange};
 use qdsega::config::Validate;
-use qdsega::io::IoError;
 
 /// How a reproduction is run (from the command line).
 #[derive(Debug, Clone, PartialEq)]
@@ -71,16 +70,18 @@ impl RunOptions {
     /// `fields`.
     pub fn refuse_seeds(&self, whose: &str, fields: &str) -> Result<(), ReproError> {
         if self.seed.is_some() || self.seeds.is_some() {
-            return Err(ReproError::Other(format!(
-                "{whose} seeds are pre-registered in its config ({fields}); --seed and --seeds do not apply"
-            )));
+            return Err(RunError::SeedsPreRegistered {
+                whose: whose.to_owned(),
+                fields: fields.to_owned(),
+            }
+            .into());
         }
         Ok(())
     }
 
     /// How the run set is executed.
-    pub fn execution(&self) -> Execution {
-        Execution {
+    pub fn execution(&self) -> ExecuteOptions {
+        ExecuteOptions {
             resume: self.resume,
             shard: self.shard,
             quiet: self.quiet,
@@ -91,7 +92,7 @@ impl RunOptions {
 
 /// How a run set is executed (from the command line).
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Execution {
+pub struct ExecuteOptions {
     /// Continue from the work directory.
     pub resume: bool,
     /// Only the K-th of N slices (1-based K).
@@ -127,16 +128,43 @@ pub fn load_config<T: DeserializeOwned + Validate>(
     }
 }
 
-/// Checks that the output root can be a directory (before any computing): it exists as a
-/// directory or can be created.
+/// Checks that the output root can be a directory (before any computing): it is one, or
+/// it can be created. Nothing is left behind: directories created to find out are removed
+/// again (the run creates what it needs when it starts).
 pub fn check_out_dir(out: &Path) -> Result<(), ReproError> {
-    if out.exists() && !out.is_dir() {
-        return Err(ReproError::Other(format!(
-            "--out {}: exists and is not a directory",
-            out.display()
-        )));
+    if out.exists() {
+        if !out.is_dir() {
+            return Err(RunError::OutNotDir { out: out.to_path_buf() }.into());
+        }
+        return Ok(());
     }
-    std::fs::create_dir_all(out).map_err(|e| ReproError::Io(IoError::new(out, e)))
+    let top = first_missing(out);
+    std::fs::create_dir_all(out).map_err(|source| RunError::OutUncreatable {
+        out: out.to_path_buf(),
+        source,
+    })?;
+    if let Some(top) = top {
+        remove_empty_up_to(out, &top);
+    }
+    Ok(())
+}
+
+/// The outermost directory of `path` (itself or one of its parents) that does not exist,
+/// if any: what creating `path` creates.
+pub(crate) fn first_missing(path: &Path) -> Option<PathBuf> {
+    path.ancestors()
+        .take_while(|p| !p.as_os_str().is_empty() && !p.exists())
+        .last()
+        .map(Path::to_path_buf)
+}
+
+/// Removes `path` and its parents up to `top` (included) while they are empty directories.
+pub(crate) fn remove_empty_up_to(path: &Path, top: &Path) {
+    for p in path.ancestors() {
+        if std::fs::remove_dir(p).is_err() || p == top {
+            break;
+        }
+    }
 }
 
 #[cfg(test)]

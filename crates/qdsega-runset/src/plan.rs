@@ -16,6 +16,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use super::error::ReproError;
+use super::manifest::RECORDS;
 use super::manifest::{read_ron, record_path, ron_text, Stored};
 use super::sink::Sink;
 use crate::claims::Claim;
@@ -154,6 +155,16 @@ impl<R: Run> Runs<R> {
     pub fn is_empty(&self) -> bool {
         self.runs.is_empty()
     }
+
+    /// The `k`-th run's failure `e`, named by its index and label.
+    fn failed(&self, k: usize, e: ReproError) -> ReproError {
+        RecordError::Failed {
+            index: self.runs[k].0,
+            label: Group::label(self, k),
+            source: Box::new(e),
+        }
+        .into()
+    }
 }
 
 /// One finished run of a list: its index, its spec and its record.
@@ -193,9 +204,74 @@ pub trait Group: Sync {
     fn rerun_line(&self, k: usize) -> Result<String, ReproError>;
 }
 
+/// Why a run's record could not be made, stored or read back, or a plan's runs are not a
+/// run set.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// The run failed.
+    #[error("run {index} ({label}): {source}")]
+    Failed {
+        /// Its index in the run set.
+        index: usize,
+        /// Its label.
+        label: String,
+        /// Why.
+        source: Box<ReproError>,
+    },
+    /// A record that RON cannot write.
+    #[error("a record cannot be written as RON: {0}")]
+    Ron(String),
+    /// A stored record of another config or run.
+    #[error("{path}: the record belongs to another config or run; run without --resume to start over")]
+    OtherRun {
+        /// The record file.
+        path: PathBuf,
+    },
+    /// An index outside the run set.
+    #[error("run {index} is not in the run set")]
+    NotInRunSet {
+        /// The index.
+        index: usize,
+    },
+    /// A run without its record.
+    #[error("run {index} has no record")]
+    Missing {
+        /// The index.
+        index: usize,
+    },
+    /// A line of the records file that does not read as its run's record.
+    #[error("{RECORDS}: line {line}: run {index}'s record is unreadable: {message}")]
+    Unreadable {
+        /// The run.
+        index: usize,
+        /// Its line in the records file.
+        line: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A list asked for as one run that holds another number of runs.
+    #[error("the run set holds {runs} runs of `{list}`, not one")]
+    NotOne {
+        /// Runs in the list.
+        runs: usize,
+        /// The list.
+        list: String,
+    },
+    /// A plan whose lists' indices are not `0..n`.
+    #[error("the plan's runs are not numbered 0..{runs}: run {index} of `{list}`")]
+    Numbering {
+        /// Runs in the plan.
+        runs: usize,
+        /// The index out of place.
+        index: usize,
+        /// Its list.
+        list: String,
+    },
+}
+
 /// A record as one line of compact RON (RON escapes line breaks inside strings).
 fn line_of<T: Serialize>(record: &T) -> Result<String, ReproError> {
-    ron::to_string(record).map_err(|e| ReproError::Other(format!("a record cannot be written as RON: {e}")))
+    Ok(ron::to_string(record).map_err(|e| RecordError::Ron(e.to_string()))?)
 }
 
 impl<R: Run> Group for Runs<R> {
@@ -223,7 +299,7 @@ impl<R: Run> Group for Runs<R> {
         let (index, run) = &self.runs[k];
         let record = run
             .run(run.checkpointed().then_some(checkpoint))
-            .map_err(|e| ReproError::Other(format!("run {index} ({}): {e}", self.label(k))))?;
+            .map_err(|e| self.failed(k, e))?;
         let stored = Stored {
             config_sha256: hash.to_owned(),
             index: *index,
@@ -245,10 +321,8 @@ impl<R: Run> Group for Runs<R> {
     }
 
     fn rerun_line(&self, k: usize) -> Result<String, ReproError> {
-        let (index, run) = &self.runs[k];
-        let record = run
-            .run(None)
-            .map_err(|e| ReproError::Other(format!("run {index} ({}): {e}", self.label(k))))?;
+        let run = &self.runs[k].1;
+        let record = run.run(None).map_err(|e| self.failed(k, e))?;
         line_of(&record)
     }
 }
@@ -260,10 +334,10 @@ fn load<R: Run>(path: &Path, index: usize, run: &R, hash: &str) -> Result<Option
     }
     let stored: Stored<R, R::Record> = read_ron(path)?;
     if stored.config_sha256 != hash || stored.index != index || &stored.spec != run {
-        return Err(ReproError::Other(format!(
-            "{}: the record belongs to another config or run; run without --resume to start over",
-            path.display()
-        )));
+        return Err(RecordError::OtherRun {
+            path: path.to_path_buf(),
+        }
+        .into());
     }
     Ok(Some(stored.record))
 }
@@ -303,21 +377,22 @@ impl Records {
 
     /// Run `index`'s record (its spec is `run`).
     fn load<R: Run>(&self, index: usize, run: &R) -> Result<R::Record, ReproError> {
-        let missing = || ReproError::Other(format!("run {index} is not in the run set"));
+        let missing = || RecordError::NotInRunSet { index };
         match &self.source {
             Source::Works(works) => {
                 let work = works.get(index).ok_or_else(missing)?;
                 load::<R>(&record_path(work, index), index, run, &self.hash)?
-                    .ok_or_else(|| ReproError::Other(format!("run {index} has no record")))
+                    .ok_or_else(|| RecordError::Missing { index }.into())
             }
             Source::Lines(lines) => {
                 let line = lines.get(index).ok_or_else(missing)?;
                 ron::from_str(line).map_err(|e| {
-                    ReproError::Other(format!(
-                        "{}: line {}: run {index}'s record is unreadable: {e}",
-                        super::RECORDS,
-                        index + 2
-                    ))
+                    RecordError::Unreadable {
+                        index,
+                        line: index + 2,
+                        message: e.to_string(),
+                    }
+                    .into()
                 })
             }
         }
@@ -342,10 +417,11 @@ impl Records {
         let mut all = self.of(runs)?;
         match all.len() {
             1 => Ok(all.remove(0)),
-            n => Err(ReproError::Other(format!(
-                "the run set holds {n} runs of `{}`, not one",
-                runs.name
-            ))),
+            n => Err(RecordError::NotOne {
+                runs: n,
+                list: runs.name.clone(),
+            }
+            .into()),
         }
     }
 }
@@ -374,10 +450,12 @@ pub fn order(plan: &dyn Plan) -> Result<Vec<(&dyn Group, usize)>, ReproError> {
             match at.get_mut(i) {
                 Some(slot @ None) => *slot = Some((g, k)),
                 _ => {
-                    return Err(ReproError::Other(format!(
-                        "the plan's runs are not numbered 0..{n}: run {i} of `{}`",
-                        g.name()
-                    )))
+                    return Err(RecordError::Numbering {
+                        runs: n,
+                        index: i,
+                        list: g.name().to_owned(),
+                    }
+                    .into())
                 }
             }
         }

@@ -14,13 +14,14 @@ use std::path::{Path, PathBuf};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::error::{ReproError, RunError};
-use super::execute::{execute, Outcome};
+use super::error::ReproError;
+use super::execute::{check_start, execute, shard_of, Outcome};
 use super::manifest::ShardManifest;
-use super::merge::merge;
+use super::merge::{merge, MergeError};
 use super::options::{load_config, RunOptions};
-use super::plan::Plan;
-use super::verify::{verify_rerun, Rerun, Verified};
+use super::plan::{order, Plan};
+use super::verify::{verify_with, Verification, Verified, VerifyOptions};
+use crate::budget::{refused, with_driver, Estimate};
 use crate::claims::Claim;
 use crate::config::{self, config_text};
 use qdsega::config::{RangeError, Validate};
@@ -85,23 +86,57 @@ pub fn recorded<R: Reproduction>(text: &str) -> Result<R::Plan, ReproError> {
     R::plan(config::parse(&format!("the recorded {} config", R::NAME), text)?)
 }
 
+/// A budget refusal of reproduction `R`'s effective config `text` (under `opts`) with the
+/// config field that drives it named ([`crate::budget`]); any other error as it is.
+fn explained<R: Reproduction>(e: ReproError, text: &str, opts: &RunOptions) -> ReproError {
+    let Some(limit) = refused(&e) else { return e };
+    let Ok(preset) = builtin::<R>().map(|c| config_text(&c)) else {
+        return e;
+    };
+    let exec = opts.execution();
+    let threads = rayon::current_num_threads();
+    let measure = |t: &str| -> Option<f64> {
+        let plan = R::plan(config::parse::<R::Config>("", t).ok()?).ok()?;
+        let runs = order(&plan).ok()?;
+        Some(Estimate::of(&runs, &shard_of(runs.len(), exec.shard), threads).measure(limit))
+    };
+    let file = opts
+        .config
+        .as_ref()
+        .map(|p| (p.display().to_string(), qdsega::io::read_text(p).unwrap_or_default()));
+    with_driver(
+        e,
+        limit,
+        text,
+        &preset,
+        file.as_ref().map(|(p, t)| (p.as_str(), t.as_str())),
+        measure,
+    )
+}
+
 /// A reproduction as an object, for the registry.
 pub trait Entry: Sync {
     /// The name.
     fn name(&self) -> &'static str;
     /// One line for `--help`.
     fn about(&self) -> &'static str;
-    /// Checks that `opts` make a valid config and plan, running nothing.
+    /// Checks that `opts` make a valid config and plan whose work fits the budget (memory,
+    /// and the limit of long work unless `--allow-long`), running nothing.
     fn check(&self, opts: &RunOptions) -> Result<(), ReproError>;
     /// Runs it as `opts` says.
     fn reproduce(&self, opts: &RunOptions) -> Result<Outcome, ReproError>;
-    /// Its results under `root`, checked, re-judged and re-derived.
+    /// Its results under `root`, checked, re-judged and re-derived, whatever build made
+    /// them ([`crate::verify_dir`]).
     fn verify(&self, root: &Path) -> Verified {
-        self.verify_rerun(root, Rerun::default()).0
+        let opts = VerifyOptions {
+            allow_dirty: true,
+            ..VerifyOptions::default()
+        };
+        self.verify_with(root, &opts).verified
     }
-    /// [`Entry::verify`], and `rerun.count` runs re-executed and compared with their
-    /// records; also the labels of the runs re-executed.
-    fn verify_rerun(&self, root: &Path, rerun: Rerun) -> (Verified, Vec<String>);
+    /// [`Entry::verify`], with where they were made checked, and `opts.rerun` runs
+    /// re-executed and compared with their records ([`crate::verify_with`]).
+    fn verify_with(&self, root: &Path, opts: &VerifyOptions) -> Verification;
     /// Its shards merged into `out` (`shards`: each shard directory with its manifest).
     fn merge(&self, shards: &[(PathBuf, ShardManifest)], out: &Path) -> Result<Vec<Claim>, ReproError>;
 }
@@ -132,24 +167,29 @@ impl<R: Reproduction> Entry for Registered<R> {
     }
 
     fn check(&self, opts: &RunOptions) -> Result<(), ReproError> {
-        R::plan(config_of::<R>(opts)?).map(drop)
+        let cfg = config_of::<R>(opts)?;
+        let text = config_text(&cfg);
+        let plan = R::plan(cfg)?;
+        check_start(R::NAME, &plan, &opts.execution(), false).map_err(|e| explained::<R>(e, &text, opts))
     }
 
     fn reproduce(&self, opts: &RunOptions) -> Result<Outcome, ReproError> {
         let cfg = config_of::<R>(opts)?;
         let text = config_text(&cfg);
         let plan = R::plan(cfg)?;
-        execute(R::NAME, &text, &plan, &opts.out, &opts.execution())
+        execute(R::NAME, &text, &plan, &opts.out, &opts.execution()).map_err(|e| explained::<R>(e, &text, opts))
     }
 
-    fn verify_rerun(&self, root: &Path, rerun: Rerun) -> (Verified, Vec<String>) {
-        verify_rerun(&root.join(R::NAME), R::NAME, recorded::<R>, rerun)
+    fn verify_with(&self, root: &Path, opts: &VerifyOptions) -> Verification {
+        verify_with(&root.join(R::NAME), R::NAME, recorded::<R>, opts)
     }
 
     fn merge(&self, shards: &[(PathBuf, ShardManifest)], out: &Path) -> Result<Vec<Claim>, ReproError> {
         let config = &shards
             .first()
-            .ok_or_else(|| RunError::Merge(format!("no shard of {} given", R::NAME)))?
+            .ok_or_else(|| MergeError::NoShard {
+                name: R::NAME.to_owned(),
+            })?
             .1
             .config;
         merge(R::NAME, config, &recorded::<R>(config)?, shards, out)

@@ -19,7 +19,7 @@ use std::fmt::Write as _;
 
 /// A RON value, as far as the merge needs to know it.
 #[derive(Debug, Clone, PartialEq)]
-enum Node {
+pub(crate) enum Node {
     /// `Name?( field: value, … )`.
     Struct {
         name: Option<String>,
@@ -31,8 +31,15 @@ enum Node {
 
 /// A merge that could not be done (malformed text).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("cannot merge config text: {0}")]
-pub struct MergeError(String);
+#[error("cannot merge config text: {what} at byte {at}")]
+pub struct MergeError {
+    /// What is wrong.
+    pub what: String,
+    /// Where: the byte offset in the text that holds it.
+    pub at: usize,
+    /// Whether that text is the partial one (else the preset).
+    pub over: bool,
+}
 
 struct Parser<'a> {
     s: &'a [u8],
@@ -48,7 +55,11 @@ impl<'a> Parser<'a> {
     }
 
     fn err<T>(&self, what: &str) -> Result<T, MergeError> {
-        Err(MergeError(format!("{what} at byte {}", self.i)))
+        Err(MergeError {
+            what: what.to_owned(),
+            at: self.i,
+            over: false,
+        })
     }
 
     fn peek(&self) -> Option<u8> {
@@ -153,7 +164,11 @@ impl<'a> Parser<'a> {
             _ => return self.err("expected a literal"),
         }
         out.push_str(
-            std::str::from_utf8(&self.s[start..self.i.min(self.s.len())]).map_err(|e| MergeError(e.to_string()))?,
+            std::str::from_utf8(&self.s[start..self.i.min(self.s.len())]).map_err(|e| MergeError {
+                what: e.to_string(),
+                at: self.i,
+                over: false,
+            })?,
         );
         Ok(())
     }
@@ -260,7 +275,11 @@ impl<'a> Parser<'a> {
                 Some(b'r') if matches!(self.s.get(self.i + 1), Some(b'"' | b'#')) => self.literal(out)?,
                 Some(_) => {
                     // One UTF-8 character.
-                    let rest = std::str::from_utf8(&self.s[self.i..]).map_err(|e| MergeError(e.to_string()))?;
+                    let rest = std::str::from_utf8(&self.s[self.i..]).map_err(|e| MergeError {
+                        what: e.to_string(),
+                        at: self.i,
+                        over: false,
+                    })?;
                     let c = rest.chars().next().unwrap_or(' ');
                     out.push(c);
                     self.i += c.len_utf8();
@@ -270,7 +289,8 @@ impl<'a> Parser<'a> {
     }
 }
 
-fn parse(text: &str) -> Result<Node, MergeError> {
+/// The value `text` holds.
+pub(crate) fn parse(text: &str) -> Result<Node, MergeError> {
     let mut p = Parser::new(text);
     let v = p.value()?;
     p.ws()?;
@@ -304,7 +324,8 @@ fn merge_nodes(base: Node, over: Node) -> Node {
     }
 }
 
-fn render(n: &Node, out: &mut String) {
+/// `n` as compact RON text.
+pub(crate) fn render(n: &Node, out: &mut String) {
     match n {
         Node::Text(t) => out.push_str(t),
         Node::Struct { name, fields } => {
@@ -326,7 +347,8 @@ fn render(n: &Node, out: &mut String) {
 
 /// `over` merged onto `base` (module docs), as RON text.
 pub fn merge(base: &str, over: &str) -> Result<String, MergeError> {
-    let merged = merge_nodes(parse(base)?, parse(over)?);
+    let over = parse(over).map_err(|e| MergeError { over: true, ..e })?;
+    let merged = merge_nodes(parse(base)?, over);
     let mut out = String::new();
     render(&merged, &mut out);
     Ok(out)

@@ -15,6 +15,41 @@ use super::manifest::{read_ron, ron_text, sha256_hex, Manifest, MANIFEST, SHARD_
 use crate::claims::{self, Claim};
 use qdsega::io::write_atomic;
 
+/// An output that could not be written or read back.
+#[derive(Debug, thiserror::Error)]
+pub enum SinkError {
+    /// A name that is not a plain file name.
+    #[error("`{name}` is not an output name (a plain file name)")]
+    NotAName {
+        /// The name.
+        name: String,
+    },
+    /// An output written twice.
+    #[error("{path} is written twice")]
+    Twice {
+        /// The output.
+        path: PathBuf,
+    },
+    /// A value that cannot be written as RON or CSV.
+    #[error("{path}: {message}")]
+    Serialize {
+        /// The output.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// A row of a CSV file that does not read back.
+    #[error("{path}: row {row}: {message}")]
+    Row {
+        /// The file.
+        path: PathBuf,
+        /// The 1-based line of the row.
+        row: usize,
+        /// Why.
+        message: String,
+    },
+}
+
 /// The journal of names written, in the work directory.
 pub(crate) const JOURNAL: &str = "outputs.ron";
 
@@ -70,15 +105,10 @@ impl Sink {
     /// Writes `bytes` as output `name` (a plain file name, written once).
     pub fn bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), ReproError> {
         if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') || name == MANIFEST {
-            return Err(ReproError::Other(format!(
-                "`{name}` is not an output name (a plain file name)"
-            )));
+            return Err(SinkError::NotAName { name: name.to_owned() }.into());
         }
         if self.written.contains_key(name) {
-            return Err(ReproError::Other(format!(
-                "{} is written twice",
-                self.path(name).display()
-            )));
+            return Err(SinkError::Twice { path: self.path(name) }.into());
         }
         if let Some(memory) = &mut self.memory {
             memory.insert(name.to_owned(), bytes.to_vec());
@@ -100,14 +130,20 @@ impl Sink {
 
     /// Writes a value as pretty RON.
     pub fn ron<T: Serialize>(&mut self, name: &str, value: &T) -> Result<(), ReproError> {
-        let text = ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default())
-            .map_err(|e| ReproError::Other(format!("{}: {e}", self.path(name).display())))?;
+        let text =
+            ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default()).map_err(|e| SinkError::Serialize {
+                path: self.path(name),
+                message: e.to_string(),
+            })?;
         self.text(name, &text)
     }
 
     /// Writes rows of serialisable records as CSV (header from the field names).
     pub fn csv<T: Serialize>(&mut self, name: &str, rows: &[T]) -> Result<(), ReproError> {
-        let bad = |e: &dyn std::fmt::Display| ReproError::Other(format!("{}: {e}", self.path(name).display()));
+        let bad = |e: &dyn std::fmt::Display| SinkError::Serialize {
+            path: self.path(name),
+            message: e.to_string(),
+        };
         let mut w = csv::Writer::from_writer(Vec::new());
         for r in rows {
             w.serialize(r).map_err(|e| bad(&e))?;
@@ -153,7 +189,16 @@ pub fn read_csv<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ReproError> 
     let mut r = csv::Reader::from_reader(text.as_bytes());
     r.deserialize()
         .enumerate()
-        .map(|(i, row)| row.map_err(|e| ReproError::Other(format!("{}: row {}: {e}", path.display(), i + 2))))
+        .map(|(i, row)| {
+            row.map_err(|e| {
+                SinkError::Row {
+                    path: path.to_path_buf(),
+                    row: i + 2,
+                    message: e.to_string(),
+                }
+                .into()
+            })
+        })
         .collect()
 }
 

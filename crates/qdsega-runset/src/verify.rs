@@ -1,14 +1,21 @@
 //! `qdsega verify` of one reproduction's directory: the manifest, every file's hash, every
 //! claim re-judged from the written records, every output re-derived from the records file
-//! and compared byte for byte, and (`--rerun K`) K runs re-executed and their records
-//! compared byte for byte with the records file's.
+//! and compared byte for byte, where the results were made ([`crate::provenance`]), and
+//! (`--rerun K`) K runs re-executed and their records compared byte for byte with the
+//! records file's.
+//!
+//! `verify` judges the outputs the manifest lists, which must be exactly the files the
+//! writers write; any other file in the directory (a user's notes, the config) is not an
+//! output: it is ignored, and said to be.
 //!
 //! What each check catches: the hashes, any edit of a file the manifest was not rewritten
 //! for; re-judging, a `claims.csv` that does not follow from the tables; re-deriving, a
 //! table or figure (`generations.csv`, `seeds.csv`, an SVG, …) that does not follow from
 //! the records, however carefully its hash was recomputed; rerunning, records that the
 //! code does not produce. The figure run is always among the reruns, so forged figure data
-//! cannot hide behind records forged to match it.
+//! cannot hide behind records forged to match it. The other reruns are drawn from a seed of
+//! the operating system's entropy (printed, so that `--rerun-seed S` repeats the draw), never
+//! from the files, which a forger writes; `--rerun all` re-executes every run.
 
 use std::path::Path;
 
@@ -20,6 +27,7 @@ use super::manifest::{
     gunzip, gzip, read_ron, sha256_hex, Manifest, MANIFEST, RECORDS, RECORDS_HEADER, SHARD_MANIFEST, WORK,
 };
 use super::plan::{order, Group, Plan, Records};
+use super::provenance::Provenance;
 use super::sink::Sink;
 use crate::claims::Claim;
 
@@ -27,11 +35,68 @@ use crate::claims::Claim;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Rerun {
     /// Runs to re-execute; the figure run (or run 0 where there is none) is always one of
-    /// them. 0: none.
+    /// them. 0: none; [`Rerun::ALL`]: every run.
     pub count: usize,
-    /// Seed of the draw; `None`: drawn from the manifest's own SHA-256 (so one set of
-    /// results always reruns the same runs).
-    pub seed: Option<u64>,
+    /// Seed of the draw (a seeded ChaCha stream, [`rerun_picks`]).
+    pub seed: u64,
+}
+
+impl Rerun {
+    /// `count` that reruns every run (`--rerun all`).
+    pub const ALL: usize = usize::MAX;
+
+    /// `count` runs drawn with a seed from the operating system's entropy
+    /// ([`entropy_seed`]).
+    pub fn drawn(count: usize) -> Self {
+        Self {
+            count,
+            seed: entropy_seed(),
+        }
+    }
+}
+
+/// A seed nobody chose: 8 bytes of the operating system's entropy (`/dev/urandom`; where
+/// there is none, the randomly keyed hasher the standard library seeds from it).
+pub fn entropy_seed() -> u64 {
+    use std::io::Read;
+    let mut bytes = [0u8; 8];
+    let read = std::fs::File::open("/dev/urandom").and_then(|mut f| f.read_exact(&mut bytes));
+    match read {
+        Ok(()) => u64::from_le_bytes(bytes),
+        Err(_) => {
+            use std::hash::{BuildHasher, Hasher};
+            let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+            h.write_u128(
+                std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map_or(0, |d| d.as_nanos()),
+            );
+            h.finish()
+        }
+    }
+}
+
+/// What `verify` is asked to do beyond checking the files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct VerifyOptions {
+    /// Runs to re-execute.
+    pub rerun: Rerun,
+    /// Let results made by a dirty build through (`--allow-dirty`).
+    pub allow_dirty: bool,
+}
+
+/// What [`verify_with`] found and did.
+#[derive(Debug)]
+pub struct Verification {
+    /// The verdict.
+    pub verified: Verified,
+    /// The labels of the runs re-executed (their records identical).
+    pub reran: Vec<String>,
+    /// Where the results were made and are checked (where the manifest could be read).
+    pub provenance: Option<Provenance>,
+    /// What was not judged, and why (files the manifest does not list; unknown shard
+    /// provenance).
+    pub notes: Vec<String>,
 }
 
 /// The runs `--rerun` re-executes, in run-set order: the figure runs (checkpointed; run 0
@@ -102,19 +167,45 @@ fn difference(path: &Path, file: &str, derived: &str, what: &str) -> String {
     }
 }
 
-/// A file of `dir` that looks like an output and that the manifest does not list: every
-/// file but the manifest, the reproduction's own `config.ron` and hidden files (the lock,
-/// temporary files); subdirectories (`variants/`, `study/`) are not outputs.
-fn unlisted_file(dir: &Path, m: &Manifest) -> Option<String> {
+/// The files of `dir` the manifest does not list, in name order: every file but the
+/// manifest, the reproduction's own `config.ron` and hidden files (the lock, temporary
+/// files); subdirectories (`variants/`, `study/`) are other results, not files of these.
+fn unlisted_files(dir: &Path, m: &Manifest) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
-        .ok()?
-        .flatten()
-        .filter(|e| e.path().is_file())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n != MANIFEST && n != "config.ron" && !n.starts_with('.'))
-        .collect();
+        .map(|d| {
+            d.flatten()
+                .filter(|e| e.path().is_file())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n != MANIFEST && n != "config.ron" && !n.starts_with('.'))
+                .filter(|n| !m.files.iter().any(|f| &f.0 == n))
+                .collect()
+        })
+        .unwrap_or_default();
     names.sort();
-    names.into_iter().find(|n| !m.files.iter().any(|f| &f.0 == n))
+    names
+}
+
+/// "`path`: …" for an output that differs from what the records re-derive; a gzip file is
+/// compared as its text.
+fn output_difference(path: &Path, on_disk: &[u8], derived: &[u8]) -> String {
+    let what = "re-deriving it from the records";
+    if path.extension().is_some_and(|e| e == "gz") {
+        if let (Ok(a), Ok(b)) = (gunzip(on_disk, path), gunzip(derived, path)) {
+            if a == b {
+                return format!(
+                    "{}: the same text as {what} gives, compressed otherwise (not written by this writer)",
+                    path.display()
+                );
+            }
+            return difference(path, &a, &b, what);
+        }
+    }
+    difference(
+        path,
+        &String::from_utf8_lossy(on_disk),
+        &String::from_utf8_lossy(derived),
+        what,
+    )
 }
 
 /// What [`verify_dir`] found.
@@ -128,21 +219,51 @@ pub enum Verified {
 
 /// Checks `<dir>`, the results of reproduction `name`: a complete manifest, every file's
 /// hash, claims re-judged from the records equal to `claims.csv`, and every output
-/// re-derived from the records file equal to the file (module docs). `plan_of` builds the
-/// plan from the manifest's config.
+/// re-derived from the records file equal to the file (module docs), whatever build made
+/// them. `plan_of` builds the plan from the manifest's config.
 pub fn verify_dir<P: Plan>(dir: &Path, name: &str, plan_of: impl Fn(&str) -> Result<P, ReproError>) -> Verified {
-    verify_rerun(dir, name, plan_of, Rerun::default()).0
+    let opts = VerifyOptions {
+        allow_dirty: true,
+        ..VerifyOptions::default()
+    };
+    verify_with(dir, name, plan_of, &opts).verified
 }
 
-/// [`verify_dir`], then `rerun.count` runs re-executed and their records compared byte for
-/// byte with the records file's; also the labels of the runs re-executed.
-pub fn verify_rerun<P: Plan>(
+/// [`verify_dir`], with where the results were made checked (shards of one commit; a
+/// dirty build's results refused unless `opts.allow_dirty`), then `opts.rerun` runs
+/// re-executed and their records compared byte for byte with the records file's.
+pub fn verify_with<P: Plan>(
     dir: &Path,
     name: &str,
     plan_of: impl Fn(&str) -> Result<P, ReproError>,
-    rerun: Rerun,
-) -> (Verified, Vec<String>) {
-    let broken = |m: String| (Verified::Broken(m), Vec::new());
+    opts: &VerifyOptions,
+) -> Verification {
+    let mut provenance = None;
+    let mut notes = Vec::new();
+    let verified = check(dir, name, plan_of, opts, &mut provenance, &mut notes);
+    let (verified, reran) = match verified {
+        Ok((claims, reran)) => (Verified::Claims(claims), reran),
+        Err(why) => (Verified::Broken(why), Vec::new()),
+    };
+    Verification {
+        verified,
+        reran,
+        provenance,
+        notes,
+    }
+}
+
+/// The checks of [`verify_with`]: the claims and the labels of the runs reran, or what is
+/// broken.
+fn check<P: Plan>(
+    dir: &Path,
+    name: &str,
+    plan_of: impl Fn(&str) -> Result<P, ReproError>,
+    opts: &VerifyOptions,
+    provenance: &mut Option<Provenance>,
+    notes: &mut Vec<String>,
+) -> Result<(Vec<Claim>, Vec<String>), String> {
+    let broken = |m: String| -> Result<(Vec<Claim>, Vec<String>), String> { Err(m) };
     let mp = dir.join(MANIFEST);
     if !mp.exists() {
         return broken(if dir.join(WORK).exists() || dir.join(SHARD_MANIFEST).exists() {
@@ -154,11 +275,19 @@ pub fn verify_rerun<P: Plan>(
             format!("{}: no results (missing {MANIFEST})", dir.display())
         });
     }
-    let manifest_bytes = std::fs::read(&mp).unwrap_or_default();
     let m: Manifest = match read_ron(&mp) {
         Ok(m) => m,
         Err(e) => return broken(format!("corrupt manifest: {e}")),
     };
+    let p = Provenance::of(&m);
+    notes.extend(p.note());
+    *provenance = Some(p.clone());
+    if let Some(commits) = p.mixed_commits() {
+        return broken(format!(
+            "{}: its shards ran on different commits ({commits}); the shards of one run set must run one build: run them again from one commit and merge them",
+            mp.display()
+        ));
+    }
     if sha256_hex(m.config.as_bytes()) != m.config_sha256 {
         return broken(format!("{}: the config was changed after the run", mp.display()));
     }
@@ -189,11 +318,12 @@ pub fn verify_rerun<P: Plan>(
             mp.display()
         ));
     }
-    if let Some(unlisted) = unlisted_file(dir, &m) {
-        return broken(format!(
-            "{}: the manifest does not describe this reproduction's outputs: {} is not listed",
-            mp.display(),
-            dir.join(unlisted).display()
+    let unlisted = unlisted_files(dir, &m);
+    if !unlisted.is_empty() {
+        notes.push(format!(
+            "ignored {} file(s) the manifest does not list (not outputs): {}",
+            unlisted.len(),
+            unlisted.join(", ")
         ));
     }
     let written = match crate::claims::read(&dir.join("claims.csv")) {
@@ -261,16 +391,18 @@ pub fn verify_rerun<P: Plan>(
             dir.display()
         ));
     }
+    if let Some((file, _)) = sink.contents().find(|(n, _)| !m.files.iter().any(|f| f.0 == *n)) {
+        return broken(format!(
+            "{}: the manifest does not describe this reproduction's outputs: the writers write {}, which it does not list",
+            mp.display(),
+            dir.join(file).display()
+        ));
+    }
     for (file, bytes) in sink.contents() {
         let path = dir.join(file);
         let on_disk = std::fs::read(&path).unwrap_or_default();
         if on_disk != bytes {
-            return broken(difference(
-                &path,
-                &String::from_utf8_lossy(&on_disk),
-                &String::from_utf8_lossy(bytes),
-                "re-deriving it from the records",
-            ));
+            return broken(output_difference(&path, &on_disk, bytes));
         }
     }
     if let Some((file, _)) = m.files.iter().find(|f| !sink.contents().any(|(n, _)| n == f.0)) {
@@ -280,11 +412,16 @@ pub fn verify_rerun<P: Plan>(
         ));
     }
 
+    if p.dirty() && !opts.allow_dirty {
+        return broken(format!(
+            "{}: made by a dirty build ({}): no commit holds the code that made these results; regenerate them from a clean checkout, or give --allow-dirty to check them anyway",
+            mp.display(),
+            p.made.describe()
+        ));
+    }
+
     // Runs re-executed and compared with their records.
-    let seed = rerun
-        .seed
-        .unwrap_or_else(|| u64::from_str_radix(&sha256_hex(&manifest_bytes)[..16], 16).unwrap_or_default());
-    let picks = rerun_picks(&order, rerun.count, seed);
+    let picks = rerun_picks(&order, opts.rerun.count, opts.rerun.seed);
     let reran: Vec<(usize, Result<String, ReproError>)> = picks
         .par_iter()
         .map(|&i| (i, order[i].0.rerun_line(order[i].1)))
@@ -306,5 +443,5 @@ pub fn verify_rerun<P: Plan>(
             Err(e) => return broken(format!("{label} cannot be rerun: {e}")),
         }
     }
-    (Verified::Claims(claims), labels)
+    Ok((claims, labels))
 }
