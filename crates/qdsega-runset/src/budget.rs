@@ -8,7 +8,7 @@
 //! found by the estimate itself: of the fields where the effective config differs from the
 //! built-in one, the one whose built-in value, put back alone, lowers the estimate most.
 
-use super::error::{ReproError, RunError};
+use super::error::{gib, ReproError, RunError};
 use super::options::{ExecuteOptions, LONG_WORK_SECONDS};
 use super::plan::{Group, RunCost};
 use crate::ronfields::{differing_fields, transplant, value_of};
@@ -177,38 +177,6 @@ pub(crate) fn with_driver(
     e
 }
 
-/// `x` GiB in short numbers.
-pub(crate) fn gib(x: f64) -> String {
-    if x >= 1e6 {
-        format!("{x:.1e} GiB")
-    } else {
-        format!("{x:.1} GiB")
-    }
-}
-
-/// What to do about work that cannot fit: make the field that drives it (or the runs)
-/// smaller, or, where fewer runs at once would fit, run fewer at once.
-pub(crate) fn memory_advice(driver: &Option<String>, fits: usize, threads: usize) -> String {
-    let smaller = match driver {
-        Some(d) => format!("{d}: make it smaller"),
-        None => "make the runs smaller (the config's sizes)".to_owned(),
-    };
-    if fits >= 1 && fits < threads {
-        format!("{smaller}, or run {fits} at once (--jobs {fits})")
-    } else {
-        smaller
-    }
-}
-
-/// What to do about work that would take too long.
-pub(crate) fn time_advice(driver: &Option<String>) -> String {
-    let smaller = match driver {
-        Some(d) => format!("{d}: make it smaller"),
-        None => "make it smaller".to_owned(),
-    };
-    format!("{smaller}, split it with --shard K/N, or give --allow-long to run it anyway")
-}
-
 /// `seconds` in minutes, hours, days or years, to one decimal.
 pub(crate) fn human_duration(seconds: f64) -> String {
     let (v, unit) = if !seconds.is_finite() {
@@ -232,6 +200,7 @@ pub(crate) fn human_duration(seconds: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::memory_advice;
 
     #[test]
     fn fewer_runs_at_once_are_suggested_only_where_they_fit() {

@@ -77,7 +77,7 @@ pub enum RunError {
     },
     /// The lock file does not say who holds it (`PID HOST`), and it is too young to be
     /// taken over ([`crate::lock`]).
-    #[error("{lock}: a corrupt lock file (it holds `{text}`, not `PID HOST`); it is taken over once it is {} old (it is {age} old): remove it now if no run is writing into its directory", crate::lock::age_text(crate::lock::CORRUPT_LOCK_AGE))]
+    #[error("{lock}: a corrupt lock file (it holds `{text}`, not `PID HOST`); it is taken over once it is {after} old (it is {age} old): remove it now if no run is writing into its directory")]
     LockCorrupt {
         /// The lock file.
         lock: PathBuf,
@@ -85,6 +85,8 @@ pub enum RunError {
         text: String,
         /// Its age, in words.
         age: String,
+        /// The age from which it is taken over, in words.
+        after: String,
     },
     /// Writers kept replacing the lock while this one tried to take it.
     #[error("{lock}: the lock changed hands while this run tried to take it; try again")]
@@ -119,10 +121,10 @@ pub enum RunError {
     },
     /// A shard set that cannot be merged.
     #[error("cannot merge: {0}")]
-    Merge(Box<crate::merge::MergeError>),
+    Merge(Box<MergeError>),
     /// The runs cannot fit in memory.
     #[error("the work cannot fit in memory: about {} for {threads} run(s) at once, {} available; {}",
-        crate::budget::gib(*.need_gib), crate::budget::gib(*.have_gib), crate::budget::memory_advice(.driver, *.fits, *.threads))]
+        gib(*.need_gib), gib(*.have_gib), memory_advice(.driver, *.fits, *.threads))]
     TooBig {
         /// Estimated need, GiB.
         need_gib: f64,
@@ -137,7 +139,7 @@ pub enum RunError {
     },
     /// The work's estimate exceeds the limit of long work.
     #[error("the work would take roughly {estimate} ({runs} runs on {threads} threads), more than the 24-hour limit; {}",
-        crate::budget::time_advice(.driver))]
+        time_advice(.driver))]
     TooLong {
         /// The estimate, in words.
         estimate: String,
@@ -175,14 +177,14 @@ pub enum RunError {
     },
     /// A run's record could not be run, stored or read back.
     #[error(transparent)]
-    Record(#[from] crate::plan::RecordError),
+    Record(#[from] RecordError),
     /// An output could not be written.
     #[error(transparent)]
-    Sink(#[from] crate::sink::SinkError),
+    Sink(#[from] SinkError),
     /// A file of the run-set machinery (manifest, records file) could not be written or
     /// read.
     #[error(transparent)]
-    File(#[from] crate::manifest::FileError),
+    File(#[from] FileError),
 }
 
 /// `: they differ in `a`, `b``, or nothing.
@@ -210,15 +212,305 @@ macro_rules! into_repro {
         }
     )*};
 }
-impl From<crate::merge::MergeError> for RunError {
-    fn from(e: crate::merge::MergeError) -> Self {
+impl From<MergeError> for RunError {
+    fn from(e: MergeError) -> Self {
         Self::Merge(Box::new(e))
     }
 }
 
-into_repro!(
-    crate::merge::MergeError,
-    crate::plan::RecordError,
-    crate::sink::SinkError,
-    crate::manifest::FileError
-);
+into_repro!(MergeError, RecordError, SinkError, FileError);
+
+/// Why shards cannot be merged.
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    /// No shard given.
+    #[error("no shard of {name} given")]
+    NoShard {
+        /// The reproduction.
+        name: String,
+    },
+    /// A directory that holds no shard manifest.
+    #[error("no shard manifest (shard.ron) in the directories given")]
+    NoShardManifest,
+    /// Some directories given hold no shard of a reproduction the others hold.
+    #[error("{} of the {given} directories given hold no shard of {name}: {}", .without.len(), .without.join(", "))]
+    NotShards {
+        /// The reproduction.
+        name: String,
+        /// Directories given.
+        given: usize,
+        /// Those without its shard.
+        without: Vec<String>,
+    },
+    /// A shard of another reproduction, config or run set than the first one.
+    #[error("{dir} belongs to another config than {first}{} (SHA-256 {theirs}…, expected {expected}…); merge the shards of one config: run every shard with the same --config, --seed and --seeds", fields_text(.fields))]
+    OtherConfig {
+        /// The shard.
+        dir: PathBuf,
+        /// The first shard given, whose config the others must have.
+        first: PathBuf,
+        /// The fields where their configs differ.
+        fields: Vec<String>,
+        /// Its config hash (short).
+        theirs: String,
+        /// The first shard's (short).
+        expected: String,
+    },
+    /// A shard of another number of shards.
+    #[error("{dir} is shard {shard}/{shards}, the others are of {n}")]
+    OtherCount {
+        /// The shard.
+        dir: PathBuf,
+        /// Its K.
+        shard: usize,
+        /// Its N.
+        shards: usize,
+        /// The others' N.
+        n: usize,
+    },
+    /// A shard number outside `1..=N`.
+    #[error("{dir}: shard {shard} out of 1..={n}")]
+    OutOfRange {
+        /// The shard.
+        dir: PathBuf,
+        /// Its K.
+        shard: usize,
+        /// N.
+        n: usize,
+    },
+    /// One shard given twice.
+    #[error("shard {shard}/{n} given twice: {first} and {second}")]
+    Twice {
+        /// K.
+        shard: usize,
+        /// N.
+        n: usize,
+        /// One directory.
+        first: PathBuf,
+        /// The other.
+        second: PathBuf,
+    },
+    /// A shard missing.
+    #[error("shard {shard}/{n} is missing")]
+    Missing {
+        /// K.
+        shard: usize,
+        /// N.
+        n: usize,
+    },
+    /// A shard that does not list every run of its slice.
+    #[error("{dir} does not hold every run of shard {shard}/{n}")]
+    Incomplete {
+        /// The shard.
+        dir: PathBuf,
+        /// K.
+        shard: usize,
+        /// N.
+        n: usize,
+    },
+    /// A record file a shard lists that is not there.
+    #[error("{path} is missing")]
+    RecordMissing {
+        /// The record file.
+        path: PathBuf,
+    },
+    /// A record file changed after its shard finished.
+    #[error("{path} was changed after its shard finished")]
+    RecordChanged {
+        /// The record file.
+        path: PathBuf,
+    },
+    /// Shards run by binaries of different commits.
+    #[error("the shards ran on different commits ({}); the shards of one run set must run one build: run them again from one commit", .commits.join(", "))]
+    Commits {
+        /// Each shard with its commit, in words.
+        commits: Vec<String>,
+    },
+    /// `--out` into a shard's directory.
+    #[error("--out {out}: {dir} holds a shard; merge into another directory (a merge there would remove the shard's manifest)")]
+    IntoShard {
+        /// The output root.
+        out: PathBuf,
+        /// The shard directory there.
+        dir: PathBuf,
+    },
+}
+
+/// Why a run's record could not be made, stored or read back, or a plan's runs are not a
+/// run set.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// The run failed.
+    #[error("run {index} ({label}): {source}")]
+    Failed {
+        /// Its index in the run set.
+        index: usize,
+        /// Its label.
+        label: String,
+        /// Why.
+        source: Box<ReproError>,
+    },
+    /// A record that RON cannot write.
+    #[error("a record cannot be written as RON: {0}")]
+    Ron(String),
+    /// A stored record of another config or run.
+    #[error("{path}: the record belongs to another config or run; run without --resume to start over")]
+    OtherRun {
+        /// The record file.
+        path: PathBuf,
+    },
+    /// An index outside the run set.
+    #[error("run {index} is not in the run set")]
+    NotInRunSet {
+        /// The index.
+        index: usize,
+    },
+    /// A run without its record.
+    #[error("run {index} has no record")]
+    Missing {
+        /// The index.
+        index: usize,
+    },
+    /// A line of the records file that does not read as its run's record.
+    #[error("records.txt.gz: line {line}: run {index}'s record is unreadable: {message}")]
+    Unreadable {
+        /// The run.
+        index: usize,
+        /// Its line in the records file.
+        line: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A list asked for as one run that holds another number of runs.
+    #[error("the run set holds {runs} runs of `{list}`, not one")]
+    NotOne {
+        /// Runs in the list.
+        runs: usize,
+        /// The list.
+        list: String,
+    },
+    /// A plan whose lists' indices are not `0..n`.
+    #[error("the plan's runs are not numbered 0..{runs}: run {index} of `{list}`")]
+    Numbering {
+        /// Runs in the plan.
+        runs: usize,
+        /// The index out of place.
+        index: usize,
+        /// Its list.
+        list: String,
+    },
+}
+
+/// An output that could not be written or read back.
+#[derive(Debug, thiserror::Error)]
+pub enum SinkError {
+    /// A name that is not a plain file name.
+    #[error("`{name}` is not an output name (a plain file name)")]
+    NotAName {
+        /// The name.
+        name: String,
+    },
+    /// An output written twice.
+    #[error("{path} is written twice")]
+    Twice {
+        /// The output.
+        path: PathBuf,
+    },
+    /// A value that cannot be written as RON or CSV.
+    #[error("{path}: {message}")]
+    Serialize {
+        /// The output.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// A row of a CSV file that does not read back.
+    #[error("{path}: row {row}: {message}")]
+    Row {
+        /// The file.
+        path: PathBuf,
+        /// The 1-based line of the row.
+        row: usize,
+        /// Why.
+        message: String,
+    },
+}
+
+/// A file of the run-set machinery that could not be written or read.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// The records could not be compressed.
+    #[error("records.txt.gz: cannot compress: {0}")]
+    Compress(String),
+    /// A file that should be gzip-compressed text is not.
+    #[error("{path}: not a gzip-compressed text: {message}")]
+    NotGzip {
+        /// The file.
+        path: PathBuf,
+        /// The decoder's message.
+        message: String,
+    },
+    /// A value RON cannot write.
+    #[error("cannot write RON: {0}")]
+    Ron(String),
+    /// A RON file that does not read as what it should be.
+    #[error("{path}: unreadable: {message} (written by another version of qdsega, or edited?)")]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+}
+
+/// `x` GiB in short numbers.
+pub(crate) fn gib(x: f64) -> String {
+    if x >= 1e6 {
+        format!("{x:.1e} GiB")
+    } else {
+        format!("{x:.1} GiB")
+    }
+}
+
+/// What to do about work that cannot fit: make the field that drives it (or the runs)
+/// smaller, or, where fewer runs at once would fit, run fewer at once.
+pub(crate) fn memory_advice(driver: &Option<String>, fits: usize, threads: usize) -> String {
+    let smaller = match driver {
+        Some(d) => format!("{d}: make it smaller"),
+        None => "make the runs smaller (the config's sizes)".to_owned(),
+    };
+    if fits >= 1 && fits < threads {
+        format!("{smaller}, or run {fits} at once (--jobs {fits})")
+    } else {
+        smaller
+    }
+}
+
+/// What to do about work that would take too long.
+pub(crate) fn time_advice(driver: &Option<String>) -> String {
+    let smaller = match driver {
+        Some(d) => format!("{d}: make it smaller"),
+        None => "make it smaller".to_owned(),
+    };
+    format!("{smaller}, split it with --shard K/N, or give --allow-long to run it anyway")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifest::{RECORDS, SHARD_MANIFEST};
+
+    /// The messages name the run-set files as the manifest module names them (this module
+    /// sits below it and spells them out).
+    #[test]
+    fn messages_name_the_files_as_the_manifest_does() {
+        assert!(MergeError::NoShardManifest.to_string().contains(SHARD_MANIFEST));
+        assert!(FileError::Compress(String::new()).to_string().starts_with(RECORDS));
+        let e = RecordError::Unreadable {
+            index: 0,
+            line: 2,
+            message: String::new(),
+        };
+        assert!(e.to_string().starts_with(RECORDS));
+    }
+}

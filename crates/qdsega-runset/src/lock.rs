@@ -142,6 +142,7 @@ fn judge(dir: &Path, path: &Path, text: &str, host: &str) -> Result<(), ReproErr
                 lock: path.to_path_buf(),
                 text: qdsega::config::clip(text.trim(), 60),
                 age: age_text(age),
+                after: age_text(CORRUPT_LOCK_AGE),
             }
             .into())
         }

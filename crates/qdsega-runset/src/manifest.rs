@@ -8,6 +8,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+pub use super::error::FileError;
 use super::error::ReproError;
 use qdsega::io::{read_text, IoError};
 
@@ -123,33 +124,6 @@ pub(crate) struct Stored<S, R> {
     pub index: usize,
     pub spec: S,
     pub record: R,
-}
-
-/// A file of the run-set machinery that could not be written or read.
-#[derive(Debug, thiserror::Error)]
-pub enum FileError {
-    /// The records could not be compressed.
-    #[error("{RECORDS}: cannot compress: {0}")]
-    Compress(String),
-    /// A file that should be gzip-compressed text is not.
-    #[error("{path}: not a gzip-compressed text: {message}")]
-    NotGzip {
-        /// The file.
-        path: PathBuf,
-        /// The decoder's message.
-        message: String,
-    },
-    /// A value RON cannot write.
-    #[error("cannot write RON: {0}")]
-    Ron(String),
-    /// A RON file that does not read as what it should be.
-    #[error("{path}: unreadable: {message} (written by another version of qdsega, or edited?)")]
-    Unreadable {
-        /// The file.
-        path: PathBuf,
-        /// The parser's message.
-        message: String,
-    },
 }
 
 /// `text` gzip-compressed, the same bytes on every platform: a pure-Rust encoder

@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::error::{fields_text, ReproError};
+pub use super::error::MergeError;
+use super::error::ReproError;
 use super::execute::finish;
 use super::lock::DirLock;
 use super::manifest::{io_error, now_rfc3339, read_ron, record_path, sha256_hex, ShardManifest, SHARD_MANIFEST, WORK};
@@ -12,122 +13,6 @@ use super::plan::{order, Plan, RecordError, Records};
 use super::sink::remove_previous_outputs;
 use crate::claims::Claim;
 use crate::ronfields::differing_fields;
-
-/// Why shards cannot be merged.
-#[derive(Debug, thiserror::Error)]
-pub enum MergeError {
-    /// No shard given.
-    #[error("no shard of {name} given")]
-    NoShard {
-        /// The reproduction.
-        name: String,
-    },
-    /// A directory that holds no shard manifest.
-    #[error("no shard manifest ({SHARD_MANIFEST}) in the directories given")]
-    NoShardManifest,
-    /// Some directories given hold no shard of a reproduction the others hold.
-    #[error("{} of the {given} directories given hold no shard of {name}: {}", .without.len(), .without.join(", "))]
-    NotShards {
-        /// The reproduction.
-        name: String,
-        /// Directories given.
-        given: usize,
-        /// Those without its shard.
-        without: Vec<String>,
-    },
-    /// A shard of another reproduction, config or run set than the first one.
-    #[error("{dir} belongs to another config than {first}{} (SHA-256 {theirs}…, expected {expected}…); merge the shards of one config: run every shard with the same --config, --seed and --seeds", fields_text(.fields))]
-    OtherConfig {
-        /// The shard.
-        dir: PathBuf,
-        /// The first shard given, whose config the others must have.
-        first: PathBuf,
-        /// The fields where their configs differ.
-        fields: Vec<String>,
-        /// Its config hash (short).
-        theirs: String,
-        /// The first shard's (short).
-        expected: String,
-    },
-    /// A shard of another number of shards.
-    #[error("{dir} is shard {shard}/{shards}, the others are of {n}")]
-    OtherCount {
-        /// The shard.
-        dir: PathBuf,
-        /// Its K.
-        shard: usize,
-        /// Its N.
-        shards: usize,
-        /// The others' N.
-        n: usize,
-    },
-    /// A shard number outside `1..=N`.
-    #[error("{dir}: shard {shard} out of 1..={n}")]
-    OutOfRange {
-        /// The shard.
-        dir: PathBuf,
-        /// Its K.
-        shard: usize,
-        /// N.
-        n: usize,
-    },
-    /// One shard given twice.
-    #[error("shard {shard}/{n} given twice: {first} and {second}")]
-    Twice {
-        /// K.
-        shard: usize,
-        /// N.
-        n: usize,
-        /// One directory.
-        first: PathBuf,
-        /// The other.
-        second: PathBuf,
-    },
-    /// A shard missing.
-    #[error("shard {shard}/{n} is missing")]
-    Missing {
-        /// K.
-        shard: usize,
-        /// N.
-        n: usize,
-    },
-    /// A shard that does not list every run of its slice.
-    #[error("{dir} does not hold every run of shard {shard}/{n}")]
-    Incomplete {
-        /// The shard.
-        dir: PathBuf,
-        /// K.
-        shard: usize,
-        /// N.
-        n: usize,
-    },
-    /// A record file a shard lists that is not there.
-    #[error("{path} is missing")]
-    RecordMissing {
-        /// The record file.
-        path: PathBuf,
-    },
-    /// A record file changed after its shard finished.
-    #[error("{path} was changed after its shard finished")]
-    RecordChanged {
-        /// The record file.
-        path: PathBuf,
-    },
-    /// Shards run by binaries of different commits.
-    #[error("the shards ran on different commits ({}); the shards of one run set must run one build: run them again from one commit", .commits.join(", "))]
-    Commits {
-        /// Each shard with its commit, in words.
-        commits: Vec<String>,
-    },
-    /// `--out` into a shard's directory.
-    #[error("--out {out}: {dir} holds a shard; merge into another directory (a merge there would remove the shard's manifest)")]
-    IntoShard {
-        /// The output root.
-        out: PathBuf,
-        /// The shard directory there.
-        dir: PathBuf,
-    },
-}
 
 /// Reads the shard manifests of `shards` for reproduction `name` (those that have one).
 pub fn read_shards(name: &str, shards: &[PathBuf]) -> Result<Vec<(PathBuf, ShardManifest)>, ReproError> {

@@ -15,8 +15,8 @@ use std::path::{Path, PathBuf};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
+pub use super::error::RecordError;
 use super::error::ReproError;
-use super::manifest::RECORDS;
 use super::manifest::{read_ron, record_path, ron_text, Stored};
 use super::sink::Sink;
 use crate::claims::Claim;
@@ -202,71 +202,6 @@ pub trait Group: Sync {
     /// Runs the `k`-th run afresh (without a checkpoint) and returns its record as one line
     /// of compact RON (`qdsega verify --rerun`).
     fn rerun_line(&self, k: usize) -> Result<String, ReproError>;
-}
-
-/// Why a run's record could not be made, stored or read back, or a plan's runs are not a
-/// run set.
-#[derive(Debug, thiserror::Error)]
-pub enum RecordError {
-    /// The run failed.
-    #[error("run {index} ({label}): {source}")]
-    Failed {
-        /// Its index in the run set.
-        index: usize,
-        /// Its label.
-        label: String,
-        /// Why.
-        source: Box<ReproError>,
-    },
-    /// A record that RON cannot write.
-    #[error("a record cannot be written as RON: {0}")]
-    Ron(String),
-    /// A stored record of another config or run.
-    #[error("{path}: the record belongs to another config or run; run without --resume to start over")]
-    OtherRun {
-        /// The record file.
-        path: PathBuf,
-    },
-    /// An index outside the run set.
-    #[error("run {index} is not in the run set")]
-    NotInRunSet {
-        /// The index.
-        index: usize,
-    },
-    /// A run without its record.
-    #[error("run {index} has no record")]
-    Missing {
-        /// The index.
-        index: usize,
-    },
-    /// A line of the records file that does not read as its run's record.
-    #[error("{RECORDS}: line {line}: run {index}'s record is unreadable: {message}")]
-    Unreadable {
-        /// The run.
-        index: usize,
-        /// Its line in the records file.
-        line: usize,
-        /// The parser's message.
-        message: String,
-    },
-    /// A list asked for as one run that holds another number of runs.
-    #[error("the run set holds {runs} runs of `{list}`, not one")]
-    NotOne {
-        /// Runs in the list.
-        runs: usize,
-        /// The list.
-        list: String,
-    },
-    /// A plan whose lists' indices are not `0..n`.
-    #[error("the plan's runs are not numbered 0..{runs}: run {index} of `{list}`")]
-    Numbering {
-        /// Runs in the plan.
-        runs: usize,
-        /// The index out of place.
-        index: usize,
-        /// Its list.
-        list: String,
-    },
 }
 
 /// A record as one line of compact RON (RON escapes line breaks inside strings).

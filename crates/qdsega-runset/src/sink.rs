@@ -11,44 +11,10 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use super::error::ReproError;
+pub use super::error::SinkError;
 use super::manifest::{read_ron, ron_text, sha256_hex, Manifest, MANIFEST, SHARD_MANIFEST, WORK};
 use crate::claims::{self, Claim};
 use qdsega::io::write_atomic;
-
-/// An output that could not be written or read back.
-#[derive(Debug, thiserror::Error)]
-pub enum SinkError {
-    /// A name that is not a plain file name.
-    #[error("`{name}` is not an output name (a plain file name)")]
-    NotAName {
-        /// The name.
-        name: String,
-    },
-    /// An output written twice.
-    #[error("{path} is written twice")]
-    Twice {
-        /// The output.
-        path: PathBuf,
-    },
-    /// A value that cannot be written as RON or CSV.
-    #[error("{path}: {message}")]
-    Serialize {
-        /// The output.
-        path: PathBuf,
-        /// Why.
-        message: String,
-    },
-    /// A row of a CSV file that does not read back.
-    #[error("{path}: row {row}: {message}")]
-    Row {
-        /// The file.
-        path: PathBuf,
-        /// The 1-based line of the row.
-        row: usize,
-        /// Why.
-        message: String,
-    },
-}
 
 /// The journal of names written, in the work directory.
 pub(crate) const JOURNAL: &str = "outputs.ron";
