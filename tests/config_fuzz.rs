@@ -150,10 +150,13 @@ fn check<T: DeserializeOwned + Validate>(
             prop_assert!(msg.len() < 1500, "{} characters: {head}", msg.len());
             prop_assert!(!raw_struct(&msg), "{head}");
             match e {
-                // A line of the file, or the field.
+                // A line of the file (one it has), or the field.
                 ConfigError::Parse { line, .. } => prop_assert!(
                     msg.contains("malformed config")
-                        && ((line >= 1 && msg.starts_with(&format!("fuzzed.ron:{line}:"))) || msg.contains("field `")),
+                        && ((line >= 1
+                            && line <= text.split('\n').count()
+                            && msg.starts_with(&format!("fuzzed.ron:{line}")))
+                            || msg.contains("field `")),
                     "{msg}"
                 ),
                 ConfigError::Range { error, .. } => prop_assert!(
