@@ -11,6 +11,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use super::error::ReproError;
+pub use super::error::SinkError;
 use super::manifest::{read_ron, ron_text, sha256_hex, Manifest, MANIFEST, SHARD_MANIFEST, WORK};
 use crate::claims::{self, Claim};
 use qdsega::io::write_atomic;
@@ -70,15 +71,10 @@ impl Sink {
     /// Writes `bytes` as output `name` (a plain file name, written once).
     pub fn bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), ReproError> {
         if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') || name == MANIFEST {
-            return Err(ReproError::Other(format!(
-                "`{name}` is not an output name (a plain file name)"
-            )));
+            return Err(SinkError::NotAName { name: name.to_owned() }.into());
         }
         if self.written.contains_key(name) {
-            return Err(ReproError::Other(format!(
-                "{} is written twice",
-                self.path(name).display()
-            )));
+            return Err(SinkError::Twice { path: self.path(name) }.into());
         }
         if let Some(memory) = &mut self.memory {
             memory.insert(name.to_owned(), bytes.to_vec());
@@ -100,14 +96,20 @@ impl Sink {
 
     /// Writes a value as pretty RON.
     pub fn ron<T: Serialize>(&mut self, name: &str, value: &T) -> Result<(), ReproError> {
-        let text = ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default())
-            .map_err(|e| ReproError::Other(format!("{}: {e}", self.path(name).display())))?;
+        let text =
+            ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default()).map_err(|e| SinkError::Serialize {
+                path: self.path(name),
+                message: e.to_string(),
+            })?;
         self.text(name, &text)
     }
 
     /// Writes rows of serialisable records as CSV (header from the field names).
     pub fn csv<T: Serialize>(&mut self, name: &str, rows: &[T]) -> Result<(), ReproError> {
-        let bad = |e: &dyn std::fmt::Display| ReproError::Other(format!("{}: {e}", self.path(name).display()));
+        let bad = |e: &dyn std::fmt::Display| SinkError::Serialize {
+            path: self.path(name),
+            message: e.to_string(),
+        };
         let mut w = csv::Writer::from_writer(Vec::new());
         for r in rows {
             w.serialize(r).map_err(|e| bad(&e))?;
@@ -153,7 +155,16 @@ pub fn read_csv<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ReproError> 
     let mut r = csv::Reader::from_reader(text.as_bytes());
     r.deserialize()
         .enumerate()
-        .map(|(i, row)| row.map_err(|e| ReproError::Other(format!("{}: row {}: {e}", path.display(), i + 2))))
+        .map(|(i, row)| {
+            row.map_err(|e| {
+                SinkError::Row {
+                    path: path.to_path_buf(),
+                    row: i + 2,
+                    message: e.to_string(),
+                }
+                .into()
+            })
+        })
         .collect()
 }
 
