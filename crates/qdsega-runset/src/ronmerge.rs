@@ -332,6 +332,37 @@ pub fn merge(base: &str, over: &str) -> Result<String, MergeError> {
     Ok(out)
 }
 
+/// The partial config that sets the dotted field `path` (`qdsega.ga.population`) to the RON
+/// value `value`: `(qdsega: (ga: (population: 40)))`. Merged onto a config, it changes that
+/// field alone (a struct variant's fields are reached as [`merge`] reaches them).
+pub fn nest(path: &str, value: &str) -> String {
+    let parts: Vec<&str> = path.split('.').collect();
+    let mut out = value.to_owned();
+    for p in parts.iter().rev() {
+        out = format!("({p}: {out})");
+    }
+    out
+}
+
+/// The value (RON text, as [`merge`] renders it) of the dotted field `path` of the config
+/// `text`, or `None` when `path` names no field of it. A struct variant's fields are fields
+/// (`selection.size` of `Tournament(size: 2)`), as [`merge`] reaches them.
+pub fn field(text: &str, path: &str) -> Result<Option<String>, MergeError> {
+    let mut node = parse(text)?;
+    for p in path.split('.') {
+        let Node::Struct { fields, .. } = node else {
+            return Ok(None);
+        };
+        match fields.into_iter().find(|(k, _)| k == p) {
+            Some((_, v)) => node = v,
+            None => return Ok(None),
+        }
+    }
+    let mut out = String::new();
+    render(&node, &mut out);
+    Ok(Some(out))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -357,5 +388,28 @@ mod tests {
         assert_eq!(merge(base, over).unwrap(), "(name: \"a, (b)\", n: 2)");
         assert_eq!(merge("(s: r#\"x\"y\"#)", "()").unwrap(), "(s: r#\"x\"y\"#)");
         assert!(merge("(a: 1", "()").is_err());
+    }
+
+    #[test]
+    fn a_field_is_set_and_read_by_its_dotted_path() {
+        // TUNE.R2: `nest` sets one dotted field, and merged it changes that field alone;
+        // `field` reads it back, is `None` for a path that names no field, and reaches a
+        // struct variant's fields as the merge does.
+        let base = "(a: 1, q: (ga: (population: 20, selection: Tournament(size: 2)), x: [1, 2]))";
+        assert_eq!(nest("q.ga.population", "40"), "(q: (ga: (population: 40)))");
+        let set = merge(base, &nest("q.ga.population", "40")).unwrap();
+        assert_eq!(
+            set,
+            "(a: 1, q: (ga: (population: 40, selection: Tournament(size: 2)), x: [1, 2]))"
+        );
+        assert_eq!(field(&set, "q.ga.population").unwrap().as_deref(), Some("40"));
+        assert_eq!(field(base, "q.x").unwrap().as_deref(), Some("[1, 2]"));
+        assert_eq!(field(base, "q.ga.selection.size").unwrap().as_deref(), Some("2"));
+        let size = merge(base, &nest("q.ga.selection.size", "4")).unwrap();
+        assert!(size.contains("selection: Tournament(size: 4)"), "{size}");
+        assert_eq!(field(base, "q.ga.populaton").unwrap(), None);
+        assert_eq!(field(base, "a.b").unwrap(), None);
+        assert_eq!(field(base, "q.x.y").unwrap(), None);
+        assert!(field("(a: 1", "a").is_err());
     }
 }
