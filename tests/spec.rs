@@ -18,7 +18,7 @@ const CRATES: [(&str, &[&str]); 5] = [
 ];
 
 /// The file a test lives in and its function name. Accepted forms: `file.rs::…::name`
-/// (explicit file, from the workspace root), `bin::name` (an integration test
+/// (explicit file, from the root of any crate), `bin::name` (an integration test
 /// `tests/bin.rs` of any crate), `a::b::tests::name` (a unit test in `src/a/b.rs` or
 /// `src/a/b/mod.rs` of any crate, the crate's name or old module name optionally first),
 /// or a bare `name` found in exactly one file under a crate's `src/` or `tests/`. Of
@@ -29,7 +29,8 @@ fn place(path: &str) -> Option<(PathBuf, String)> {
     let name = (*name).to_owned();
     let defines = |f: &PathBuf| std::fs::read_to_string(f).is_ok_and(|t| t.contains(&format!("fn {name}(")));
     if let Some(file) = modules.first().filter(|m| m.ends_with(".rs")) {
-        return Some((root().join(file), name));
+        let mut files = CRATES.iter().map(|(dir, _)| root().join(dir).join(file));
+        return files.find(|f| f.exists()).map(|f| (f, name));
     }
     if modules.is_empty() {
         let hits: Vec<PathBuf> = sources().into_iter().filter(defines).collect();
