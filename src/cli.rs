@@ -1,4 +1,4 @@
-//! The command line: `qdsega reproduce`, `qdsega merge` and `qdsega verify`.
+//! The command line: `qdsega reproduce`, `qdsega tune`, `qdsega merge` and `qdsega verify`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand};
 
-use crate::registry::{find, REPRODUCTIONS};
+use crate::registry::{find, find_tune, REPRODUCTIONS, TUNES};
 use qdsega_runset::claims::{self, Claim, Verdict};
 use qdsega_runset::config::parse_seed_range;
 use qdsega_runset::{Entry, Outcome, ReproError, RunOptions, Verified};
@@ -36,9 +36,25 @@ fn name_parser() -> clap::builder::PossibleValuesParser {
     clap::builder::PossibleValuesParser::new(names)
 }
 
-/// The names `verify --only` takes: every reproduction of the registry.
+/// The names `verify --only` takes: every reproduction and every tune family of the
+/// registry.
 fn only_parser() -> clap::builder::PossibleValuesParser {
-    clap::builder::PossibleValuesParser::new(REPRODUCTIONS.iter().map(|e| e.name()))
+    let mut names: Vec<&str> = REPRODUCTIONS.iter().map(|e| e.name()).collect();
+    for t in TUNES.iter().map(|t| t.name()) {
+        if !names.contains(&t) {
+            names.push(t);
+        }
+    }
+    clap::builder::PossibleValuesParser::new(names)
+}
+
+/// The names `tune` takes: every tune family of the registry.
+fn tune_parser() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(
+        TUNES
+            .iter()
+            .map(|t| clap::builder::PossibleValue::new(t.name()).help(t.about())),
+    )
 }
 
 /// The name that runs every reproduction.
@@ -83,6 +99,41 @@ pub enum Command {
         #[arg(long, value_name = "N", value_parser = parse_jobs)]
         jobs_max: Option<usize>,
         /// Run work whose estimate exceeds 24 hours (refused otherwise, also with -q).
+        #[arg(long)]
+        allow_long: bool,
+        /// No progress output.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Search a family's config space with TPE in batches of run sets; every trial goes to
+    /// OUT/NAME/tune/trials.csv (spec/tune.md).
+    #[command(long_about = crate::tune::LONG_ABOUT)]
+    Tune {
+        /// NAME is the family: which config and run kind the space varies.
+        #[arg(value_parser = tune_parser())]
+        name: String,
+        /// The space (RON): objective, base, seed, trials, batch, random_trials, rungs,
+        /// keep, seeds and parameters.
+        #[arg(long, value_name = "FILE")]
+        space: PathBuf,
+        /// Output root: the tune goes to OUT/NAME/tune/.
+        #[arg(long, default_value = "reproductions")]
+        out: PathBuf,
+        /// Continue the batch under way from its work directory (finished batches are
+        /// never run again, with or without it).
+        #[arg(long)]
+        resume: bool,
+        /// Run only the K-th of N slices of the next batch into
+        /// OUT/NAME/tune/shards/K-of-N/; merge the N with `qdsega merge`, then tune again.
+        #[arg(long, value_parser = qdsega_runset::parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Threads for the independent runs (as for `reproduce`). Results do not depend on it.
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
+        jobs: Option<usize>,
+        /// The most threads --jobs may ask for (default: 4 × the cores).
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
+        jobs_max: Option<usize>,
+        /// Run a batch whose estimate exceeds 24 hours.
         #[arg(long)]
         allow_long: bool,
         /// No progress output.
@@ -328,6 +379,27 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 ExitCode::SUCCESS
             }
         }
+        Command::Tune {
+            name,
+            space,
+            out,
+            resume,
+            shard,
+            jobs,
+            jobs_max,
+            allow_long,
+            quiet,
+        } => {
+            let opts = crate::tune::TuneOptions {
+                out,
+                space,
+                resume,
+                shard,
+                quiet,
+                allow_long,
+            };
+            tune(&name, &opts, jobs, jobs_max)
+        }
         Command::Merge { out, shards } => match merge(&out, &shards) {
             Ok(lines) => {
                 for l in lines {
@@ -373,6 +445,24 @@ pub fn main_with(cli: Cli) -> ExitCode {
                             claims: Err(claims::ClaimsError::Broken(why)),
                         });
                     }
+                }
+            }
+            for t in TUNES
+                .iter()
+                .filter(|t| only.is_empty() || only.iter().any(|o| o == t.name()))
+            {
+                match t.verify(&dir, rerun) {
+                    crate::tune::TuneVerified::Absent => {}
+                    crate::tune::TuneVerified::Ok { batches, trials, reran } => eprintln!(
+                        "{} tune: {batches} batches, {trials} trials verified, each batch re-planned, trials.csv re-derived{}",
+                        t.name(),
+                        if reran.is_empty() {
+                            String::new()
+                        } else {
+                            format!("; reran {}: records identical", reran.join(", "))
+                        }
+                    ),
+                    crate::tune::TuneVerified::Broken(why) => broken.push(format!("{} tune: {why}", t.name())),
                 }
             }
             print!("{}", claims::text_table(&sections));
@@ -449,11 +539,50 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
         ));
     }
     if lines.is_empty() {
+        lines = crate::tune::merge(&TUNES, out, shards)?;
+    }
+    if lines.is_empty() {
         return Err(
             qdsega_runset::RunError::Merge("no shard manifest (shard.ron) in the directories given".into()).into(),
         );
     }
     Ok(lines)
+}
+
+/// `qdsega tune NAME`: the pool for `jobs`, then the tune.
+fn tune(name: &str, opts: &crate::tune::TuneOptions, jobs: Option<usize>, jobs_max: Option<usize>) -> ExitCode {
+    let Some(entry) = find_tune(name) else {
+        eprintln!("error: no tune family `{name}`");
+        return ExitCode::from(2);
+    };
+    if let Some(j) = jobs {
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        if let Err(e) = check_jobs(j, jobs_max, cores) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(j).build_global() {
+            eprintln!("error: --jobs {j}: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    match entry.tune(opts) {
+        Ok(crate::tune::TuneOutcome::Finished { batches, trials, ran }) => {
+            println!(
+                "{name} tune: {trials} trials in {batches} batches ({ran} run now) → {}",
+                opts.out.join(name).join("tune").join("trials.csv").display()
+            );
+            ExitCode::SUCCESS
+        }
+        Ok(crate::tune::TuneOutcome::Shard { batch, runs, merge }) => {
+            println!("{name} tune: batch {batch}: this shard's {runs} runs are in; when all shards are in: {merge}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {name} tune: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
 
 #[cfg(test)]

@@ -16,7 +16,10 @@
 //!    spec and its record.
 //! 2. **Reproductions** — [`reproductions`]: handstand, reachable, snake, study and
 //!    bodyimage, each a folder of `config`, `plan`, `judge` and `write`.
-//! 3. **Registry and command line** — [`registry`] (the list of reproductions), [`cli`].
+//! 3. **Tunes** — [`tune`]: `qdsega tune`, a recorded search of a config's open choices in
+//!    batches that are run sets of run kinds.
+//! 4. **Registry and command line** — [`registry`] (the lists of reproductions and tunes),
+//!    [`cli`].
 
 // Every public item says what it is (CI denies warnings, so a missing doc comment fails it).
 #![warn(missing_docs)]
@@ -25,3 +28,4 @@ pub mod cli;
 pub mod registry;
 pub mod reproductions;
 pub mod runs;
+pub mod tune;
