@@ -350,12 +350,13 @@ fn a_directory_of_another_space_is_refused() {
 #[test]
 fn bad_spaces_are_refused_naming_file_line_and_field() {
     // TUNE.R1: a base that does not parse, a base out of range, seeds outside the
-    // development seeds, rungs past the seeds, a parameter naming no field, a parameter
-    // whose extreme value is invalid, an unknown objective: each refused before anything
-    // runs, naming the file, the line and the field.
+    // development seeds, rungs past the seeds, a bad fraction, a parameter naming no field,
+    // a parameter whose extreme value (or one of whose choices) is invalid, two parameters
+    // of one field or of a field and one inside it, an unknown objective: each refused
+    // before anything runs, naming the file, the line and the field.
     let root = tempfile::tempdir().unwrap();
     let good = space(BASE);
-    let cases: [(&str, String, &[&str]); 7] = [
+    let cases: [(&str, String, &[&str]); 11] = [
         (
             "base-syntax",
             good.replace(BASE, "(noise: 0.5,, near: 3.0)"),
@@ -390,6 +391,26 @@ fn bad_spaces_are_refused_naming_file_line_and_field() {
             "objective",
             good.replace("\"near\"", "\"far\""),
             &["space.ron:2:", "objective"],
+        ),
+        (
+            "keep",
+            good.replace("keep: (1, 2)", "keep: (2, 2)"),
+            &["space.ron:9:", "keep"],
+        ),
+        (
+            "bad-choice",
+            good.replace("Ridge(width: 3.0)", "Ridge(width: 30.0)"),
+            &["space.ron:16:", "parameters[4].kind", "shape.width"],
+        ),
+        (
+            "twice",
+            good.replace("\"point.y\"", "\"point.x\""),
+            &["space.ron:13:", "parameters[1].name", "point.x"],
+        ),
+        (
+            "nested",
+            good.replace("\"point.y\"", "\"point\""),
+            &["space.ron:13:", "parameters[1].name", "point.x"],
         ),
     ];
     for (what, text, needles) in &cases {
@@ -433,4 +454,32 @@ fn tune_help_documents_the_command() {
     ] {
         assert!(out.contains(n), "`{n}` not in --help:\n{out}");
     }
+}
+
+#[test]
+fn the_handstand_is_nameable_and_refused_until_a_study_registers_its_objective() {
+    // TUNE.R10: `qdsega tune handstand` names the family, and with no objective registered
+    // every space of it is refused before anything runs (no trial touches a handstand seed).
+    let root = tempfile::tempdir().unwrap();
+    let text = space("()")
+        .replace("point.x", "qdsega.ga.population")
+        .replace("Float(low: -3.0, high: 3.0)", "Int(low: 20, high: 200)");
+    let sp = space_file(root.path(), &text);
+    let out = root.path().join("out");
+    let (code, _, err) = qdsega(&[
+        "tune",
+        "handstand",
+        "-q",
+        "--space",
+        sp.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("space.ron:2:") && err.contains("objective") && err.contains("none yet"),
+        "{err}"
+    );
+    assert!(!out.join("handstand").exists(), "something was written");
+    assert!(find_tune("handstand").is_some());
 }

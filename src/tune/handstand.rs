@@ -36,3 +36,53 @@ impl Family for Handstand {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tune::space::{Kind, Parameter, Space};
+    use qdsega_runset::config::SeedRange;
+    use qdsega_runset::ronmerge;
+
+    #[test]
+    fn a_trial_is_the_shipped_config_with_its_values_run_as_an_arm_run() {
+        // TUNE.R10: the base is the shipped handstand config; a trial's value changes its
+        // field alone; one run is an ArmRun of that config's setup and reference on the
+        // seed, not checkpointed; the development seeds end where the study's held-out
+        // seeds begin; no objective is registered. Nothing is run.
+        let space = Space {
+            objective: "none".into(),
+            base: "()".into(),
+            seed: 1,
+            trials: 1,
+            batch: 1,
+            random_trials: 1,
+            rungs: vec![1],
+            keep: (1, 2),
+            seeds: SeedRange { first: 100, count: 1 },
+            parameters: vec![Parameter {
+                name: "qdsega.ga.population".into(),
+                kind: Kind::Int { low: 20, high: 200 },
+                why: "a test".into(),
+            }],
+        };
+        let base = space.base_text::<Handstand>("base").unwrap();
+        let shipped: HandstandConfig = qdsega_runset::config::parse("shipped", DEFAULT_CONFIG).unwrap();
+        assert_eq!(base, qdsega_runset::config::config_text(&shipped));
+        assert_eq!(
+            ronmerge::field(&base, "qdsega.ga.population").unwrap().as_deref(),
+            Some("100")
+        );
+        let cfg = space
+            .trial_config::<Handstand>(&base, &["40".into()], "trial 0")
+            .unwrap();
+        let mut expected = shipped.clone();
+        expected.qdsega.ga.population = 40;
+        assert_eq!(cfg, expected);
+        let run = Handstand::run(&Shared::new(cfg.clone()), 123);
+        assert_eq!(*run.setup, *cfg.setup());
+        assert_eq!((run.reference, run.seed, run.checkpointed), (cfg.reference, 123, false));
+        assert_eq!(Handstand::DEV_SEEDS, 100..1000);
+        assert!(Handstand::OBJECTIVES.is_empty());
+    }
+}

@@ -227,9 +227,41 @@ fn is_ident(s: &str) -> bool {
     c.next().is_some_and(|f| f.is_ascii_alphabetic() || f == '_') && c.all(|x| x.is_ascii_alphanumeric() || x == '_')
 }
 
-/// The 1-based line of the first occurrence of `needle` in `text`, or 0.
-fn line_of(text: &str, needle: &str) -> usize {
-    text.find(needle).map_or(0, |at| text[..at].matches('\n').count() + 1)
+/// The 1-based line of parameter `i` of the space file `text` (where its `i + 1`-th `name:`
+/// after `parameters:` is, outside comments), or 0.
+fn parameter_line(text: &str, i: usize) -> usize {
+    let mut seen = 0;
+    let mut inside = false;
+    for (n, line) in text.lines().enumerate() {
+        let mut code = line.split("//").next().unwrap_or("");
+        if !inside {
+            match code.find("parameters") {
+                Some(at) if code[at + "parameters".len()..].trim_start().starts_with(':') => {
+                    inside = true;
+                    code = &code[at..];
+                }
+                _ => continue,
+            }
+        }
+        let mut rest = code;
+        while let Some(at) = rest.find("name") {
+            let before = rest[..at].chars().next_back();
+            let after = rest[at + 4..].trim_start();
+            if before.is_none_or(|c| !(c.is_alphanumeric() || c == '_')) && after.starts_with(':') {
+                if seen == i {
+                    return n + 1;
+                }
+                seen += 1;
+            }
+            rest = &rest[at + 4..];
+        }
+    }
+    0
+}
+
+/// The index `i` of a field `parameters[i]…`.
+fn parameter_index(field: &str) -> Option<usize> {
+    field.strip_prefix("parameters[")?.split(']').next()?.parse().ok()
 }
 
 /// A range error of field `field` at `line` of the space file `path`.
@@ -300,7 +332,15 @@ impl Space {
 
     /// [`Space::load`] of the text `text` of file `path`.
     pub fn parse<F: Family>(path: &str, text: &str) -> Result<Space, ConfigError> {
-        let space: Space = runset_config::parse(path, text)?;
+        // A parameter's range error at that parameter's line (the field's leaf, `name` or
+        // `kind`, is on every parameter's).
+        let space: Space = runset_config::parse(path, text).map_err(|e| match e {
+            ConfigError::Range { path, line, error } => {
+                let line = parameter_index(&error.field).map_or(line, |i| parameter_line(text, i));
+                ConfigError::Range { path, line, error }
+            }
+            other => other,
+        })?;
         space.check::<F>(path, text)?;
         Ok(space)
     }
@@ -311,14 +351,18 @@ impl Space {
         let here = |field: &str| line_of_field(text, field);
         if !F::OBJECTIVES.iter().any(|o| o.name == self.objective) {
             let names: Vec<&str> = F::OBJECTIVES.iter().map(|o| o.name).collect();
+            let expected = if names.is_empty() {
+                format!(
+                    "an objective of {}, which has none yet (a study registers its objectives before any trial)",
+                    F::NAME
+                )
+            } else {
+                format!("an objective of {}: {}", F::NAME, names.join(", "))
+            };
             return Err(at_line(
                 path,
                 here("objective"),
-                RangeError::new(
-                    "objective",
-                    &self.objective,
-                    format!("an objective of {}: {}", F::NAME, names.join(", ")),
-                ),
+                RangeError::new("objective", &self.objective, expected),
             ));
         }
         let dev = F::DEV_SEEDS;
@@ -366,11 +410,7 @@ impl Space {
             },
             other => other,
         })?;
-        let lines: Vec<usize> = self
-            .parameters
-            .iter()
-            .map(|p| line_of(text, &format!("\"{}\"", p.name)))
-            .collect();
+        let lines: Vec<usize> = (0..self.parameters.len()).map(|i| parameter_line(text, i)).collect();
         for (i, p) in self.parameters.iter().enumerate() {
             let line = lines[i];
             let exists = ronmerge::field(&base, &p.name).map_err(|e| ConfigError::Parse {
