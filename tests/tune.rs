@@ -202,7 +202,7 @@ fn a_tune_killed_mid_batch_resumes_to_the_same_bytes() {
     // TUNE.R7: the command killed (SIGKILL) while its second batch is part-way, run again
     // with --resume, writes exactly what an uninterrupted tune writes.
     let root = tempfile::tempdir().unwrap();
-    let sp = space_file(root.path(), &space("(noise: 0.5, near: 3.0, pause_ms: 15)"));
+    let sp = space_file(root.path(), &space("(noise: 0.5, near: 3.0, pause_ms: 30)"));
     let whole = root.path().join("whole");
     let part = root.path().join("part");
     tune(&options(&sp, &whole));
