@@ -243,8 +243,8 @@ fn a_tune_killed_mid_batch_resumes_to_the_same_bytes() {
 #[test]
 fn a_batch_in_shards_merges_and_the_tune_continues() {
     // TUNE.R6: every batch run as two shards (each shard reading the batches merged before
-    // it), merged with `qdsega merge`, gives exactly the files of an unsharded tune; a shard
-    // of a finished tune is refused.
+    // it), merged with `qdsega merge`, gives exactly the files of an unsharded tune; a batch
+    // merged already is not merged again; a shard of a finished tune is refused.
     let root = tempfile::tempdir().unwrap();
     let sp = space_file(root.path(), &space(BASE));
     let whole = root.path().join("whole");
@@ -270,6 +270,13 @@ fn a_batch_in_shards_merges_and_the_tune_continues() {
         let shards = [dir.join("shards/1-of-2"), dir.join("shards/2-of-2")];
         let lines = qdsega_harness::cli::merge(&dir, &shards).unwrap();
         assert_eq!(lines.len(), 1, "only the new batch is merged: {lines:?}");
+        assert!(lines[0].contains("merged 2 shards of batch-"), "{lines:?}");
+        // Merging the same shards again leaves the batch as it is.
+        let bdir = dir.join(qdsega_harness::tune::batch::name(merged));
+        let before = std::fs::read(bdir.join("run.ron")).unwrap();
+        let again = qdsega_harness::cli::merge(&dir, &shards).unwrap();
+        assert!(again[0].contains("merged already"), "{again:?}");
+        assert_eq!(std::fs::read(bdir.join("run.ron")).unwrap(), before);
         merged += 1;
     }
     assert!(merged >= 4);

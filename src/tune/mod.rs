@@ -67,7 +67,7 @@ N are in, `qdsega merge --out OUT/NAME/tune <the N shard directories>` makes the
 
 /// `qdsega merge` of tune shards: every batch that the shard directories `shards` hold and
 /// `out` (a tune's directory) does not, merged into `out` by the family whose batch it is
-/// (of `tunes`); a line per batch merged.
+/// (of `tunes`); a line per batch merged, or found merged already (it is not merged again).
 pub fn merge(tunes: &[&dyn TuneEntry], out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> {
     let mut names: Vec<String> = Vec::new();
     for s in shards {
@@ -83,6 +83,10 @@ pub fn merge(tunes: &[&dyn TuneEntry], out: &Path, shards: &[PathBuf]) -> Result
     let mut lines = Vec::new();
     for name in names {
         if out.join(&name).join(qdsega_runset::MANIFEST).exists() {
+            lines.push(format!(
+                "{name}: merged already, left as it is ({})",
+                out.join(&name).display()
+            ));
             continue;
         }
         let found = qdsega_runset::read_shards(&name, shards)?;
