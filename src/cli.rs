@@ -486,7 +486,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 .iter()
                 .filter(|t| only.is_empty() || only.iter().any(|o| o == t.name()))
             {
-                match t.verify(&dir, rerun) {
+                match t.verify(&dir, &opts) {
                     crate::tune::TuneVerified::Absent => {}
                     crate::tune::TuneVerified::Ok { batches, trials, reran } => eprintln!(
                         "{} tune: {batches} batches, {trials} trials verified, each batch re-planned, trials.csv re-derived{}",

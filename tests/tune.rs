@@ -7,7 +7,7 @@ use std::process::Command;
 
 use qdsega_harness::registry::find_tune;
 use qdsega_harness::tune::{TuneOptions, TuneOutcome, TuneVerified};
-use qdsega_runset::Rerun;
+use qdsega_runset::{Rerun, VerifyOptions};
 
 /// 20 trials in batches of 5, rungs 2, 4 and 8 seeds keeping a half; five parameters of
 /// every kind. `{base}` is the base config.
@@ -299,17 +299,24 @@ fn verify_replans_every_batch_and_rederives_trials_csv() {
     let sp = space_file(root.path(), &space(BASE));
     tune(&options(&sp, root.path()));
     let entry = find_tune("toy").unwrap();
-    let rerun = Rerun {
-        count: 2,
-        seed: Some(1),
+    let opts = VerifyOptions {
+        rerun: Rerun { count: 2, seed: 1 },
+        // Results of a test build; a dirty working tree's are refused otherwise (VER.R9).
+        allow_dirty: true,
     };
-    match entry.verify(root.path(), rerun) {
+    match entry.verify(root.path(), &opts) {
         TuneVerified::Ok { batches, trials, reran } => {
             assert!(batches >= 4 && trials == 20 && reran.len() >= 2 * batches, "{reran:?}");
         }
         other => panic!("{other:?}"),
     }
-    let (code, _, err) = qdsega(&["verify", root.path().to_str().unwrap(), "--only", "toy"]);
+    let (code, _, err) = qdsega(&[
+        "verify",
+        root.path().to_str().unwrap(),
+        "--only",
+        "toy",
+        "--allow-dirty",
+    ]);
     assert_eq!(code, 0, "{err}");
     assert!(
         err.contains("toy tune:") && err.contains("trials.csv re-derived"),
@@ -317,7 +324,13 @@ fn verify_replans_every_batch_and_rederives_trials_csv() {
     );
 
     let dir = tune_dir(root.path());
-    let broken = |why: &str| match entry.verify(root.path(), Rerun::default()) {
+    let broken = |why: &str| match entry.verify(
+        root.path(),
+        &VerifyOptions {
+            allow_dirty: true,
+            ..VerifyOptions::default()
+        },
+    ) {
         TuneVerified::Broken(w) => assert!(w.contains(why), "{w}"),
         other => panic!("tampered results verified: {other:?}"),
     };

@@ -11,20 +11,20 @@ use super::drive::{batch_rows, finished_batch, plan_config, TRIALS};
 use super::trials::State;
 use super::{objective, Family, TuneVerified};
 use qdsega_runset::config::config_text;
-use qdsega_runset::{verify_rerun, Manifest, Rerun, Verified, MANIFEST};
+use qdsega_runset::{verify_with, Manifest, Verified, VerifyOptions, MANIFEST};
 
 /// Checks the tune in `dir` (`<root>/NAME/tune/`) of family `F` (module docs).
-pub fn verify<F: Family>(dir: &Path, rerun: Rerun) -> TuneVerified {
+pub fn verify<F: Family>(dir: &Path, opts: &VerifyOptions) -> TuneVerified {
     if !dir.exists() {
         return TuneVerified::Absent;
     }
-    match check::<F>(dir, rerun) {
+    match check::<F>(dir, opts) {
         Ok(v) => v,
         Err(why) => TuneVerified::Broken(why),
     }
 }
 
-fn check<F: Family>(dir: &Path, rerun: Rerun) -> Result<TuneVerified, String> {
+fn check<F: Family>(dir: &Path, opts: &VerifyOptions) -> Result<TuneVerified, String> {
     let first = dir.join(batch::name(0)).join(MANIFEST);
     let text = qdsega::io::read_text(&first).map_err(|e| format!("{}: no finished first batch: {e}", dir.display()))?;
     let m: Manifest = ron::from_str(&text).map_err(|e| format!("{}: corrupt manifest: {e}", first.display()))?;
@@ -44,11 +44,11 @@ fn check<F: Family>(dir: &Path, rerun: Rerun) -> Result<TuneVerified, String> {
         let manifest = finished_batch(&bdir, &text)
             .map_err(|e| e.to_string())?
             .ok_or_else(|| format!("{}: incomplete tune: this batch has not finished", bdir.display()))?;
-        let (verified, labels) = verify_rerun(&bdir, &name, BatchPlan::<F>::recorded, rerun);
-        if let Verified::Broken(why) = verified {
+        let v = verify_with(&bdir, &name, BatchPlan::<F>::recorded, opts);
+        if let Verified::Broken(why) = v.verified {
             return Err(why);
         }
-        reran.extend(labels.into_iter().map(|l| format!("{name}: {l}")));
+        reran.extend(v.reran.into_iter().map(|l| format!("{name}: {l}")));
         let rows = batch_rows(&bdir, &manifest, claims).map_err(|e| e.to_string())?;
         state.apply(&cfg.trials, rows).map_err(|e| e.to_string())?;
     }

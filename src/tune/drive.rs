@@ -19,7 +19,7 @@ use super::space::Space;
 use super::trials::State;
 use super::{objective, Family};
 use qdsega_runset::config::config_text;
-use qdsega_runset::{execute, DirLock, Execution, Manifest, Outcome, ReproError, MANIFEST, SHARD_MANIFEST};
+use qdsega_runset::{execute, DirLock, ExecuteOptions, Manifest, Outcome, ReproError, MANIFEST, SHARD_MANIFEST};
 
 /// The tune's directory under `<out>/<NAME>/`.
 pub const TUNE_DIR: &str = "tune";
@@ -140,7 +140,7 @@ pub fn tune<F: Family>(opts: &TuneOptions) -> Result<TuneOutcome, ReproError> {
         Some(_) => None,
         None => Some(DirLock::acquire(&dir)?),
     };
-    let exec = Execution {
+    let exec = ExecuteOptions {
         resume: opts.resume,
         shard: opts.shard,
         quiet: opts.quiet,

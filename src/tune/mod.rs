@@ -35,7 +35,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use qdsega::config::Validate;
-use qdsega_runset::{ReproError, Rerun, Run, ShardManifest, Shared};
+use qdsega_runset::{ReproError, Run, ShardManifest, Shared, VerifyOptions};
 
 pub use drive::{TuneOptions, TuneOutcome};
 
@@ -91,11 +91,16 @@ pub fn merge(tunes: &[&dyn TuneEntry], out: &Path, shards: &[PathBuf]) -> Result
         }
         let found = qdsega_runset::read_shards(&name, shards)?;
         if found.len() != shards.len() {
-            return Err(qdsega_runset::RunError::Merge(format!(
-                "{name}: {} of the {} directories given hold no shard of it",
-                shards.len() - found.len(),
-                shards.len()
-            ))
+            let without = shards
+                .iter()
+                .filter(|d| !found.iter().any(|(f, _)| *f == d.join(&name)))
+                .map(|d| d.display().to_string())
+                .collect();
+            return Err(qdsega_runset::MergeError::NotShards {
+                name: name.clone(),
+                given: shards.len(),
+                without,
+            }
             .into());
         }
         let family = qdsega_runset::ronmerge::field(&found[0].1.config, "tune")
@@ -196,7 +201,7 @@ pub trait TuneEntry: Sync {
     /// Runs (or continues) the tune `opts` says.
     fn tune(&self, opts: &TuneOptions) -> Result<TuneOutcome, ReproError>;
     /// Checks the tune under `root` (`<root>/NAME/tune/`).
-    fn verify(&self, root: &Path, rerun: Rerun) -> TuneVerified;
+    fn verify(&self, root: &Path, opts: &VerifyOptions) -> TuneVerified;
     /// Merges the shards of batch `name` (each shard directory with its manifest) into `out`
     /// (the tune's directory).
     fn merge_batch(&self, name: &str, shards: &[(PathBuf, ShardManifest)], out: &Path) -> Result<(), ReproError>;
@@ -231,8 +236,8 @@ impl<F: Family> TuneEntry for Tuned<F> {
         drive::tune::<F>(opts)
     }
 
-    fn verify(&self, root: &Path, rerun: Rerun) -> TuneVerified {
-        check::verify::<F>(&root.join(F::NAME).join(drive::TUNE_DIR), rerun)
+    fn verify(&self, root: &Path, opts: &VerifyOptions) -> TuneVerified {
+        check::verify::<F>(&root.join(F::NAME).join(drive::TUNE_DIR), opts)
     }
 
     fn merge_batch(&self, name: &str, shards: &[(PathBuf, ShardManifest)], out: &Path) -> Result<(), ReproError> {
