@@ -13,19 +13,19 @@ use qdsega_robots::snake::diagnosis::wave_search;
 fn main() -> anyhow::Result<()> {
     for path in std::env::args().skip(1) {
         let cfg: SnakeConfig = qdsega_runset::config::load(std::path::Path::new(&path))?;
-        let task = Locomotion::new(&cfg.goal);
-        let horizon = cfg.qdsega.learning.max_steps;
-        let mut rest = cfg.setup().body(Execution::RestToRest)?;
-        let cont = cfg.setup().body(Execution::Continuous)?;
+        let task = Locomotion::new(&cfg.setup.goal);
+        let horizon = cfg.setup.qdsega.learning.max_steps;
+        let mut rest = cfg.setup.body_executing(Execution::RestToRest)?;
+        let cont = cfg.setup.body_executing(Execution::Continuous)?;
         let waves = wave_search(&mut rest, &cont, &task, &cfg.diagnosis, horizon);
         let (r, c) = best_waves(&waves);
-        let t = horizon as f64 * cfg.lower.step_time;
+        let t = horizon as f64 * cfg.setup.lower.step_time;
         let describe = |w: Option<qdsega_robots::snake::diagnosis::WaveResult>| {
             w.map_or("none".to_owned(), |w| {
                 format!(
                     "K {} A {}° δ {:.0}° s {}",
                     w.cycle.period,
-                    f64::from(w.cycle.amplitude) * cfg.levels.step_deg,
+                    f64::from(w.cycle.amplitude) * cfg.setup.levels.step_deg,
                     w.cycle.phase_deg,
                     w.cycle.direction
                 )

@@ -23,8 +23,8 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use qdsega_harness::reproductions::snake::config::{baseline_params, SnakeConfig};
-use qdsega_harness::reproductions::snake::plan::baseline;
 use qdsega_harness::reproductions::snake::rule_run::{rule_body, run_rule_seed, RuleRun, RuleRunOptions};
+use qdsega_harness::runs::snake::baseline;
 use qdsega_robots::snake::body::{Execution, Locomotion};
 use qdsega_robots::snake::ceiling::{best_sampled, sampled_grid};
 use qdsega_robots::snake::diagnosis::beam_search;
@@ -105,11 +105,81 @@ struct GenRow {
 
 /// The best undulation under `cfg`'s rule (sampled as moves) and unconstrained, m/s.
 fn denominators(cfg: &SnakeConfig) -> anyhow::Result<(f64, f64)> {
-    let model = qdsega_robots::snake::dynamics::SnakeModel::new(&cfg.robot)?;
-    let gaits = sampled_grid(&model, &cfg.lower, &baseline_params(cfg), &cfg.baseline)?;
-    let rule = best_sampled(&cfg.lower, &gaits).map_or(f64::NAN, |b| b.1);
-    let free = baseline(cfg)?.best_point().map_or(f64::NAN, |p| p.speed);
+    let model = qdsega_robots::snake::dynamics::SnakeModel::new(&cfg.setup.robot)?;
+    let gaits = sampled_grid(&model, &cfg.setup.lower, &baseline_params(cfg), &cfg.baseline)?;
+    let rule = best_sampled(&cfg.setup.lower, &gaits).map_or(f64::NAN, |b| b.1);
+    let free = baseline(&cfg.gait_setup(), &cfg.baseline)?
+        .best_point()
+        .map_or(f64::NAN, |p| p.speed);
     Ok((rule, free))
+}
+
+/// The row of run `r` of arm `name`: its claims, its behaviour under every rule, the beam
+/// over its final actions continuously (width `beam_cont`, 0: none), the winding lens, and
+/// its speed against `und` (the best undulation under the arm's rule and unconstrained).
+fn run_row(cfg: &SnakeConfig, name: &str, r: &RuleRun, und: (f64, f64), beam_cont: usize) -> anyhow::Result<Row> {
+    let (und_rule, und_free) = und;
+    let task = Locomotion::new(&cfg.setup.goal);
+    let claims = r.claims(&cfg.claims);
+    let pass = |i: usize| claims[i].verdict == Verdict::Pass;
+    let mut replays = Vec::new();
+    for (_, rule) in standard_rules() {
+        let mut c = cfg.clone();
+        c.setup.lower = LowerAgentParams {
+            realisation: rule,
+            ..cfg.setup.lower.clone()
+        };
+        let body = rule_body(&c).map_err(anyhow::Error::msg)?;
+        let p = rule_replay(&body, &task, &r.behaviour.states, None)?;
+        replays.push((p.progress, p.realised.iter().filter(|x| **x).count()));
+    }
+    let beam_continuous_m = if beam_cont > 0 {
+        let mut body = rule_body(cfg)
+            .map_err(anyhow::Error::msg)?
+            .with_execution(Execution::Continuous);
+        beam_search(&mut body, &task, &r.final_actions, beam_cont, cfg.horizon()).progress
+    } else {
+        f64::NAN
+    };
+    let winds: Vec<_> = r.lens.iter().copied().zip(r.greedy_winds.iter().copied()).collect();
+    let row = r.row();
+    let speed = r.replay.speed();
+    Ok(Row {
+        arm: name.to_owned(),
+        rule: cfg.setup.lower.realisation.label().to_owned(),
+        execution: format!("{:?}", cfg.setup.execution),
+        q_state: format!("{:?}", cfg.setup.qdsega.learning.state),
+        seed: r.seed,
+        moves_simulated: r.simulated,
+        progress_m: r.replay.progress,
+        speed_m_per_s: speed,
+        undulation_rule_m_per_s: und_rule,
+        fraction_of_rule_undulation: speed / und_rule,
+        undulation_free_m_per_s: und_free,
+        fraction_of_free_undulation: speed / und_free,
+        fewest_sign_changes: row.fewest_sign_changes,
+        s1: pass(0),
+        s2: pass(1),
+        s3: pass(2),
+        realised_moves: row.realised_moves,
+        max_end_error_deg: row.max_end_error_deg,
+        replay_rest_m: replays[0].0,
+        replay_rest_realised: replays[0].1,
+        replay_converged_m: replays[1].0,
+        replay_converged_realised: replays[1].1,
+        replay_streamed_m: replays[2].0,
+        replay_streamed_realised: replays[2].1,
+        model_progress_m: r.model_rollout.progress,
+        beam_model_m: r.beam.as_ref().map_or(f64::NAN, |b| b.progress),
+        beam_continuous_m,
+        final_actions: r.final_actions.len(),
+        first_subset_winds: r.lens.first().is_some_and(|d| d.subset_winds()),
+        final_subset_winds: r.lens.last().is_some_and(|d| d.subset_winds()),
+        generations_subset_winds: r.lens.iter().filter(|d| d.subset_winds()).count(),
+        generations_greedy_winds: r.greedy_winds.iter().filter(|g| **g).count(),
+        winding_lost_at: lost_at(&r.lens),
+        winding: run_diagnosis(&winds).label().to_owned(),
+    })
 }
 
 fn main() -> anyhow::Result<()> {
@@ -146,9 +216,9 @@ fn main() -> anyhow::Result<()> {
         let key = format!(
             "{:?}",
             (
-                &cfg.robot,
-                &cfg.lower,
-                &cfg.levels,
+                &cfg.setup.robot,
+                &cfg.setup.lower,
+                &cfg.setup.levels,
                 &cfg.baseline,
                 cfg.baseline_duration
             )
@@ -166,78 +236,12 @@ fn main() -> anyhow::Result<()> {
             .map(|&s| run_rule_seed(&cfg, s, &opts))
             .collect::<Result<_, String>>()
             .map_err(anyhow::Error::msg)?;
-        let task = Locomotion::new(&cfg.goal);
         let (mut s2, mut fractions) = (0, Vec::new());
         for r in &runs {
-            let claims = r.claims(&cfg.claims);
-            let pass = |i: usize| claims[i].verdict == Verdict::Pass;
-            let mut replays = Vec::new();
-            for (_, rule) in standard_rules() {
-                let mut c = cfg.clone();
-                c.lower = LowerAgentParams {
-                    realisation: rule,
-                    ..cfg.lower.clone()
-                };
-                let body = rule_body(&c).map_err(anyhow::Error::msg)?;
-                let p = rule_replay(&body, &task, &r.behaviour.states, None).map_err(anyhow::Error::msg)?;
-                replays.push((p.progress, p.realised.iter().filter(|x| **x).count()));
-            }
-            let beam_continuous_m = if beam_cont > 0 {
-                let mut body = rule_body(&cfg)
-                    .map_err(anyhow::Error::msg)?
-                    .with_execution(Execution::Continuous);
-                beam_search(
-                    &mut body,
-                    &task,
-                    &r.final_actions,
-                    beam_cont,
-                    cfg.qdsega.learning.max_steps,
-                )
-                .progress
-            } else {
-                f64::NAN
-            };
-            let winds: Vec<_> = r.lens.iter().copied().zip(r.greedy_winds.iter().copied()).collect();
-            let row = r.row();
-            let speed = r.replay.speed();
-            fractions.push(speed / und_rule);
-            s2 += usize::from(pass(1));
-            w.serialize(Row {
-                arm: name.clone(),
-                rule: cfg.lower.realisation.label().to_owned(),
-                execution: format!("{:?}", cfg.execution),
-                q_state: format!("{:?}", cfg.qdsega.learning.state),
-                seed: r.seed,
-                moves_simulated: r.simulated,
-                progress_m: r.replay.progress,
-                speed_m_per_s: speed,
-                undulation_rule_m_per_s: und_rule,
-                fraction_of_rule_undulation: speed / und_rule,
-                undulation_free_m_per_s: und_free,
-                fraction_of_free_undulation: speed / und_free,
-                fewest_sign_changes: row.fewest_sign_changes,
-                s1: pass(0),
-                s2: pass(1),
-                s3: pass(2),
-                realised_moves: row.realised_moves,
-                max_end_error_deg: row.max_end_error_deg,
-                replay_rest_m: replays[0].0,
-                replay_rest_realised: replays[0].1,
-                replay_converged_m: replays[1].0,
-                replay_converged_realised: replays[1].1,
-                replay_streamed_m: replays[2].0,
-                replay_streamed_realised: replays[2].1,
-                model_progress_m: r.model_rollout.progress,
-                beam_model_m: r.beam.as_ref().map_or(f64::NAN, |b| b.progress),
-                beam_continuous_m,
-                final_actions: r.final_actions.len(),
-                first_subset_winds: r.lens.first().is_some_and(|d| d.subset_winds()),
-                final_subset_winds: r.lens.last().is_some_and(|d| d.subset_winds()),
-                generations_subset_winds: r.lens.iter().filter(|d| d.subset_winds()).count(),
-                generations_greedy_winds: r.greedy_winds.iter().filter(|g| **g).count(),
-                winding_lost_at: lost_at(&r.lens),
-                winding: run_diagnosis(&winds).label().to_owned(),
-            })?;
+            let row = run_row(&cfg, &name, r, (und_rule, und_free), beam_cont)?;
+            fractions.push(row.fraction_of_rule_undulation);
+            s2 += usize::from(row.s2);
+            w.serialize(row)?;
             if let Some(gw) = gw.as_mut() {
                 for (rec, d) in r.records.iter().zip(&r.lens) {
                     gw.serialize(GenRow {

@@ -71,17 +71,17 @@ fn main() -> anyhow::Result<()> {
         anyhow::bail!("usage: snake_rules (ceiling|grid) CONFIG.ron OUT.csv");
     };
     let cfg: SnakeConfig = qdsega_runset::config::load(std::path::Path::new(config))?;
-    let model = qdsega_robots::snake::dynamics::SnakeModel::new(&cfg.robot)?;
+    let model = qdsega_robots::snake::dynamics::SnakeModel::new(&cfg.setup.robot)?;
     let input = CeilingInput {
         body: RuleBody::new(
             model.clone(),
-            cfg.lower.clone(),
-            cfg.levels.clone(),
+            cfg.setup.lower.clone(),
+            cfg.setup.levels.clone(),
             qdsega_robots::snake::body::Execution::Continuous,
         ),
-        task: Locomotion::new(&cfg.goal),
-        horizon: cfg.qdsega.learning.max_steps,
-        cycles: wave_cycles(&cfg.levels, model.n_joints(), &cfg.diagnosis),
+        task: Locomotion::new(&cfg.setup.goal),
+        horizon: cfg.setup.qdsega.learning.max_steps,
+        cycles: wave_cycles(&cfg.setup.levels, model.n_joints(), &cfg.diagnosis),
         gait: baseline_params(&cfg),
         grid: cfg.baseline.clone(),
     };
@@ -91,7 +91,7 @@ fn main() -> anyhow::Result<()> {
     // Timings and torque limits: the config's alone, or the grid.
     let mut settings = Vec::new();
     match mode.as_str() {
-        "ceiling" => settings.push(cfg.lower.clone()),
+        "ceiling" => settings.push(cfg.setup.lower.clone()),
         "grid" => {
             for step_time in [0.25, 0.5, 0.75, 1.0, 1.5] {
                 for torque_limit in [0.5, 1.0, 2.0] {
@@ -100,7 +100,7 @@ fn main() -> anyhow::Result<()> {
                             step_time,
                             ramp_time: ramp_share * step_time,
                             torque_limit,
-                            ..cfg.lower.clone()
+                            ..cfg.setup.lower.clone()
                         });
                     }
                 }
@@ -190,7 +190,7 @@ fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str
     for rule in rules {
         let lower = LowerAgentParams {
             realisation: rule,
-            ..cfg.lower.clone()
+            ..cfg.setup.lower.clone()
         };
         let t = Instant::now();
         if mode == "beam" {
@@ -219,7 +219,7 @@ fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str
             let phase = std::f64::consts::FRAC_PI_2;
             let mut pool: Vec<_> = [2u8, 3]
                 .iter()
-                .flat_map(|&a| wave_cycle(&cfg.levels, input.body.model.n_joints(), 4, a, phase, 1))
+                .flat_map(|&a| wave_cycle(&cfg.setup.levels, input.body.model.n_joints(), 4, a, phase, 1))
                 .collect();
             pool.sort();
             pool.dedup();

@@ -12,9 +12,11 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use qdsega_harness::reproductions::snake::judge::seed_claims;
+use qdsega_harness::reproductions::snake::judge::judge_row;
+use qdsega_harness::reproductions::snake::rows::SnakeRunSummary;
 use qdsega_harness::reproductions::snake::screening::check_screening_seeds;
-use qdsega_harness::reproductions::snake::{baseline, run_seeds, SnakeConfig};
+use qdsega_harness::reproductions::snake::SnakeConfig;
+use qdsega_harness::runs::snake::{baseline, run_seeds};
 use qdsega_runset::claims::Verdict;
 
 #[derive(serde::Serialize)]
@@ -62,16 +64,16 @@ fn main() -> anyhow::Result<()> {
         let name = arm
             .file_stem()
             .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-        let grid = baseline(&cfg)?;
+        let grid = baseline(&cfg.gait_setup(), &cfg.baseline)?;
         let best = grid
             .best_point()
             .ok_or_else(|| anyhow::anyhow!("{name}: no finite baseline"))?
             .speed;
-        let results = run_seeds(&cfg, &seeds)?;
+        let results = run_seeds(&cfg.setup, cfg.diagnosis.population_beam, &seeds)?;
         let mut fractions = Vec::new();
         let mut s2 = 0;
         for r in &results {
-            let claims = seed_claims(r, &cfg.claims);
+            let claims = judge_row(&SnakeRunSummary::of(0, "seed", true, r), &cfg.claims);
             let pass = |i: usize| claims[i].verdict == Verdict::Pass;
             fractions.push(r.speed() / best);
             s2 += usize::from(pass(1));

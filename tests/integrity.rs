@@ -342,7 +342,7 @@ fn a_partial_config_keeps_the_preset_everywhere() {
     let snake: qdsega_harness::reproductions::snake::SnakeConfig =
         load_onto(&p, qdsega_harness::reproductions::snake::DEFAULT_CONFIG).unwrap();
     let mut expected = snake_preset.clone();
-    expected.qdsega.ga.generations = 5;
+    expected.setup.qdsega.ga.generations = 5;
     assert_eq!(snake, expected);
     let hs_preset: qdsega_harness::reproductions::handstand::HandstandConfig =
         parse("h", qdsega_harness::reproductions::handstand::DEFAULT_CONFIG).unwrap();

@@ -312,7 +312,7 @@ fn a_checkpoint_of_another_config_or_seed_is_refused() {
     let e = seed(&cfg, 8).unwrap_err().to_string();
     assert!(e.contains("another config or seed"), "{e}");
     let mut other = cfg.clone();
-    other.qdsega.ga.population += 1;
+    other.setup.qdsega.ga.population += 1;
     let e = seed(&other, 7).unwrap_err().to_string();
     assert!(e.contains("another config or seed"), "{e}");
     // Its own config and seed continue from it (the last generation again).
@@ -371,7 +371,7 @@ fn an_interrupted_snake_run_resumes_to_the_uninterrupted_result() {
     // never saved). The run is the plan's own figure run (of the small file merged onto the
     // shipped preset), so that the checkpoint's tag is the one the resumed run expects.
     let cfg = config_of::<SnakeReproduction>(&options(SMALL_SNAKE_SET, &part)).unwrap();
-    assert_eq!(cfg.qdsega.ga.generations, 3);
+    assert_eq!(cfg.setup.qdsega.ga.generations, 3);
     let plan = SnakePlan::new(cfg);
     let figure = plan.figure.get(0).unwrap();
     let cp = qdsega_runset::checkpoint_path(&part.join("snake"), 0);

@@ -17,16 +17,17 @@ fn the_paper_literal_variant_differs_only_in_the_study_factors() {
     // before the study, and the study's arm files are full configs that parse.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/snake");
     let pl: SnakeConfig = config::load(&root.join("variants/paper-literal.ron")).unwrap();
-    let expected = SnakeConfig {
-        qdsega: paper_literal_qdsega(),
-        ..SnakeConfig::default()
-    };
+    let mut expected = SnakeConfig::default();
+    expected.setup.qdsega = paper_literal_qdsega();
     assert_eq!(pl, expected);
     let arm: SnakeConfig = config::load(&root.join("study/paper-literal.ron")).unwrap();
-    assert_eq!(arm.qdsega, pl.qdsega);
-    assert_eq!((arm.robot, arm.lower, arm.levels), (pl.robot, pl.lower, pl.levels));
+    assert_eq!(arm.setup.qdsega, pl.setup.qdsega);
+    assert_eq!(
+        (arm.setup.robot, arm.setup.lower, arm.setup.levels),
+        (pl.setup.robot, pl.setup.lower, pl.setup.levels)
+    );
     let best: SnakeConfig = config::load(&root.join("study/combo-gem.ron")).unwrap();
-    assert_eq!(best.qdsega, SnakeConfig::default().qdsega);
+    assert_eq!(best.setup.qdsega, SnakeConfig::default().setup.qdsega);
 }
 
 #[test]
@@ -70,19 +71,23 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
             },
             _ => Realisation::Rest,
         };
-        assert_eq!(arm.lower.realisation, expected_rule, "{name}");
-        assert_eq!(arm.execution == Execution::Continuous, name.contains("-cont"), "{name}");
+        assert_eq!(arm.setup.lower.realisation, expected_rule, "{name}");
         assert_eq!(
-            arm.qdsega.learning.state == QState::LastTwo,
+            arm.setup.execution == Execution::Continuous,
+            name.contains("-cont"),
+            "{name}"
+        );
+        assert_eq!(
+            arm.setup.qdsega.learning.state == QState::LastTwo,
             name.contains("last2"),
             "{name}"
         );
-        assert_eq!(arm.lower.ramp_time == 1.0, name.contains("ramp-1.0"), "{name}");
+        assert_eq!(arm.setup.lower.ramp_time == 1.0, name.contains("ramp-1.0"), "{name}");
         let mut back = arm.clone();
-        back.lower.realisation = Realisation::Rest;
-        back.lower.ramp_time = shipped.lower.ramp_time;
-        back.execution = Execution::RestToRest;
-        back.qdsega.learning.state = QState::Reached;
+        back.setup.lower.realisation = Realisation::Rest;
+        back.setup.lower.ramp_time = shipped.setup.lower.ramp_time;
+        back.setup.execution = Execution::RestToRest;
+        back.setup.qdsega.learning.state = QState::Reached;
         let rest: Vec<&str> = name
             .trim_start_matches("a-")
             .trim_start_matches("b-")
@@ -94,18 +99,50 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
             assert_eq!(back, shipped, "{name} changes more than its name says");
         } else {
             assert_eq!(
-                (&back.robot, &back.lower, &back.levels, back.execution, &back.claims),
                 (
-                    &shipped.robot,
-                    &shipped.lower,
-                    &shipped.levels,
-                    shipped.execution,
+                    &back.setup.robot,
+                    &back.setup.lower,
+                    &back.setup.levels,
+                    back.setup.execution,
+                    &back.claims
+                ),
+                (
+                    &shipped.setup.robot,
+                    &shipped.setup.lower,
+                    &shipped.setup.levels,
+                    shipped.setup.execution,
                     &shipped.claims
                 ),
                 "{name}"
             );
-            assert_ne!(back.qdsega, shipped.qdsega, "{name} changes nothing of the upper agent");
+            assert_ne!(
+                back.setup.qdsega, shipped.setup.qdsega,
+                "{name} changes nothing of the upper agent"
+            );
         }
     }
     assert_eq!(n, 28, "the registered arms");
+}
+
+#[test]
+fn the_committed_manifests_record_what_the_config_files_give() {
+    // SNT.R17: the config text of the committed manifests (the shipped run and the
+    // paper-literal variant) is the config text of their files' effective configs as read
+    // today, so the setup held as one field writes the file's form unchanged.
+    use qdsega_harness::reproductions::snake::SnakeReproduction;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/snake");
+    for (file, manifest) in [
+        ("config.ron", "run.ron"),
+        ("variants/paper-literal.ron", "variants/paper-literal/snake/run.ron"),
+    ] {
+        let opts = qdsega_runset::RunOptions {
+            config: Some(root.join(file)),
+            ..Default::default()
+        };
+        let cfg = qdsega_runset::config_of::<SnakeReproduction>(&opts).unwrap();
+        let m: qdsega_runset::Manifest = ron::from_str(&std::fs::read_to_string(root.join(manifest)).unwrap()).unwrap();
+        assert_eq!(config::config_text(&cfg), m.config, "{file}");
+        let back: SnakeConfig = config::parse("manifest", &m.config).unwrap();
+        assert_eq!(back, cfg, "{manifest} reads back as the config that ran");
+    }
 }

@@ -5,21 +5,26 @@ use qdsega::math;
 use qdsega_harness::reproductions::snake::judge::judge_s4;
 use qdsega_harness::reproductions::snake::write::{fig10, fig9};
 use qdsega_harness::reproductions::snake::SnakeConfig;
-use qdsega_harness::runs::snake::replay;
+use qdsega_harness::runs::snake::seed::CENTRE_EVERY;
+use qdsega_harness::runs::snake::{replay, ReplayTrace};
 use qdsega_robots::snake::body::{Execution, Locomotion, SnakeBody};
 use qdsega_robots::snake::diagnosis::{beam_search, repeat, rollout, wave_cycle};
+use qdsega_robots::snake::lower::MoveTrace;
 
 fn bodies() -> (SnakeConfig, SnakeBody, SnakeBody, Locomotion) {
     let cfg = SnakeConfig::default();
-    let rest = cfg.setup().body(Execution::RestToRest).unwrap();
-    let cont = cfg.setup().body(Execution::Continuous).unwrap();
-    let task = Locomotion::new(&cfg.goal);
+    let rest = cfg.setup.body_executing(Execution::RestToRest).unwrap();
+    let cont = cfg.setup.body_executing(Execution::Continuous).unwrap();
+    let task = Locomotion::new(&cfg.setup.goal);
     (cfg, rest, cont, task)
 }
 
 /// A 5-move wave cycle of 60° amplitude and 90° phase offset, repeated over `n` moves.
 fn wave(cfg: &SnakeConfig, n: usize) -> Vec<Levels> {
-    repeat(&wave_cycle(&cfg.levels, 4, 5, 3, std::f64::consts::FRAC_PI_2, 1), n)
+    repeat(
+        &wave_cycle(&cfg.setup.levels, 4, 5, 3, std::f64::consts::FRAC_PI_2, 1),
+        n,
+    )
 }
 
 #[test]
@@ -32,7 +37,7 @@ fn continuous_execution_is_the_judged_replay() {
     let r = rollout(&mut cont, &task, &seq);
     let mut states = vec![cont.initial().0];
     states.extend(seq);
-    let replay = replay(&cfg.setup(), &cont, &states).unwrap();
+    let replay = replay(&cfg.setup, &cont, &states, None).unwrap();
     assert!(!r.penalised);
     assert_eq!(r.progress, replay.progress);
 }
@@ -90,7 +95,7 @@ fn exhaustive_beam_equals_brute_force() {
     // SNT.D7: with a width covering every sequence, beam search over 3 actions and 2 moves
     // returns the best of the 9 sequences by direct rollout (ties: lexicographic).
     let (cfg, mut rest, _, task) = bodies();
-    let pool: Vec<Levels> = wave_cycle(&cfg.levels, 4, 3, 2, 2.0, 1);
+    let pool: Vec<Levels> = wave_cycle(&cfg.setup.levels, 4, 3, 2, 2.0, 1);
     let beam = beam_search(&mut rest, &task, &pool, 9, 2);
     let mut best: Option<(f64, Vec<Levels>)> = None;
     for a in &pool {
@@ -147,9 +152,11 @@ fn a_behaviour_without_moves_still_gets_its_figures() {
     // paper-literal config) leaves no move to re-simulate; Figs. 9 and 10 are still drawn,
     // one (empty) panel per joint, instead of the run failing.
     let (cfg, _, cont, _) = bodies();
-    let r = replay(&cfg.setup(), &cont, &[cont.initial().0]).unwrap();
+    let mut samples = MoveTrace::new(CENTRE_EVERY);
+    let r = replay(&cfg.setup, &cont, &[cont.initial().0], Some(&mut samples)).unwrap();
     assert!(r.realised.is_empty());
-    let svg = fig9(&cfg, &r).unwrap();
+    let trace = ReplayTrace::of(&samples);
+    let svg = fig9(&cfg, &r, &trace).unwrap();
     assert!(svg.contains("joint 1") && svg.contains("joint 4"), "{svg}");
-    fig10(&cfg, &r).unwrap();
+    fig10(&cfg, &r, &trace).unwrap();
 }

@@ -2,8 +2,8 @@
 //! body, its reset model and memo, the judged re-simulation, the rule run.
 
 use qdsega::engine::{Body, Levels, MoveResult, QState};
-use qdsega_harness::reproductions::snake::judge::RunRow;
 use qdsega_harness::reproductions::snake::plan::seed_run;
+use qdsega_harness::reproductions::snake::rows::SnakeRunSummary;
 use qdsega_harness::reproductions::snake::rule_run::{run_rule_seed, RuleRunOptions};
 use qdsega_harness::reproductions::snake::{SnakeConfig, DEFAULT_CONFIG};
 use qdsega_robots::snake::body::SnakeBody as Body0;
@@ -21,13 +21,16 @@ fn streamed(tol_deg: f64, via_slope: f64) -> Realisation {
 
 fn with_rule(cfg: &SnakeConfig, realisation: Realisation) -> SnakeConfig {
     let mut c = cfg.clone();
-    c.lower.realisation = realisation;
+    c.setup.lower.realisation = realisation;
     c
 }
 
 /// A wave cycle (period 5, 60°, 90° offset) and a few odd moves, `n` moves in all.
 fn sequence(cfg: &SnakeConfig, n: usize) -> Vec<Levels> {
-    let mut s = repeat(&wave_cycle(&cfg.levels, 4, 5, 3, std::f64::consts::FRAC_PI_2, 1), n);
+    let mut s = repeat(
+        &wave_cycle(&cfg.setup.levels, 4, 5, 3, std::f64::consts::FRAC_PI_2, 1),
+        n,
+    );
     s[2] = vec![2, 4, 3, 3];
     s
 }
@@ -70,12 +73,11 @@ fn rule_a_is_the_snake_body_bit_for_bit() {
         assert_eq!(old.distinct_moves(), new.simulated());
     }
     let body = rule_body_of(&make_body(&cfg, Execution::Continuous).unwrap());
-    let task = Locomotion::new(&cfg.goal);
+    let task = Locomotion::new(&cfg.setup.goal);
     let mut states = vec![body.initial().0];
     states.extend(seq);
-    let old =
-        qdsega_harness::runs::snake::replay(&cfg.setup(), &make_body(&cfg, Execution::Continuous).unwrap(), &states)
-            .unwrap();
+    let cont = make_body(&cfg, Execution::Continuous).unwrap();
+    let old = qdsega_harness::runs::snake::replay(&cfg.setup, &cont, &states, None).unwrap();
     let new = rule_replay(&body, &task, &states, None).unwrap();
     assert_eq!(
         (&old.desired_deg, &old.realised, &old.end_error_deg, &old.com),
@@ -95,12 +97,12 @@ fn the_reset_model_is_memoised_exactly() {
     let cfg = with_rule(&SnakeConfig::default(), streamed(3.0, 0.5));
     let mut body = rule_body_of(&make_body(&cfg, Execution::RestToRest).unwrap());
     let (prev, cur, to) = (vec![3u8, 4, 3, 2], vec![4u8, 3, 2, 3], vec![3u8, 2, 3, 4]);
-    let lv = &cfg.levels;
+    let lv = &cfg.setup.levels;
     let slope: Vec<f64> = lv
         .angles(&cur)
         .iter()
         .zip(lv.angles(&prev))
-        .map(|(c, p)| 0.5 * (c - p) / cfg.lower.step_time)
+        .map(|(c, p)| 0.5 * (c - p) / cfg.setup.lower.step_time)
         .collect();
     let (psi, pos) = (0.7, [1.5, -2.0]);
     let start = transform(&moving_state(&lv.angles(&cur), &slope), psi, pos);
@@ -171,7 +173,7 @@ fn continuous_learning_moves_are_the_judged_replay() {
     ] {
         let cfg = with_rule(&base, rule);
         let mut body = rule_body_of(&make_body(&cfg, Execution::Continuous).unwrap());
-        let task = Locomotion::new(&cfg.goal);
+        let task = Locomotion::new(&cfg.setup.goal);
         let seq = sequence(&cfg, 8);
         let r = rollout(&mut body, &task, &seq);
         let mut states = vec![body.initial().0];
@@ -216,7 +218,7 @@ fn a_rule_a_run_is_the_reproductions_run() {
     assert_eq!(old.rest, new.model_rollout);
     assert_eq!(Some(old.population_beam.clone()), new.beam);
     assert_eq!(new.lens.len(), 3);
-    assert_eq!(RunRow::of(0, "seed", true, &old), new.row());
+    assert_eq!(SnakeRunSummary::of(0, "seed", true, &old), new.row());
 }
 
 #[test]
@@ -226,7 +228,7 @@ fn last_two_states_run_under_every_rule() {
     let base = merged(SHORT);
     for rule in [Realisation::Rest, Realisation::Converged, streamed(3.0, 0.5)] {
         let mut cfg = with_rule(&base, rule);
-        cfg.qdsega.learning.state = QState::LastTwo;
+        cfg.setup.qdsega.learning.state = QState::LastTwo;
         let r = run_rule_seed(
             &cfg,
             101,
@@ -251,18 +253,18 @@ fn streamed_rule_params_reach_the_body() {
     // file), and a default config has rule (a).
     let cfg = merged("(lower: (realisation: Streamed(tracking_tolerance: 0.05, via_slope: 0.5)))");
     assert_eq!(
-        cfg.lower.realisation,
+        cfg.setup.lower.realisation,
         Realisation::Streamed {
             tracking_tolerance: 0.05,
             via_slope: 0.5
         }
     );
     let body = qdsega_harness::reproductions::snake::rule_run::rule_body(&cfg).unwrap();
-    assert_eq!(body.lower.realisation, cfg.lower.realisation);
-    assert_eq!(SnakeConfig::default().lower, LowerAgentParams::default());
+    assert_eq!(body.lower.realisation, cfg.setup.lower.realisation);
+    assert_eq!(SnakeConfig::default().setup.lower, LowerAgentParams::default());
 }
 
 /// The reproduction's snake body of `cfg`, executing as `execution`.
-fn make_body(cfg: &SnakeConfig, execution: Execution) -> Result<Body0, qdsega_runset::ReproError> {
-    cfg.setup().body(execution)
+fn make_body(cfg: &SnakeConfig, execution: Execution) -> Result<Body0, qdsega::config::RangeError> {
+    cfg.setup.body_executing(execution)
 }

@@ -11,7 +11,7 @@
 //! | [`crosscheck::CrossCheckRun`] | a handstand run checked by the LP and the SOCP bound | reachable |
 //! | [`crosscheck::OneMoveRun`] | one-move stepping stones among random configurations | reachable |
 //! | [`snake::SnakeSeedRun`] | QDSEGA on the snake (§7) and where its gait stands | snake |
-//! | [`snake::WaveRun`], [`snake::PoolBeamRun`] | the best gaits the action set allows | snake |
+//! | [`snake::WaveCycleRun`], [`snake::PoolBeamRun`] | the best gaits the action set allows | snake |
 //! | [`snake::GaitRun`] | one lateral undulation of the baseline grid | snake |
 //! | [`snake::RuleDiagnosisRun`] | the best wave cycle and undulation under one realisation rule | snake |
 //! | [`learner::LearnerRun`] | one learner of the body-image measurement | bodyimage |

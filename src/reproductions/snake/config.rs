@@ -7,13 +7,14 @@ use serde::{Deserialize, Serialize};
 
 use qdsega::config::{in_closed, non_negative, RangeError, Validate};
 
-use crate::runs::snake::SnakeSetup;
+use crate::runs::snake::GaitSetup;
 use qdsega::engine::QdsegaParams;
 use qdsega_robots::snake::body::{Execution, GoalParams, JointLevels};
 use qdsega_robots::snake::diagnosis::DiagnosisParams;
 use qdsega_robots::snake::dynamics::SnakeParams;
 use qdsega_robots::snake::gait::{GaitGrid, GaitParams};
 use qdsega_robots::snake::lower::{LowerAgentParams, Realisation};
+use qdsega_robots::snake::setup::{shipped_qdsega, SnakeSetup};
 use qdsega_runset::config::SeedRange;
 use qdsega_runset::Shared;
 
@@ -51,22 +52,22 @@ impl Default for SnakeClaims {
     }
 }
 
-/// Round 2 of the snake study (spec/snake-study.md, round 2): its held-out seeds, judged
-/// by the claims `S1-rate-r2` … `S4-r2`, and the realisation rules its diagnosis measures
+/// The snake study's `round2` held-out set (spec/snake-study.md): its seeds, judged by the
+/// claims `S1-rate-r2` … `S4-r2`, and the realisation rules its diagnosis measures
 /// (spec/snake.md §3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct Round2 {
+pub struct SnakeRound2 {
     /// The held-out seeds (registered: 2000–2019).
     pub seeds: SeedRange,
     /// The rules the diagnosis measures: the best wave cycle, the best undulation under
-    /// the rule and the acquired behaviours re-simulated under it. Must hold the config's
-    /// own rule (`lower.realisation`, S4's denominator). Default (a), (b), (c) with σ 0.5
-    /// and a 1° tracking bound, as registered.
+    /// the rule and the acquired behaviours executed under it. Must hold the config's own
+    /// rule (`lower.realisation`, S4's denominator). Default (a), (b), (c) with σ 0.5 and a
+    /// 1° tracking bound, as registered.
     pub rules: Vec<Realisation>,
 }
 
-impl Default for Round2 {
+impl Default for SnakeRound2 {
     fn default() -> Self {
         Self {
             seeds: SeedRange { first: 2000, count: 20 },
@@ -82,24 +83,15 @@ impl Default for Round2 {
     }
 }
 
-/// The snake reproduction's configuration.
+/// The snake reproduction's configuration. Its file holds the setup's fields (`robot`,
+/// `lower`, `levels`, `execution`, `goal`, `qdsega`) at its top level, beside the others.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(from = "SnakeConfigFile", into = "SnakeConfigFile")]
 pub struct SnakeConfig {
     /// Figure seed.
     pub seed: u64,
-    /// The robot.
-    pub robot: SnakeParams,
-    /// The lower agents.
-    pub lower: LowerAgentParams,
-    /// The upper agent's joint levels.
-    pub levels: JointLevels,
-    /// Where a learning move starts. Default rest-to-rest (memoised).
-    pub execution: Execution,
-    /// The far goal.
-    pub goal: GoalParams,
-    /// The upper agent.
-    pub qdsega: QdsegaParams,
+    /// The snake every run shares: robot, lower agents, levels, execution, goal, upper agent.
+    pub setup: SnakeSetup,
     /// Seeds for the rates.
     pub seeds: SeedRange,
     /// Baseline gait search (lateral undulation under the same lower agents).
@@ -112,29 +104,104 @@ pub struct SnakeConfig {
     pub diagnosis: DiagnosisParams,
     /// Claim thresholds.
     pub claims: SnakeClaims,
-    /// Round 2's held-out runs and the diagnosis under each rule (default: as registered;
-    /// `None`: round 1 only, left out of the serialised config).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub round2: Option<Round2>,
+    /// The `round2` held-out runs and the diagnosis under each rule (default: as
+    /// registered; `None`: neither).
+    pub round2: Option<SnakeRound2>,
 }
 
 impl Default for SnakeConfig {
     fn default() -> Self {
         Self {
             seed: 1000,
-            robot: SnakeParams::default(),
-            lower: LowerAgentParams::default(),
-            levels: JointLevels::default(),
-            execution: Execution::RestToRest,
-            goal: GoalParams::default(),
-            qdsega: snake_qdsega(),
+            setup: SnakeSetup::default(),
             seeds: SeedRange { first: 1000, count: 20 },
             baseline: GaitGrid::default(),
             baseline_duration: 20.0,
             baseline_transient: 5.0,
             diagnosis: DiagnosisParams::default(),
             claims: SnakeClaims::default(),
-            round2: Some(Round2::default()),
+            round2: Some(SnakeRound2::default()),
+        }
+    }
+}
+
+/// The file form of [`SnakeConfig`]: the same fields with the setup's at the top level, in
+/// the file's order. (`#[serde(flatten)]` cannot do this: RON writes a flattened struct as
+/// a map, `{"robot": …}`, and reads none from the struct syntax `(robot: …)`.) `round2` is
+/// always written, `None` too, so that the config read back is the config that ran.
+#[derive(Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields, rename = "SnakeConfig")]
+struct SnakeConfigFile {
+    seed: u64,
+    robot: SnakeParams,
+    lower: LowerAgentParams,
+    levels: JointLevels,
+    execution: Execution,
+    goal: GoalParams,
+    qdsega: QdsegaParams,
+    seeds: SeedRange,
+    baseline: GaitGrid,
+    baseline_duration: f64,
+    baseline_transient: f64,
+    diagnosis: DiagnosisParams,
+    claims: SnakeClaims,
+    round2: Option<SnakeRound2>,
+}
+
+impl Default for SnakeConfigFile {
+    fn default() -> Self {
+        SnakeConfig::default().into()
+    }
+}
+
+impl From<SnakeConfig> for SnakeConfigFile {
+    fn from(c: SnakeConfig) -> Self {
+        let SnakeSetup {
+            robot,
+            lower,
+            levels,
+            execution,
+            goal,
+            qdsega,
+        } = c.setup;
+        Self {
+            seed: c.seed,
+            robot,
+            lower,
+            levels,
+            execution,
+            goal,
+            qdsega,
+            seeds: c.seeds,
+            baseline: c.baseline,
+            baseline_duration: c.baseline_duration,
+            baseline_transient: c.baseline_transient,
+            diagnosis: c.diagnosis,
+            claims: c.claims,
+            round2: c.round2,
+        }
+    }
+}
+
+impl From<SnakeConfigFile> for SnakeConfig {
+    fn from(f: SnakeConfigFile) -> Self {
+        Self {
+            seed: f.seed,
+            setup: SnakeSetup {
+                robot: f.robot,
+                lower: f.lower,
+                levels: f.levels,
+                execution: f.execution,
+                goal: f.goal,
+                qdsega: f.qdsega,
+            },
+            seeds: f.seeds,
+            baseline: f.baseline,
+            baseline_duration: f.baseline_duration,
+            baseline_transient: f.baseline_transient,
+            diagnosis: f.diagnosis,
+            claims: f.claims,
+            round2: f.round2,
         }
     }
 }
@@ -142,34 +209,11 @@ impl Default for SnakeConfig {
 /// Most gaits the baseline grid may hold (each is a run of its own).
 pub const MAX_GAITS: usize = 1_000_000;
 
-/// The snake's upper agent, the study's best arm (`combo-gem`, spec/snake-study.md): a
-/// small subset (population 20 of 2 401 actions), 10 generations of 200 episodes of 20
-/// steps (40 000 learning steps), ε = 0.4 and uniform mutation.
-pub fn snake_qdsega() -> QdsegaParams {
-    use qdsega::engine::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation};
-    QdsegaParams {
-        learning: LearningParams {
-            episodes: 200,
-            max_steps: 20,
-            exploration: Exploration::EpsilonGreedy { epsilon: 0.4 },
-            ..LearningParams::default()
-        },
-        ga: GaParams {
-            population: 20,
-            generations: 10,
-            initial: InitialPopulation::AroundInitial { gene_rate: 0.3 },
-            mutation_rate: 0.1,
-            mutation: Mutation::Uniform,
-            ..GaParams::default()
-        },
-    }
-}
-
 /// The paper-literal upper agent (before the study): 20 generations of 100 episodes,
 /// ε = 0.2 and step mutations of at most two levels (`variants/paper-literal.ron`).
 pub fn paper_literal_qdsega() -> QdsegaParams {
     use qdsega::engine::Mutation;
-    let mut q = snake_qdsega();
+    let mut q = shipped_qdsega();
     q.learning.episodes = 100;
     q.learning.exploration = qdsega::engine::Exploration::EpsilonGreedy { epsilon: 0.2 };
     q.ga.generations = 20;
@@ -179,11 +223,7 @@ pub fn paper_literal_qdsega() -> QdsegaParams {
 
 impl Validate for SnakeConfig {
     fn validate(&self) -> Result<(), RangeError> {
-        self.robot.validate().map_err(|e| e.within("robot"))?;
-        self.lower.validate().map_err(|e| e.within("lower"))?;
-        self.levels.validate().map_err(|e| e.within("levels"))?;
-        self.goal.validate().map_err(|e| e.within("goal"))?;
-        self.qdsega.validate().map_err(|e| e.within("qdsega"))?;
+        self.setup.validate()?;
         self.seeds.validate().map_err(|e| e.within("seeds"))?;
         self.baseline.validate().map_err(|e| e.within("baseline"))?;
         qdsega::config::require(
@@ -209,7 +249,7 @@ impl Validate for SnakeConfig {
             for (i, rule) in r.rules.iter().enumerate() {
                 let lower = LowerAgentParams {
                     realisation: *rule,
-                    ..self.lower.clone()
+                    ..self.setup.lower.clone()
                 };
                 lower.validate().map_err(|e| e.within(&format!("round2.rules[{i}]")))?;
             }
@@ -218,7 +258,7 @@ impl Validate for SnakeConfig {
                 !b.iter().any(|s| a.contains(s)) && !b.contains(&self.seed),
                 "round2.seeds",
                 format!("{}..{}", r.seeds.first, r.seeds.first + r.seeds.count as u64),
-                "seeds disjoint from `seeds` and `seed` (round 2's held-out seeds are fresh)",
+                "seeds disjoint from `seeds` and `seed` (the held-out seeds of `round2` are fresh)",
             )?;
         }
         Ok(())
@@ -228,38 +268,41 @@ impl Validate for SnakeConfig {
 impl SnakeConfig {
     /// What every run of this config shares.
     pub fn setup(&self) -> Shared<SnakeSetup> {
-        Shared::new(SnakeSetup {
-            robot: self.robot.clone(),
-            lower: self.lower.clone(),
-            levels: self.levels.clone(),
-            execution: self.execution,
-            goal: self.goal.clone(),
-            qdsega: self.qdsega.clone(),
-            diagnosis: self.diagnosis.clone(),
-        })
+        Shared::new(self.setup.clone())
+    }
+
+    /// What every gait of the baseline grid shares: the robot, the lower agents and
+    /// [`baseline_params`].
+    pub fn gait_setup(&self) -> GaitSetup {
+        GaitSetup {
+            robot: self.setup.robot.clone(),
+            lower: self.setup.lower.clone(),
+            gait: baseline_params(self),
+        }
     }
 
     /// Moves per behaviour (the horizon of every gait of the diagnosis).
     pub fn horizon(&self) -> usize {
-        self.qdsega.learning.max_steps
+        self.setup.horizon()
     }
 
     /// The judged behaviour's simulated time, s.
     pub fn duration(&self) -> f64 {
-        self.horizon() as f64 * self.lower.step_time
+        self.horizon() as f64 * self.setup.lower.step_time
     }
 }
 
 /// The settings of every baseline gait but the undulation: `cfg`'s duration, transient,
 /// joint range (the levels' range) and goal direction.
 pub fn baseline_params(cfg: &SnakeConfig) -> GaitParams {
-    let lo = cfg.levels.angle(0);
-    let hi = cfg.levels.angle((cfg.levels.levels - 1) as u8);
+    let levels = &cfg.setup.levels;
+    let lo = levels.angle(0);
+    let hi = levels.angle((levels.levels - 1) as u8);
     GaitParams {
         duration: cfg.baseline_duration,
         transient: cfg.baseline_transient,
         joint_range: [lo, hi],
-        goal_direction: cfg.goal.direction_deg.to_radians(),
+        goal_direction: cfg.setup.goal.direction_deg.to_radians(),
         ..Default::default()
     }
 }

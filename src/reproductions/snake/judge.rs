@@ -4,11 +4,9 @@
 
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
 use super::config::{SnakeClaims, SnakeConfig};
-use crate::runs::snake::SeedResult;
-use qdsega_robots::snake::lower::Realisation;
+use super::error::SnakeError;
+use super::rows::{rule_name, BaselineRow, DiagnosisRow, SnakeRunSummary};
 use qdsega_runset::claims::{rate_claims, Claim};
 use qdsega_runset::{read_csv, ReproError};
 
@@ -33,73 +31,8 @@ pub fn judge_s4(cfg: &SnakeConfig, fractions: &[f64], best_speed: f64, ceiling: 
     )
 }
 
-/// The summary of one QDSEGA run that `runs.csv` keeps: everything S1–S4 and the rates are
-/// judged from ([`judge_row`], [`judge`]), so that `qdsega verify` re-judges
-/// from the written rows exactly what the run judged.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunRow {
-    /// Position in the run set.
-    pub index: usize,
-    /// What the run is for: `figure` or `seed`.
-    pub role: String,
-    /// The seed.
-    pub seed: u64,
-    /// Counted in the rates and S4 (a seed of the rates; the figure run when its seed is
-    /// one of them).
-    pub rated: bool,
-    /// Generations run.
-    pub generations: usize,
-    /// Gain of the last generation.
-    pub final_gain: f64,
-    /// Moves simulated while learning.
-    pub distinct_moves: usize,
-    /// Moves of the re-simulated behaviour.
-    pub moves: usize,
-    /// Of them, realised in the continuous re-simulation.
-    pub realised_moves: usize,
-    /// Largest |joint error| at the end of a move of the re-simulation, degrees (0 without
-    /// moves).
-    pub max_end_error_deg: f64,
-    /// Progress toward the goal over the re-simulation, m.
-    pub progress_m: f64,
-    /// Its simulated time, s.
-    pub duration_s: f64,
-    /// Fewest sign changes of a joint's desired angle.
-    pub fewest_sign_changes: usize,
-    /// The greedy rollout ended in a penalty.
-    pub penalised: bool,
-}
-
-impl RunRow {
-    /// The row of `r`.
-    pub fn of(index: usize, role: &str, rated: bool, r: &SeedResult) -> Self {
-        let p = &r.replay;
-        Self {
-            index,
-            role: role.to_owned(),
-            seed: r.seed,
-            rated,
-            generations: r.records.len(),
-            final_gain: r.records.last().map_or(0.0, |x| x.gain),
-            distinct_moves: r.distinct_moves,
-            moves: p.realised.len(),
-            realised_moves: p.realised.iter().filter(|x| **x).count(),
-            max_end_error_deg: p.end_error_deg.iter().copied().fold(0.0, f64::max),
-            progress_m: p.progress,
-            duration_s: p.duration,
-            fewest_sign_changes: p.sign_changes.iter().copied().min().unwrap_or(0),
-            penalised: r.behaviour.penalised.is_some(),
-        }
-    }
-
-    /// Speed of the continuous re-simulation toward the goal, m/s.
-    pub fn speed(&self) -> f64 {
-        self.progress_m / self.duration_s.max(f64::MIN_POSITIVE)
-    }
-}
-
 /// Claims S1–S3 of one run, judged from its row alone.
-pub fn judge_row(row: &RunRow, c: &SnakeClaims) -> Vec<Claim> {
+pub fn judge_row(row: &SnakeRunSummary, c: &SnakeClaims) -> Vec<Claim> {
     let max_err = row.max_end_error_deg;
     let moves = row.moves;
     let min_changes = row.fewest_sign_changes;
@@ -150,28 +83,24 @@ pub fn judge_row(row: &RunRow, c: &SnakeClaims) -> Vec<Claim> {
 /// runs, and S4.
 pub fn judge(
     cfg: &SnakeConfig,
-    rows: &[RunRow],
+    rows: &[SnakeRunSummary],
     best_speed: f64,
     best_wave_continuous_m: f64,
 ) -> Result<Vec<Claim>, ReproError> {
     let c = &cfg.claims;
     let figure = match rows.iter().filter(|r| r.role == "figure").collect::<Vec<_>>()[..] {
         [f] if f.seed == cfg.seed => f,
-        _ => {
-            return Err(ReproError::Other(format!(
-                "runs.csv does not hold exactly one figure run of seed {}",
-                cfg.seed
-            )))
-        }
+        _ => return Err(SnakeError::FigureRow { seed: cfg.seed }.into()),
     };
-    let rated: Vec<&RunRow> = rows.iter().filter(|r| r.rated).collect();
+    let rated: Vec<&SnakeRunSummary> = rows.iter().filter(|r| r.rated).collect();
     let mut seeds: Vec<u64> = rated.iter().map(|r| r.seed).collect();
     seeds.sort_unstable();
     if seeds != cfg.seeds.seeds() {
-        return Err(ReproError::Other(format!(
-            "runs.csv: the rated runs are not the config's {} seeds from {}",
-            cfg.seeds.count, cfg.seeds.first
-        )));
+        return Err(SnakeError::RatedSeeds {
+            count: cfg.seeds.count,
+            first: cfg.seeds.first,
+        }
+        .into());
     }
     let mut claims = judge_row(figure, c);
     let per_seed: Vec<Vec<Claim>> = rated.iter().map(|r| judge_row(r, c)).collect();
@@ -184,7 +113,8 @@ pub fn judge(
         best_speed,
         Some(best_wave_continuous_m / cfg.duration()),
     ));
-    // Beside round 2's claims, round 1's are labelled as such (history, spec/snake-study.md).
+    // Beside the claims of `round2`, these are labelled as the study's round 1
+    // (spec/snake-study.md).
     if cfg.round2.is_some() {
         for x in &mut claims {
             x.source = format!("{} · round 1", x.source);
@@ -193,103 +123,31 @@ pub fn judge(
     Ok(claims)
 }
 
-/// Claims S1–S3 on one seed (judged from its summary row, as `runs.csv` keeps it).
-pub fn seed_claims(r: &SeedResult, c: &SnakeClaims) -> Vec<Claim> {
-    judge_row(&RunRow::of(0, "seed", true, r), c)
-}
-
-/// The row of `baseline.csv`: the best undulation and the figure run against it.
-#[derive(Debug, Serialize, Deserialize)]
-pub struct BaselineRow {
-    /// Amplitude of the best undulation of the grid, degrees.
-    pub amplitude_deg: f64,
-    /// Its phase offset between neighbouring joints, degrees.
-    pub phase_offset_deg: f64,
-    /// Its angular frequency, rad/s.
-    pub frequency_rad_s: f64,
-    /// Its speed toward the goal direction after the transient, m/s.
-    pub speed_m_per_s: f64,
-    /// Its largest joint tracking error after the transient, degrees.
-    pub max_tracking_error_deg: f64,
-    /// Speed of the figure run's acquired behaviour, re-simulated continuously, m/s.
-    pub qdsega_speed_m_per_s: f64,
-    /// That speed as a share of the best undulation's.
-    pub qdsega_fraction_of_best: f64,
-}
-
-/// One row of `diagnosis.csv`: where each seed's gait stands under one realisation rule
-/// (progress over the horizon, m). Round 1's rows (rule (a), the seeds of the rates) come
-/// first, as before; round 2's rows give every held-out seed under every rule of
-/// `round2.rules`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct DiagnosisRow {
-    /// The study round: 1 (the seeds of the rates) or 2 (round 2's held-out seeds).
-    pub round: u8,
-    /// The realisation rule the row's executions are judged under ([`rule_name`]).
-    pub rule: String,
-    /// The seed.
-    pub seed: u64,
-    /// The acquired behaviour executed on the rule's reset model (under rule (a): the
-    /// learner's own model).
-    pub qdsega_rest_m: f64,
-    /// The same behaviour executed continuously under the rule (under the config's rule:
-    /// the judged re-simulation).
-    pub qdsega_continuous_m: f64,
-    /// The best sequence over the final generation's actions (beam on the reset model; the
-    /// config's rule only, NaN under the others).
-    pub population_beam_rest_m: f64,
-    /// Distinct actions of the final generation.
-    pub final_actions: usize,
-    /// The best wave cycle of the action set on the rule's reset model.
-    pub best_wave_rest_m: f64,
-    /// The best wave cycle of the action set, continuous under the rule.
-    pub best_wave_continuous_m: f64,
-    /// S4's denominator for this round, times the behaviour's duration: round 1 the best
-    /// unconstrained undulation (round 1's S4), round 2 the best undulation under the row's
-    /// rule (S4-r2 on the config's rule's rows).
-    pub best_undulation_m: f64,
-    /// The best undulation sampled as moves and realised under the row's rule, times the
-    /// duration (NaN without round 2's diagnosis).
-    pub undulation_rule_m: f64,
-    /// The best unconstrained undulation (continuous reference, no verdict), times the
-    /// duration.
-    pub undulation_free_m: f64,
-}
-
-/// A rule's name in `diagnosis.csv`: `rest`, `converged`, or `streamed σ S tol T°`.
-pub fn rule_name(rule: &Realisation) -> String {
-    match rule {
-        Realisation::Streamed {
-            tracking_tolerance,
-            via_slope,
-        } => format!(
-            "streamed σ {via_slope} tol {}°",
-            (tracking_tolerance.to_degrees() * 1e9).round() / 1e9
-        ),
-        r => r.label().to_owned(),
-    }
-}
-
-/// Round 2's claims (spec/snake-study.md, round 2), from the rows of its held-out seeds
-/// (`role` `round2` in `runs.csv`) and round 2's rows of `diagnosis.csv`: the rates of S1,
+/// The claims of `round2` (spec/snake-study.md), from the rows of its held-out seeds
+/// (`role` `round2` in `runs.csv`) and their rows of `diagnosis.csv`: the rates of S1,
 /// S2 and S3 (`S1-rate-r2` …), and `S4-r2`, the median speed over the best undulation
 /// under the config's rule (≥ `s4_min_fraction`); if under every rule the best wave cycle
 /// is below half the rule's best undulation, S4-r2 is judged against that ceiling (the
 /// config's rule's best wave cycle) instead: the median speed ≥ 80% of it. Empty without
 /// `round2`.
-pub fn judge_round2(cfg: &SnakeConfig, rows: &[RunRow], diag: &[DiagnosisRow]) -> Result<Vec<Claim>, ReproError> {
+pub fn judge_round2(
+    cfg: &SnakeConfig,
+    rows: &[SnakeRunSummary],
+    diag: &[DiagnosisRow],
+) -> Result<Vec<Claim>, ReproError> {
     let Some(r2) = &cfg.round2 else {
         return Ok(Vec::new());
     };
     let c = &cfg.claims;
-    let held: Vec<&RunRow> = rows.iter().filter(|r| r.role == "round2").collect();
+    let held: Vec<&SnakeRunSummary> = rows.iter().filter(|r| r.role == "round2").collect();
     let mut seeds: Vec<u64> = held.iter().map(|r| r.seed).collect();
     seeds.sort_unstable();
     if seeds != r2.seeds.seeds() || held.is_empty() {
-        return Err(ReproError::Other(format!(
-            "runs.csv: the round-2 runs are not the config's {} held-out seeds from {}",
-            r2.seeds.count, r2.seeds.first
-        )));
+        return Err(SnakeError::HeldOutSeeds {
+            count: r2.seeds.count,
+            first: r2.seeds.first,
+        }
+        .into());
     }
     let per_seed: Vec<Vec<Claim>> = held.iter().map(|r| judge_row(r, c)).collect();
     let refs: Vec<&[Claim]> = per_seed.iter().map(Vec::as_slice).collect();
@@ -303,14 +161,14 @@ pub fn judge_round2(cfg: &SnakeConfig, rows: &[RunRow], diag: &[DiagnosisRow]) -
         })
         .collect();
     // Per rule: (best wave cycle continuous, best undulation under the rule), m over the
-    // horizon, from any of its round-2 rows.
+    // horizon, from any of its held-out rows.
     let per_rule = |name: &str| -> Result<(f64, f64), ReproError> {
         diag.iter()
             .find(|d| d.round == 2 && d.rule == name)
             .map(|d| (d.best_wave_continuous_m, d.undulation_rule_m))
-            .ok_or_else(|| ReproError::Other(format!("diagnosis.csv: no round-2 row under rule {name}")))
+            .ok_or_else(|| SnakeError::NoRuleRow { rule: name.to_owned() }.into())
     };
-    let own = rule_name(&cfg.lower.realisation);
+    let own = rule_name(&cfg.setup.lower.realisation);
     let (own_wave, own_und) = per_rule(&own)?;
     let mut ratios = Vec::new();
     for rule in &r2.rules {
@@ -363,8 +221,8 @@ pub fn judge_round2(cfg: &SnakeConfig, rows: &[RunRow], diag: &[DiagnosisRow]) -
 
 /// The claims again, from the files in `dir` alone.
 pub fn rejudge(cfg: &SnakeConfig, dir: &Path) -> Result<Vec<Claim>, ReproError> {
-    let rows: Vec<RunRow> = read_csv(&dir.join("runs.csv"))?;
-    let first = |what: &str| ReproError::Other(format!("{}: no row", dir.join(what).display()));
+    let rows: Vec<SnakeRunSummary> = read_csv(&dir.join("runs.csv"))?;
+    let first = |what: &str| ReproError::from(SnakeError::NoRow(dir.join(what)));
     let baseline: Vec<BaselineRow> = read_csv(&dir.join("baseline.csv"))?;
     let best = baseline.first().ok_or_else(|| first("baseline.csv"))?;
     let diag: Vec<DiagnosisRow> = read_csv(&dir.join("diagnosis.csv"))?;
@@ -381,8 +239,8 @@ pub fn rejudge(cfg: &SnakeConfig, dir: &Path) -> Result<Vec<Claim>, ReproError> 
 mod tests {
     use super::*;
 
-    fn row(index: usize, role: &str, seed: u64, rated: bool, progress_m: f64) -> RunRow {
-        RunRow {
+    fn row(index: usize, role: &str, seed: u64, rated: bool, progress_m: f64) -> SnakeRunSummary {
+        SnakeRunSummary {
             index,
             role: role.into(),
             seed,
@@ -444,11 +302,11 @@ mod tests {
 
     #[test]
     fn round_two_is_judged_on_its_own_rows() {
-        // SNT.R14: round 2's claims come from the `round2` rows alone (ids S1-rate-r2,
-        // S2-rate-r2, S3-rate-r2, S4-r2, labelled round 2; round 1's labelled round 1); S4-r2
+        // SNT.R14: the claims of `round2` come from its rows alone (ids S1-rate-r2,
+        // S2-rate-r2, S3-rate-r2, S4-r2, sources labelled `round 2`, the others `round 1`); S4-r2
         // is the median speed over the best undulation under the config's rule; when under
         // every rule the best wave cycle is below half that rule's undulation, S4-r2 is
-        // judged as ≥ 80% of the config's rule's wave cycle instead; round-2 rows of other
+        // judged as ≥ 80% of the config's rule's wave cycle instead; held-out rows of other
         // seeds, or a rule without rows, are refused.
         let cfg: SnakeConfig = qdsega_runset::config::parse(
             "t",

@@ -2,23 +2,30 @@
 //!
 //! * [`config`] — the configuration;
 //! * [`plan`] — the run set: the figure seed, the seeds of the rates, the diagnosis of the
-//!   action set, the baseline gaits;
+//!   action set, the baseline gaits, the held-out seeds of `round2` and the diagnosis under
+//!   each of its rules;
+//! * [`rows`] — the rows of the files, which the writer writes and the judge reads;
+//! * [`write`](mod@write) — the files and figures, formatted from the records;
 //! * [`judge`] — the claims S1–S4, from the written rows alone;
-//! * [`write`](mod@write) — the files and figures;
+//! * [`error`] — what the reproduction refuses or cannot write;
 //! * [`screening`] — the seed split of the pre-registered snake study (spec/snake-study.md);
-//! * [`round2`] — round 2's seed split (stages 1–2 and the held-out seeds 2000–2019);
+//! * [`round2`] — the seed split of the study's `round2` (stages 1–2 and the held-out seeds
+//!   2000–2019);
 //! * [`rule_run`] — one seed under any realisation rule, watched by the winding lens.
 
 pub mod config;
+pub mod error;
 pub mod judge;
 pub mod plan;
 pub mod round2;
+pub mod rows;
 pub mod rule_run;
 pub mod screening;
 pub mod write;
 
 pub use config::{SnakeConfig, DEFAULT_CONFIG};
-pub use plan::{baseline, run_seeds, SnakePlan};
+pub use error::SnakeError;
+pub use plan::SnakePlan;
 
 use std::path::Path;
 
@@ -41,17 +48,16 @@ impl Reproduction for SnakeReproduction {
         // The reproduction's learner and judged re-simulation are rule (a)'s (`runs::snake`);
         // rules (b) and (c) are measured by its diagnosis (`round2.rules`) and learned by
         // `examples/snake_round2.rs` (`rule_run`).
-        if !cfg.lower.realisation.is_rest() {
-            return Err(ReproError::Other(format!(
-                "config field `lower.realisation`: {} is not run by `qdsega reproduce snake`, which learns and judges under Rest (rule (a)); name other rules under `round2.rules`, or run them with examples/snake_round2.rs",
-                cfg.lower.realisation.label()
-            )));
+        let own = cfg.setup.lower.realisation;
+        if !own.is_rest() {
+            return Err(SnakeError::RuleNotRun {
+                rule: own.label().to_owned(),
+            }
+            .into());
         }
         if let Some(r2) = &cfg.round2 {
-            if !r2.rules.contains(&cfg.lower.realisation) {
-                return Err(ReproError::Other(
-                    "config field `round2.rules` must hold the config's own rule (`lower.realisation`): S4-r2's denominator".into(),
-                ));
+            if !r2.rules.contains(&own) {
+                return Err(SnakeError::RulesLackOwnRule.into());
             }
         }
         Ok(cfg)

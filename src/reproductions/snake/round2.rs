@@ -1,16 +1,17 @@
-//! The seed split of the snake study's round 2 (spec/snake-study.md, round 2): screening
-//! on the development seeds as in round 1 (`screening::DEV_SEEDS`, checked by
-//! `screening::check_screening_seeds`); verdicts on held-out seeds that no earlier run touched.
+//! The seed split of the snake study's `round2` (spec/snake-study.md): screening on the
+//! development seeds (`screening::DEV_SEEDS`, checked by `screening::check_screening_seeds`);
+//! verdicts on held-out seeds disjoint from the development seeds and from the screening
+//! module's held-out seeds 1000–1019.
 
 use std::ops::Range;
 
-/// Round 2's held-out seeds, for the judged runs only (after the wiring phase).
+/// The held-out seeds of `round2`, for the judged runs only.
 pub const HELD_OUT_SEEDS: Range<u64> = 2000..2020;
 
-/// Round 2's stage-1 screening seeds (all arms; continuous-execution arms the first four).
+/// The stage-1 screening seeds (all arms; continuous-execution arms the first four).
 pub const STAGE1_SEEDS: Range<u64> = 110..120;
 
-/// Round 2's stage-2 seeds (the finalists), fresh to the stage-1 selection.
+/// The stage-2 seeds (the finalists), fresh to the stage-1 selection.
 pub const STAGE2_SEEDS: Range<u64> = 120..140;
 
 #[cfg(test)]
@@ -21,8 +22,8 @@ mod tests {
     #[test]
     fn round_two_seeds_are_split() {
         // SNS.R3: both screening stages lie in the development seeds and are disjoint; the
-        // round-2 held-out seeds are refused by the screening check and overlap neither the
-        // development seeds nor round 1's held-out seeds.
+        // held-out seeds of `round2` are refused by the screening check and overlap neither the
+        // development seeds nor the screening module's held-out seeds.
         assert!(check_screening_seeds(&STAGE1_SEEDS).is_ok());
         assert!(check_screening_seeds(&STAGE2_SEEDS).is_ok());
         assert!(check_screening_seeds(&HELD_OUT_SEEDS).is_err());

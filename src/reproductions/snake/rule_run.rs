@@ -13,7 +13,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::config::{SnakeClaims, SnakeConfig};
-use super::judge::{judge_row, RunRow};
+use super::judge::judge_row;
+use super::rows::SnakeRunSummary;
 use qdsega::engine::{Behaviour, GenerationRecord, Levels, Qdsega};
 use qdsega_robots::snake::body::{Execution, Locomotion};
 use qdsega_robots::snake::diagnosis::{beam_search, rollout, BeamResult, Rollout};
@@ -57,9 +58,9 @@ pub struct RuleRun {
 
 impl RuleRun {
     /// The summary row the claims are judged from (as `runs.csv` keeps it).
-    pub fn row(&self) -> RunRow {
+    pub fn row(&self) -> SnakeRunSummary {
         let p = &self.replay;
-        RunRow {
+        SnakeRunSummary {
             index: 0,
             role: "seed".to_owned(),
             seed: self.seed,
@@ -83,18 +84,14 @@ impl RuleRun {
     }
 }
 
-/// The rule body of `cfg`, executing learning moves as `cfg.execution` says.
+/// The rule body of `cfg`, executing learning moves as `cfg.setup.execution` says.
 ///
 /// # Errors
 /// A message for an invalid robot.
 pub fn rule_body(cfg: &SnakeConfig) -> Result<RuleBody, String> {
-    let model = qdsega_robots::snake::dynamics::SnakeModel::new(&cfg.robot).map_err(|e| format!("robot: {e}"))?;
-    Ok(RuleBody::new(
-        model,
-        cfg.lower.clone(),
-        cfg.levels.clone(),
-        cfg.execution,
-    ))
+    let s = &cfg.setup;
+    let model = qdsega_robots::snake::dynamics::SnakeModel::new(&s.robot).map_err(|e| format!("robot: {e}"))?;
+    Ok(RuleBody::new(model, s.lower.clone(), s.levels.clone(), s.execution))
 }
 
 /// Runs `seed` under `cfg` (module docs).
@@ -105,14 +102,14 @@ pub fn run_rule_seed(cfg: &SnakeConfig, seed: u64, opts: &RuleRunOptions) -> Res
     use qdsega::config::Validate as _;
     cfg.validate().map_err(|e| e.to_string())?;
     let body = rule_body(cfg)?;
-    let horizon = cfg.qdsega.learning.max_steps;
+    let horizon = cfg.horizon();
     let mut lens = if opts.lens {
         Some(WindingLens::new(&body, horizon, cfg.claims.s2_min_sign_changes)?)
     } else {
         None
     };
-    let task = Locomotion::new(&cfg.goal);
-    let mut q = Qdsega::new(body, RuleLocomotion(task.clone()), cfg.qdsega.clone(), seed);
+    let task = Locomotion::new(&cfg.setup.goal);
+    let mut q = Qdsega::new(body, RuleLocomotion(task.clone()), cfg.setup.qdsega.clone(), seed);
     let (mut diag, mut greedy_winds, mut last) = (Vec::new(), Vec::new(), None);
     while !q.finished() {
         let outcome = q.generation();
@@ -125,7 +122,7 @@ pub fn run_rule_seed(cfg: &SnakeConfig, seed: u64, opts: &RuleRunOptions) -> Res
     }
     let last = last.ok_or("the run had no generation")?;
     let behaviour = last.behaviour;
-    let replay = rule_replay(&q.body, &task, &behaviour.states, None)?;
+    let replay = rule_replay(&q.body, &task, &behaviour.states, None).map_err(|e| format!("replay: {e}"))?;
     let simulated = q.body.simulated();
     let records = q.state().records.clone();
     // The learner's reset model: its own body when it learned on it (the memo changes no

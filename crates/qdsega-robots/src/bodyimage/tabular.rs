@@ -77,26 +77,7 @@ impl ActionSpace for UnitSteps {
     }
 }
 
-/// `base^exp`, saturating.
-pub fn power(base: u64, exp: usize) -> u64 {
-    (0..exp).fold(1u64, |acc, _| acc.saturating_mul(base))
-}
-
-/// The code of a configuration: its levels as digits base `levels`, joint 1 most
-/// significant (lexicographic order is code order).
-pub fn code(config: &[u8], levels: u64) -> u64 {
-    config.iter().fold(0u64, |acc, &l| acc * levels + u64::from(l))
-}
-
-/// The `n` digits of `code` base `base` into `out`, most significant first.
-pub fn decode(mut code: u64, base: u64, n: usize, out: &mut Vec<u8>) {
-    out.clear();
-    out.resize(n, 0);
-    for slot in out.iter_mut().rev() {
-        *slot = (code % base) as u8;
-        code /= base;
-    }
-}
+pub use crate::codes::{code, decode, power};
 
 /// Tabular Q-learning over `space`.
 #[derive(Debug, Clone)]

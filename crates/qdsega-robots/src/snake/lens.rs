@@ -35,7 +35,7 @@ use qdsega::engine::{Behaviour, Levels, Space};
 /// Most joints the lens packs (4 bits each in a `u64`).
 pub const MAX_LENS_JOINTS: usize = 16;
 
-/// What the lens found in one generation (columns of the round-2 generation rows).
+/// What the lens found in one generation (columns of `examples/snake_round2.rs`'s generation rows).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WindingDiagnosis {
     /// Interior states of the subset reachable from the initial state (itself included).

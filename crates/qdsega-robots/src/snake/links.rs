@@ -18,14 +18,11 @@
 
 use std::sync::OnceLock;
 
-use serde::{Deserialize, Serialize};
-
-use super::body::{Execution, GoalParams, JointLevels, Locomotion, SnakeBody};
 use super::dynamics::{SnakeModel, SnakeParams};
 use super::gait::{simulate_gait, GaitParams};
 use super::lower::LowerAgentParams;
+pub use super::setup::SnakeSetup;
 use qdsega::config::{RangeError, Validate};
-use qdsega::engine::QdsegaParams;
 
 /// The number of links the shipped snake has, and whose torque limit the rule scales.
 pub const REFERENCE_LINKS: usize = 5;
@@ -114,24 +111,6 @@ pub fn torque_limit(n_links: usize) -> Result<f64, RangeError> {
     Ok(REFERENCE_LIMIT * tracking_threshold(n_links)? / tracking_threshold(REFERENCE_LINKS)?)
 }
 
-/// Everything a QDSEGA snake run is set up from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SnakeSetup {
-    /// The robot.
-    pub robot: SnakeParams,
-    /// The lower agents.
-    pub lower: LowerAgentParams,
-    /// The upper agent's joint levels.
-    pub levels: JointLevels,
-    /// Where a learning move starts.
-    pub execution: Execution,
-    /// The far goal.
-    pub goal: GoalParams,
-    /// The upper agent.
-    pub qdsega: QdsegaParams,
-}
-
 impl SnakeSetup {
     /// The shipped snake's set-up (`base`: its robot, lower agents, levels, execution, goal
     /// and upper agent) on `n_links` links with the rule's torque limit.
@@ -144,48 +123,6 @@ impl SnakeSetup {
         s.lower.torque_limit = torque_limit(n_links)?;
         s.validate()?;
         Ok(s)
-    }
-
-    /// The body the upper agent drives (a fresh memo).
-    ///
-    /// # Errors
-    /// A [`RangeError`] when the robot is out of range.
-    pub fn body(&self) -> Result<SnakeBody, RangeError> {
-        let model = SnakeModel::new(&self.robot)?;
-        Ok(SnakeBody::new(model, self.lower.clone(), self.levels.clone()).with_execution(self.execution))
-    }
-
-    /// The task.
-    pub fn task(&self) -> Locomotion {
-        Locomotion::new(&self.goal)
-    }
-
-    /// Learning steps (moves) the upper agent takes at most, its greedy rollouts included:
-    /// generations × (episodes × steps + steps).
-    pub fn qdsega_steps(&self) -> u64 {
-        let lp = &self.qdsega.learning;
-        let per = (lp.episodes as u64) * (lp.max_steps as u64) + lp.max_steps as u64;
-        per * self.qdsega.ga.generations as u64
-    }
-
-    /// The same budget in simulated seconds (every move lasts one step time).
-    pub fn qdsega_seconds(&self) -> f64 {
-        self.qdsega_steps() as f64 * self.lower.step_time
-    }
-
-    /// Length of QDSEGA's episode (and of its judged behaviour) in simulated seconds.
-    pub fn episode_seconds(&self) -> f64 {
-        self.qdsega.learning.max_steps as f64 * self.lower.step_time
-    }
-}
-
-impl Validate for SnakeSetup {
-    fn validate(&self) -> Result<(), RangeError> {
-        self.robot.validate().map_err(|e| e.within("robot"))?;
-        self.lower.validate().map_err(|e| e.within("lower"))?;
-        self.levels.validate().map_err(|e| e.within("levels"))?;
-        self.goal.validate().map_err(|e| e.within("goal"))?;
-        self.qdsega.validate().map_err(|e| e.within("qdsega"))
     }
 }
 

@@ -95,8 +95,8 @@ pub enum Realisation {
 }
 
 impl Realisation {
-    /// Whether this is the default rule (a) (so configs that do not name a rule serialise
-    /// as before).
+    /// Whether this is the default rule (a) (a config that does not name a rule serialises
+    /// without the field).
     pub fn is_rest(&self) -> bool {
         matches!(self, Self::Rest)
     }
@@ -514,16 +514,8 @@ pub fn execute_move_from(
     let from = &start.value[..];
     check_input(model, lp, state, from, to, t0)?;
     let nj = model.n_joints();
-    if start.slope.len() != nj {
-        return Err(LowerError::WrongLength {
-            what: "start.slope",
-            expected: nj,
-            got: start.slope.len(),
-        });
-    }
-    if !start.slope.iter().all(|x| x.is_finite()) {
-        return Err(LowerError::NonFinite { what: "start.slope" });
-    }
+    check_slope(start, nj)?;
+    crate::simulations::record();
     let end = lp.reference_end(start, to);
     let n_steps = lp.n_steps();
     let h = lp.step();
@@ -576,30 +568,11 @@ pub fn execute_move_from(
             u[i] = lp.pd_torque(phi_ref[i], phi[i], phi_dot[i]);
         }
         if let Some(tr) = trace.as_deref_mut() {
-            tr.t.push(t0 + tau);
-            for i in 0..nj {
-                tr.reference[i].push(phi_ref[i]);
-                tr.actual[i].push(phi[i]);
-                tr.torque[i].push(u[i]);
-            }
-            if tr.centre_every > 0 && k % tr.centre_every == 0 {
-                tr.centre_t.push(t0 + tau);
-                tr.centres.push(model.link_centres(state));
-            }
+            tr.sample(model, state, k, t0 + tau, &phi_ref, &phi, &u);
         }
         model.rk4_step_in(&mut ws, state, &u, h);
         if !state.is_finite() {
-            return Ok(MoveReport {
-                outcome: MoveOutcome::Penalty {
-                    reason: PenaltyReason::Diverged {
-                        time: (k + 1) as f64 * h,
-                    },
-                },
-                end,
-                max_tracking: f64::NAN,
-                end_error: f64::NAN,
-                end_speed: f64::NAN,
-            });
+            return Ok(MoveReport::diverged(end, (k + 1) as f64 * h));
         }
         fill_joint_angles(state, &mut phi, &mut phi_dot);
         if settled(lp, &phi, &phi_dot, to) {
@@ -635,6 +608,63 @@ pub fn execute_move_from(
         end_error: error_rad.abs(),
         end_speed: worst(phi_dot.iter().copied()).1.abs(),
     })
+}
+
+/// `start.slope` has one finite entry per joint.
+fn check_slope(start: &RefPoint, nj: usize) -> Result<(), LowerError> {
+    if start.slope.len() != nj {
+        return Err(LowerError::WrongLength {
+            what: "start.slope",
+            expected: nj,
+            got: start.slope.len(),
+        });
+    }
+    if !start.slope.iter().all(|x| x.is_finite()) {
+        return Err(LowerError::NonFinite { what: "start.slope" });
+    }
+    Ok(())
+}
+
+impl MoveReport {
+    /// The report of a move whose state became non-finite at `time` into it.
+    fn diverged(end: RefPoint, time: f64) -> Self {
+        Self {
+            outcome: MoveOutcome::Penalty {
+                reason: PenaltyReason::Diverged { time },
+            },
+            end,
+            max_tracking: f64::NAN,
+            end_error: f64::NAN,
+            end_speed: f64::NAN,
+        }
+    }
+}
+
+impl MoveTrace {
+    /// Appends sample `k` of a move at time `t`: the reference, the joint angles, the
+    /// torques and, every `centre_every` samples, the link centres of `state`.
+    #[allow(clippy::too_many_arguments)]
+    fn sample(
+        &mut self,
+        model: &SnakeModel,
+        state: &SnakeState,
+        k: usize,
+        t: f64,
+        phi_ref: &[f64],
+        phi: &[f64],
+        u: &[f64],
+    ) {
+        self.t.push(t);
+        for i in 0..phi.len() {
+            self.reference[i].push(phi_ref[i]);
+            self.actual[i].push(phi[i]);
+            self.torque[i].push(u[i]);
+        }
+        if self.centre_every > 0 && k % self.centre_every == 0 {
+            self.centre_t.push(t);
+            self.centres.push(model.link_centres(state));
+        }
+    }
 }
 
 /// The index and value of the largest |x| (first index on ties: a documented,

@@ -9,5 +9,6 @@ pub mod lens;
 pub mod links;
 pub mod lower;
 pub mod rule;
+pub mod setup;
 pub mod torque_env;
 pub mod torque_patterns;

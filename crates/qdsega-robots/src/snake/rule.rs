@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 
 use super::body::{transform, Execution, JointLevels, Locomotion, SnakeBody, SnakePhysical};
 use super::dynamics::{SnakeModel, SnakeState};
-use super::lower::{execute_move_from, LowerAgentParams, MoveTrace, Realisation, RefPoint};
+use super::lower::{execute_move_from, LowerAgentParams, LowerError, MoveTrace, Realisation, RefPoint};
 use qdsega::engine::{Body, Levels, MoveResult, Reward, Task};
 
 /// The physical state of a [`RuleBody`] during a trial.
@@ -293,13 +293,14 @@ pub fn sign_changes(desired_deg: &[Vec<f64>], n_joints: usize) -> Vec<usize> {
 /// a real robot would. `trace`, when given, records every sample.
 ///
 /// # Errors
-/// A message when the lower agents reject the input (a bug for levels of a valid config).
+/// A [`LowerError`] when the lower agents reject the input (a bug for levels of a valid
+/// config).
 pub fn rule_replay(
     body: &RuleBody,
     task: &Locomotion,
     levels: &[Levels],
     mut trace: Option<&mut MoveTrace>,
-) -> Result<RuleReplay, String> {
+) -> Result<RuleReplay, LowerError> {
     let model = &body.model;
     let lp = &body.lower;
     let (_, mut p) = body.initial();
@@ -318,8 +319,7 @@ pub fn rule_replay(
     for w in levels.windows(2) {
         let to = body.levels.angles(&w[1]);
         let start = body.continuous_start(&p);
-        let rep = execute_move_from(model, lp, &mut p.state, &start, &to, t, trace.as_deref_mut())
-            .map_err(|e| format!("replay: {e}"))?;
+        let rep = execute_move_from(model, lp, &mut p.state, &start, &to, t, trace.as_deref_mut())?;
         let phi = model.joint_angles(&p.state);
         // As the judged re-simulation measures it (`runs::snake::replay`).
         let end_error = phi.iter().zip(&to).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);

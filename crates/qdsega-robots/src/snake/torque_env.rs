@@ -27,7 +27,7 @@
 //! $n = \lceil \Delta t / h_{\max} \rceil$ steps of $h = \Delta t / n$ per interval, so that
 //! torque switches fall on step boundaries. Without the PD loop the stiffest modes are the
 //! body's own (friction over link inertia), so $h_{\max}$ may exceed the PD agents' 1 ms; its
-//! error against 1 ms is measured in `spec/bodyimage.md` (*Round 2*).
+//! error against 1 ms is measured in `spec/bodyimage.md` (section *Round 2*).
 //!
 //! The model has no joint limits (nor do the PD agents need any: their levels span ±60°);
 //! the largest $|\phi|$ a run reaches is recorded ([`TorqueSnake::max_abs_angle`]).
@@ -265,6 +265,7 @@ impl TorqueSnake {
             *u = tau * level_sign(l);
             self.max_torque = self.max_torque.max(u.abs());
         }
+        crate::simulations::record();
         let before = self.goal.distance(s);
         let n = self.params.steps_per_interval();
         let h = self.params.interval / n as f64;
@@ -284,7 +285,7 @@ impl TorqueSnake {
     /// Holds the action of code `action` (base-3 digits, joint 1 most significant) for one
     /// interval; `levels` is scratch space. As [`Self::step`].
     pub fn step_action(&mut self, s: &mut SnakeState, action: u64, levels: &mut Vec<u8>) -> Option<f64> {
-        crate::bodyimage::tabular::decode(action, TORQUE_LEVELS as u64, self.n_joints(), levels);
+        crate::codes::decode(action, TORQUE_LEVELS as u64, self.n_joints(), levels);
         self.step(s, levels)
     }
 

@@ -1,7 +1,7 @@
 //! What the torque action set can express: periodic torque waves, executed open loop on the
 //! torque-driven snake ([`super::torque_env`]), and how well a discretised state
 //! determines them. The measurements that fix the control interval, the integration step
-//! and the state bins of the torque learner (`spec/bodyimage.md`, *Round 2*).
+//! and the state bins of the torque learner (`spec/bodyimage.md`, section *Round 2*).
 //!
 //! **Torque wave.** Joint $i$ (0-based) in interval $k$ gets the level of
 //! $$ x_{ik} = \sin\!\big(2\pi (k + \tfrac12)/K + s\, i\, \delta\big), \qquad
@@ -70,7 +70,7 @@ impl TorqueWave {
 
 /// What one open-loop execution measured.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct WaveRun {
+pub struct TorqueRollout {
     /// Progress toward the goal over the whole execution from QDSEGA's initial state \[m\].
     pub progress: f64,
     /// Progress after the transient, per second \[m/s\].
@@ -86,7 +86,13 @@ pub struct WaveRun {
 
 /// Executes `wave` for `intervals` intervals from `env`'s initial state; the speed and the
 /// samples count from interval `transient` on (samples kept only when `keep`).
-pub fn run_wave(env: &mut TorqueSnake, wave: &TorqueWave, intervals: usize, transient: usize, keep: bool) -> WaveRun {
+pub fn run_wave(
+    env: &mut TorqueSnake,
+    wave: &TorqueWave,
+    intervals: usize,
+    transient: usize,
+    keep: bool,
+) -> TorqueRollout {
     run_policy(env, intervals, transient, keep, |k, _, out| wave.levels(k, out))
 }
 
@@ -97,7 +103,7 @@ pub fn run_bang_bang(
     intervals: usize,
     transient: usize,
     keep: bool,
-) -> WaveRun {
+) -> TorqueRollout {
     let interval = env.params().interval;
     run_policy(env, intervals, transient, keep, |k, s, out| {
         gait.levels(k as f64 * interval, s, out)
@@ -113,7 +119,7 @@ pub fn run_policy(
     transient: usize,
     keep: bool,
     mut choose: impl FnMut(usize, &SnakeState, &mut [u8]),
-) -> WaveRun {
+) -> TorqueRollout {
     let mut s = env.initial();
     let mut levels = vec![0u8; env.n_joints()];
     let (mut progress, mut steady) = (0.0, 0.0);
@@ -142,7 +148,7 @@ pub fn run_policy(
         }
     }
     let t = (intervals.saturating_sub(transient)).max(1) as f64 * env.params().interval;
-    WaveRun {
+    TorqueRollout {
         progress: if finite { progress } else { f64::NAN },
         steady_speed: if finite { steady / t } else { f64::NAN },
         max_angle_deg: max_angle.to_degrees(),
