@@ -7,7 +7,7 @@
 
 use qdsega_harness::reproductions::snake::write::{best_waves, waves_best};
 use qdsega_harness::reproductions::snake::SnakeConfig;
-use qdsega_robots::snake::body::{Execution, Locomotion};
+use qdsega_robots::snake::body::{Locomotion, MoveExecution};
 use qdsega_robots::snake::diagnosis::wave_search;
 
 fn main() -> anyhow::Result<()> {
@@ -15,8 +15,8 @@ fn main() -> anyhow::Result<()> {
         let cfg: SnakeConfig = qdsega_runset::config::load(std::path::Path::new(&path))?;
         let task = Locomotion::new(&cfg.setup.goal);
         let horizon = cfg.setup.qdsega.learning.max_steps;
-        let mut rest = cfg.setup.body_executing(Execution::RestToRest)?;
-        let cont = cfg.setup.body_executing(Execution::Continuous)?;
+        let mut rest = cfg.setup.body_executing(MoveExecution::RestToRest)?;
+        let cont = cfg.setup.body_executing(MoveExecution::Continuous)?;
         let waves = wave_search(&mut rest, &cont, &task, &cfg.diagnosis, horizon);
         let (r, c) = best_waves(&waves);
         let t = horizon as f64 * cfg.setup.lower.step_time;

@@ -25,7 +25,7 @@ use rayon::prelude::*;
 use qdsega_harness::reproductions::snake::config::{baseline_params, SnakeConfig};
 use qdsega_harness::reproductions::snake::rule_run::{rule_body, run_rule_seed, RuleRun, RuleRunOptions};
 use qdsega_harness::runs::snake::baseline;
-use qdsega_robots::snake::body::{Execution, Locomotion};
+use qdsega_robots::snake::body::{Locomotion, MoveExecution};
 use qdsega_robots::snake::ceiling::{best_sampled, sampled_grid};
 use qdsega_robots::snake::diagnosis::beam_search;
 use qdsega_robots::snake::lens::{lost_at, run_diagnosis};
@@ -129,14 +129,12 @@ fn run_row(cfg: &SnakeConfig, name: &str, r: &RuleRun, und: (f64, f64), beam_con
             realisation: rule,
             ..cfg.setup.lower.clone()
         };
-        let body = rule_body(&c).map_err(anyhow::Error::msg)?;
+        let body = rule_body(&c)?;
         let p = rule_replay(&body, &task, &r.behaviour.states, None)?;
         replays.push((p.progress, p.realised.iter().filter(|x| **x).count()));
     }
     let beam_continuous_m = if beam_cont > 0 {
-        let mut body = rule_body(cfg)
-            .map_err(anyhow::Error::msg)?
-            .with_execution(Execution::Continuous);
+        let mut body = rule_body(cfg)?.with_execution(MoveExecution::Continuous);
         beam_search(&mut body, &task, &r.final_actions, beam_cont, cfg.horizon()).progress
     } else {
         f64::NAN
@@ -234,8 +232,7 @@ fn main() -> anyhow::Result<()> {
         let runs: Vec<RuleRun> = seeds
             .par_iter()
             .map(|&s| run_rule_seed(&cfg, s, &opts))
-            .collect::<Result<_, String>>()
-            .map_err(anyhow::Error::msg)?;
+            .collect::<Result<_, _>>()?;
         let (mut s2, mut fractions) = (0, Vec::new());
         for r in &runs {
             let row = run_row(&cfg, &name, r, (und_rule, und_free), beam_cont)?;

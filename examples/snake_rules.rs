@@ -77,7 +77,7 @@ fn main() -> anyhow::Result<()> {
             model.clone(),
             cfg.setup.lower.clone(),
             cfg.setup.levels.clone(),
-            qdsega_robots::snake::body::Execution::Continuous,
+            qdsega_robots::snake::body::MoveExecution::Continuous,
         ),
         task: Locomotion::new(&cfg.setup.goal),
         horizon: cfg.setup.qdsega.learning.max_steps,
@@ -176,7 +176,7 @@ struct MarkovRow {
 
 /// The `beam` and `markov` modes (module docs).
 fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str) -> anyhow::Result<()> {
-    use qdsega_robots::snake::body::Execution;
+    use qdsega_robots::snake::body::MoveExecution;
     use qdsega_robots::snake::diagnosis::{beam_search, shape_pool, wave_cycle};
     let rules = [
         Realisation::Rest,
@@ -198,7 +198,7 @@ fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str
             let mut body = input
                 .body
                 .with_lower(lower.clone())
-                .with_execution(Execution::Continuous);
+                .with_execution(MoveExecution::Continuous);
             let b = beam_search(&mut body, &input.task, &pool, 3, input.horizon);
             let row = BeamRow {
                 rule: rule.label().to_owned(),
@@ -223,7 +223,7 @@ fn diagnose_rules(mode: &str, cfg: &SnakeConfig, input: &CeilingInput, out: &str
                 .collect();
             pool.sort();
             pool.dedup();
-            for execution in [Execution::Continuous, Execution::RestToRest] {
+            for execution in [MoveExecution::Continuous, MoveExecution::RestToRest] {
                 let mut body = input.body.with_lower(lower.clone()).with_execution(execution);
                 let mut rng = qdsega::rng::stream(100, 0);
                 let h =

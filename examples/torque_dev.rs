@@ -29,8 +29,9 @@ use qdsega_robots::snake::body::{GoalParams, JointLevels};
 use qdsega_robots::snake::dynamics::{SnakeModel, SnakeParams, SnakeState};
 use qdsega_robots::snake::gait::Undulation;
 use qdsega_robots::snake::gait::{grid_search, simulate_gait, GaitGrid, GaitParams};
-use qdsega_robots::snake::links::{reference_tracking, threshold_bracket, torque_limit, SnakeSetup};
+use qdsega_robots::snake::links::{reference_tracking, threshold_bracket, torque_limit};
 use qdsega_robots::snake::lower::{execute_move, LowerAgentParams};
+use qdsega_robots::snake::setup::SnakeSetup;
 use qdsega_robots::snake::torque_env::{Bins, TorqueEnvParams, TorqueSnake};
 use qdsega_robots::snake::torque_patterns::{
     determinacy, run_bang_bang, run_wave, search_policy, BangBang, TorqueWave,

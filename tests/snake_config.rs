@@ -41,7 +41,7 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
     // learning factors (and the combinations added after stage 1) keeps the shipped robot,
     // lower agents but those, levels and claims.
     use qdsega::engine::QState;
-    use qdsega_robots::snake::body::Execution;
+    use qdsega_robots::snake::body::MoveExecution;
     use qdsega_robots::snake::lower::Realisation;
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reproductions/snake/round2/arms");
     let load = |name: &str| -> SnakeConfig { config::load(&root.join(format!("{name}.ron"))).unwrap() };
@@ -73,7 +73,7 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
         };
         assert_eq!(arm.setup.lower.realisation, expected_rule, "{name}");
         assert_eq!(
-            arm.setup.execution == Execution::Continuous,
+            arm.setup.execution == MoveExecution::Continuous,
             name.contains("-cont"),
             "{name}"
         );
@@ -86,7 +86,7 @@ fn the_round_two_arms_differ_from_the_shipped_config_in_their_factor_only() {
         let mut back = arm.clone();
         back.setup.lower.realisation = Realisation::Rest;
         back.setup.lower.ramp_time = shipped.setup.lower.ramp_time;
-        back.setup.execution = Execution::RestToRest;
+        back.setup.execution = MoveExecution::RestToRest;
         back.setup.qdsega.learning.state = QState::Reached;
         let rest: Vec<&str> = name
             .trim_start_matches("a-")

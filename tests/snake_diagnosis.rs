@@ -7,14 +7,14 @@ use qdsega_harness::reproductions::snake::write::{fig10, fig9};
 use qdsega_harness::reproductions::snake::SnakeConfig;
 use qdsega_harness::runs::snake::seed::CENTRE_EVERY;
 use qdsega_harness::runs::snake::{replay, ReplayTrace};
-use qdsega_robots::snake::body::{Execution, Locomotion, SnakeBody};
+use qdsega_robots::snake::body::{Locomotion, MoveExecution, SnakeBody};
 use qdsega_robots::snake::diagnosis::{beam_search, repeat, rollout, wave_cycle};
 use qdsega_robots::snake::lower::MoveTrace;
 
 fn bodies() -> (SnakeConfig, SnakeBody, SnakeBody, Locomotion) {
     let cfg = SnakeConfig::default();
-    let rest = cfg.setup.body_executing(Execution::RestToRest).unwrap();
-    let cont = cfg.setup.body_executing(Execution::Continuous).unwrap();
+    let rest = cfg.setup.body_executing(MoveExecution::RestToRest).unwrap();
+    let cont = cfg.setup.body_executing(MoveExecution::Continuous).unwrap();
     let task = Locomotion::new(&cfg.setup.goal);
     (cfg, rest, cont, task)
 }

@@ -7,7 +7,7 @@ use qdsega_harness::reproductions::snake::rows::SnakeRunSummary;
 use qdsega_harness::reproductions::snake::rule_run::{run_rule_seed, RuleRunOptions};
 use qdsega_harness::reproductions::snake::{SnakeConfig, DEFAULT_CONFIG};
 use qdsega_robots::snake::body::SnakeBody as Body0;
-use qdsega_robots::snake::body::{transform, Execution, Locomotion, SnakeBody};
+use qdsega_robots::snake::body::{transform, Locomotion, MoveExecution, SnakeBody};
 use qdsega_robots::snake::diagnosis::{repeat, rollout, wave_cycle};
 use qdsega_robots::snake::lower::{execute_move_from, LowerAgentParams, Realisation, RefPoint};
 use qdsega_robots::snake::rule::{moving_state, rule_body_of, rule_replay, RuleBody};
@@ -61,7 +61,7 @@ fn rule_a_is_the_snake_body_bit_for_bit() {
     // executions, and its judged re-simulation is the reproduction's (`runs::snake::replay`).
     let cfg = SnakeConfig::default();
     let seq = sequence(&cfg, 12);
-    for execution in [Execution::RestToRest, Execution::Continuous] {
+    for execution in [MoveExecution::RestToRest, MoveExecution::Continuous] {
         let mut old: SnakeBody = make_body(&cfg, execution).unwrap();
         let mut new: RuleBody = rule_body_of(&old);
         let a = moves(&mut old, &seq);
@@ -72,11 +72,11 @@ fn rule_a_is_the_snake_body_bit_for_bit() {
         }
         assert_eq!(old.distinct_moves(), new.simulated());
     }
-    let body = rule_body_of(&make_body(&cfg, Execution::Continuous).unwrap());
+    let body = rule_body_of(&make_body(&cfg, MoveExecution::Continuous).unwrap());
     let task = Locomotion::new(&cfg.setup.goal);
     let mut states = vec![body.initial().0];
     states.extend(seq);
-    let cont = make_body(&cfg, Execution::Continuous).unwrap();
+    let cont = make_body(&cfg, MoveExecution::Continuous).unwrap();
     let old = qdsega_harness::runs::snake::replay(&cfg.setup, &cont, &states, None).unwrap();
     let new = rule_replay(&body, &task, &states, None).unwrap();
     assert_eq!(
@@ -95,7 +95,7 @@ fn the_reset_model_is_memoised_exactly() {
     // after another previous state it is another move (the levels alone are not a Markov
     // state under (c)), while under (a) the previous state does not matter.
     let cfg = with_rule(&SnakeConfig::default(), streamed(3.0, 0.5));
-    let mut body = rule_body_of(&make_body(&cfg, Execution::RestToRest).unwrap());
+    let mut body = rule_body_of(&make_body(&cfg, MoveExecution::RestToRest).unwrap());
     let (prev, cur, to) = (vec![3u8, 4, 3, 2], vec![4u8, 3, 2, 3], vec![3u8, 2, 3, 4]);
     let lv = &cfg.setup.levels;
     let slope: Vec<f64> = lv
@@ -153,7 +153,7 @@ fn the_reset_model_is_memoised_exactly() {
     assert_eq!(body.simulated(), n + 1);
     assert_ne!(b.state, via_memo.state);
     // Rule (a): the previous state is not part of the key.
-    let mut rest = rule_body_of(&make_body(&SnakeConfig::default(), Execution::RestToRest).unwrap());
+    let mut rest = rule_body_of(&make_body(&SnakeConfig::default(), MoveExecution::RestToRest).unwrap());
     let _ = rest.try_move(&cur, &physical, &to);
     let _ = rest.try_move(&cur, &other, &to);
     assert_eq!(rest.simulated(), 1);
@@ -172,7 +172,7 @@ fn continuous_learning_moves_are_the_judged_replay() {
         streamed(5.0, 1.0),
     ] {
         let cfg = with_rule(&base, rule);
-        let mut body = rule_body_of(&make_body(&cfg, Execution::Continuous).unwrap());
+        let mut body = rule_body_of(&make_body(&cfg, MoveExecution::Continuous).unwrap());
         let task = Locomotion::new(&cfg.setup.goal);
         let seq = sequence(&cfg, 8);
         let r = rollout(&mut body, &task, &seq);
@@ -265,6 +265,6 @@ fn streamed_rule_params_reach_the_body() {
 }
 
 /// The reproduction's snake body of `cfg`, executing as `execution`.
-fn make_body(cfg: &SnakeConfig, execution: Execution) -> Result<Body0, qdsega::config::RangeError> {
+fn make_body(cfg: &SnakeConfig, execution: MoveExecution) -> Result<Body0, qdsega::config::RangeError> {
     cfg.setup.body_executing(execution)
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use qdsega_robots::bodyimage::snake::{run_one, SnakeDevConfig, SnakeLearner, SnakeRunRow, TorqueSettings};
-use qdsega_robots::snake::links::SnakeSetup;
+use qdsega_robots::snake::setup::SnakeSetup;
 use qdsega_runset::{ReproError, Run, RunCost, Shared};
 
 /// What every snake run of one config shares.

@@ -9,7 +9,7 @@ use qdsega::config::{in_closed, non_negative, RangeError, Validate};
 
 use crate::runs::snake::GaitSetup;
 use qdsega::engine::QdsegaParams;
-use qdsega_robots::snake::body::{Execution, GoalParams, JointLevels};
+use qdsega_robots::snake::body::{GoalParams, JointLevels, MoveExecution};
 use qdsega_robots::snake::diagnosis::DiagnosisParams;
 use qdsega_robots::snake::dynamics::SnakeParams;
 use qdsega_robots::snake::gait::{GaitGrid, GaitParams};
@@ -136,7 +136,7 @@ struct SnakeConfigFile {
     robot: SnakeParams,
     lower: LowerAgentParams,
     levels: JointLevels,
-    execution: Execution,
+    execution: MoveExecution,
     goal: GoalParams,
     qdsega: QdsegaParams,
     seeds: SeedRange,

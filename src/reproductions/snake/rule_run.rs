@@ -15,10 +15,12 @@ use serde::{Deserialize, Serialize};
 use super::config::{SnakeClaims, SnakeConfig};
 use super::judge::judge_row;
 use super::rows::SnakeRunSummary;
+use qdsega::config::RangeError;
 use qdsega::engine::{Behaviour, GenerationRecord, Levels, Qdsega};
-use qdsega_robots::snake::body::{Execution, Locomotion};
+use qdsega_robots::snake::body::{Locomotion, MoveExecution};
 use qdsega_robots::snake::diagnosis::{beam_search, rollout, BeamResult, Rollout};
 use qdsega_robots::snake::lens::{WindingDiagnosis, WindingLens};
+use qdsega_robots::snake::lower::LowerError;
 use qdsega_robots::snake::rule::{rule_replay, RuleBody, RuleLocomotion, RuleReplay};
 use qdsega_runset::claims::Claim;
 
@@ -84,27 +86,47 @@ impl RuleRun {
     }
 }
 
+/// Why a seed could not be run under its rule.
+#[derive(Debug, thiserror::Error)]
+pub enum RuleRunError {
+    /// The config is out of range.
+    #[error("config: {0}")]
+    Config(#[source] RangeError),
+    /// The robot's parameters are out of range.
+    #[error("robot: {0}")]
+    Robot(#[source] RangeError),
+    /// The winding lens cannot pack the robot or the winding bound.
+    #[error("lens: {0}")]
+    Lens(String),
+    /// The config runs no generation.
+    #[error("the run had no generation")]
+    NoGeneration,
+    /// The lower agents refused a move of the re-simulation.
+    #[error("replay: {0}")]
+    Replay(#[source] LowerError),
+}
+
 /// The rule body of `cfg`, executing learning moves as `cfg.setup.execution` says.
 ///
 /// # Errors
-/// A message for an invalid robot.
-pub fn rule_body(cfg: &SnakeConfig) -> Result<RuleBody, String> {
+/// [`RuleRunError::Robot`] for an invalid robot.
+pub fn rule_body(cfg: &SnakeConfig) -> Result<RuleBody, RuleRunError> {
     let s = &cfg.setup;
-    let model = qdsega_robots::snake::dynamics::SnakeModel::new(&s.robot).map_err(|e| format!("robot: {e}"))?;
+    let model = qdsega_robots::snake::dynamics::SnakeModel::new(&s.robot).map_err(RuleRunError::Robot)?;
     Ok(RuleBody::new(model, s.lower.clone(), s.levels.clone(), s.execution))
 }
 
 /// Runs `seed` under `cfg` (module docs).
 ///
 /// # Errors
-/// A message for an invalid config or a lens that cannot pack the robot.
-pub fn run_rule_seed(cfg: &SnakeConfig, seed: u64, opts: &RuleRunOptions) -> Result<RuleRun, String> {
+/// A [`RuleRunError`] for an invalid config or a lens that cannot pack the robot.
+pub fn run_rule_seed(cfg: &SnakeConfig, seed: u64, opts: &RuleRunOptions) -> Result<RuleRun, RuleRunError> {
     use qdsega::config::Validate as _;
-    cfg.validate().map_err(|e| e.to_string())?;
+    cfg.validate().map_err(RuleRunError::Config)?;
     let body = rule_body(cfg)?;
     let horizon = cfg.horizon();
     let mut lens = if opts.lens {
-        Some(WindingLens::new(&body, horizon, cfg.claims.s2_min_sign_changes)?)
+        Some(WindingLens::new(&body, horizon, cfg.claims.s2_min_sign_changes).map_err(RuleRunError::Lens)?)
     } else {
         None
     };
@@ -120,16 +142,16 @@ pub fn run_rule_seed(cfg: &SnakeConfig, seed: u64, opts: &RuleRunOptions) -> Res
         }
         last = Some(outcome);
     }
-    let last = last.ok_or("the run had no generation")?;
+    let last = last.ok_or(RuleRunError::NoGeneration)?;
     let behaviour = last.behaviour;
-    let replay = rule_replay(&q.body, &task, &behaviour.states, None).map_err(|e| format!("replay: {e}"))?;
+    let replay = rule_replay(&q.body, &task, &behaviour.states, None).map_err(RuleRunError::Replay)?;
     let simulated = q.body.simulated();
     let records = q.state().records.clone();
     // The learner's reset model: its own body when it learned on it (the memo changes no
     // result).
     let mut model = match q.body.execution {
-        Execution::RestToRest => q.body,
-        Execution::Continuous => q.body.with_execution(Execution::RestToRest),
+        MoveExecution::RestToRest => q.body,
+        MoveExecution::Continuous => q.body.with_execution(MoveExecution::RestToRest),
     };
     let model_rollout = rollout(&mut model, &task, &behaviour.states[1..]);
     let final_actions = last.space.actions.clone();

@@ -52,10 +52,10 @@ pub fn learning(setup: &SnakeSetup) -> (f64, f64) {
     let steps = setup.qdsega_steps() as f64;
     let p = setup.qdsega.ga.population as f64;
     let moves = match setup.execution {
-        qdsega_robots::snake::body::Execution::RestToRest => {
+        qdsega_robots::snake::body::MoveExecution::RestToRest => {
             steps.min(setup.qdsega.ga.generations as f64 * p * (p + 1.0) / 2.0)
         }
-        qdsega_robots::snake::body::Execution::Continuous => steps,
+        qdsega_robots::snake::body::MoveExecution::Continuous => steps,
     };
     (steps, moves)
 }

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::gait::GaitSetup;
 use super::{body, cost, SnakeRunError};
 use qdsega::math;
-use qdsega_robots::snake::body::{Execution, Locomotion};
+use qdsega_robots::snake::body::{Locomotion, MoveExecution};
 use qdsega_robots::snake::ceiling;
 use qdsega_robots::snake::diagnosis::{self, BeamResult, DiagnosisParams, WaveResult};
 use qdsega_robots::snake::gait::{GaitGrid, Undulation};
@@ -33,8 +33,8 @@ impl Run for WaveCycleRun {
 
     fn run(&self, _checkpoint: Option<&Path>) -> Result<Vec<WaveResult>, ReproError> {
         let s = &self.setup;
-        let mut rest = body(s, Execution::RestToRest)?;
-        let cont = body(s, Execution::Continuous)?;
+        let mut rest = body(s, MoveExecution::RestToRest)?;
+        let cont = body(s, MoveExecution::Continuous)?;
         let task = Locomotion::new(&s.goal);
         Ok(diagnosis::wave_search(
             &mut rest,
@@ -73,7 +73,7 @@ impl Run for PoolBeamRun {
 
     fn run(&self, _checkpoint: Option<&Path>) -> Result<BeamResult, ReproError> {
         let (s, d) = (&self.setup, &self.diagnosis);
-        let mut cont = body(s, Execution::Continuous)?;
+        let mut cont = body(s, MoveExecution::Continuous)?;
         let task = Locomotion::new(&s.goal);
         let cycles = diagnosis::wave_cycles(&cont.levels, cont.model.n_joints(), d);
         let pool = diagnosis::shape_pool(&cycles);
@@ -147,10 +147,15 @@ impl Run for RuleDiagnosisRun {
 
     fn run(&self, _checkpoint: Option<&Path>) -> Result<RuleDiagnosis, ReproError> {
         let (s, d) = (&self.setup, &self.diagnosis);
-        let model = body(s, Execution::RestToRest)?.model;
+        let model = body(s, MoveExecution::RestToRest)?.model;
         let lower = self.lower();
-        let mut reset = RuleBody::new(model.clone(), lower.clone(), s.levels.clone(), Execution::RestToRest);
-        let cont = reset.with_execution(Execution::Continuous);
+        let mut reset = RuleBody::new(
+            model.clone(),
+            lower.clone(),
+            s.levels.clone(),
+            MoveExecution::RestToRest,
+        );
+        let cont = reset.with_execution(MoveExecution::Continuous);
         let task = Locomotion::new(&s.goal);
         let cycles = diagnosis::wave_cycles(&s.levels, model.n_joints(), d);
         let waves = diagnosis::wave_search_over(&mut reset, &cont, &task, cycles, d.continuous_top, s.horizon());

@@ -22,7 +22,7 @@ pub use seed::{replay, run_seeds, Replay, ReplayTrace, RuleExecution, SeedResult
 
 use qdsega::config::RangeError;
 use qdsega::engine::CheckpointError;
-use qdsega_robots::snake::body::{Execution, SnakeBody};
+use qdsega_robots::snake::body::{MoveExecution, SnakeBody};
 use qdsega_robots::snake::gait::GaitError;
 use qdsega_robots::snake::lower::LowerError;
 use qdsega_robots::snake::setup::SnakeSetup;
@@ -58,6 +58,6 @@ impl From<SnakeRunError> for ReproError {
 }
 
 /// The body of `setup`, executing as `execution` says.
-fn body(setup: &SnakeSetup, execution: Execution) -> Result<SnakeBody, SnakeRunError> {
+fn body(setup: &SnakeSetup, execution: MoveExecution) -> Result<SnakeBody, SnakeRunError> {
     setup.body_executing(execution).map_err(SnakeRunError::Robot)
 }

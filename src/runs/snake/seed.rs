@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use super::{body, cost, SnakeRunError};
 use qdsega::engine::observers::Checkpoint;
 use qdsega::engine::{Behaviour, BodyObserver, GenerationRecord, Levels, Qdsega};
-use qdsega_robots::snake::body::{BodyMemo, Execution, Locomotion, SnakeBody};
+use qdsega_robots::snake::body::{BodyMemo, Locomotion, MoveExecution, SnakeBody};
 use qdsega_robots::snake::diagnosis::{self, BeamResult, Rollout};
 use qdsega_robots::snake::dynamics::SnakeState;
 use qdsega_robots::snake::lower::{execute_move, LowerAgentParams, MoveOutcome, MoveTrace, Realisation};
@@ -264,8 +264,8 @@ impl SnakeSeedRun {
         // Diagnosis on the learner's own (rest-to-rest) model; a rest-to-rest learner's memo
         // is reused, which changes no result.
         let mut rest_body = match s.execution {
-            Execution::RestToRest => q.body,
-            Execution::Continuous => body(s, Execution::RestToRest)?,
+            MoveExecution::RestToRest => q.body,
+            MoveExecution::Continuous => body(s, MoveExecution::RestToRest)?,
         };
         let task = Locomotion::new(&s.goal);
         let rest = diagnosis::rollout(&mut rest_body, &task, &behaviour.states[1..]);
@@ -292,9 +292,9 @@ impl SnakeSeedRun {
             realisation: rule,
             ..s.lower.clone()
         };
-        let model = body(s, Execution::RestToRest)?.model;
-        let mut reset = RuleBody::new(model, lower, s.levels.clone(), Execution::RestToRest);
-        let continuous = reset.with_execution(Execution::Continuous);
+        let model = body(s, MoveExecution::RestToRest)?.model;
+        let mut reset = RuleBody::new(model, lower, s.levels.clone(), MoveExecution::RestToRest);
+        let continuous = reset.with_execution(MoveExecution::Continuous);
         let task = Locomotion::new(&s.goal);
         let rest = diagnosis::rollout(&mut reset, &task, &run.behaviour.states[1..]);
         let replay = rule_replay(&continuous, &task, &run.behaviour.states, None).map_err(SnakeRunError::Replay)?;
@@ -310,7 +310,7 @@ impl Run for SnakeSeedRun {
         let run = self.run_traced(checkpoint, samples.as_mut())?;
         let s = &self.setup;
         let population_beam_continuous = if self.continuous_beam > 0 {
-            let mut cont = body(s, Execution::Continuous)?;
+            let mut cont = body(s, MoveExecution::Continuous)?;
             let task = Locomotion::new(&s.goal);
             Some(diagnosis::beam_search(
                 &mut cont,

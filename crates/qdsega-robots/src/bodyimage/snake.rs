@@ -23,8 +23,9 @@ use serde::{Deserialize, Serialize};
 
 use super::torque::{random_rollout, TorqueLearning, TorqueQ, TorqueSearch};
 use super::torque_ga::TorqueGa;
-use crate::snake::links::{torque_limit, SnakeSetup};
+use crate::snake::links::torque_limit;
 use crate::snake::lower::{execute_move, MoveOutcome, MoveTrace};
+use crate::snake::setup::SnakeSetup;
 use crate::snake::torque_env::{Bins, TorqueEnvParams, TorqueSnake};
 use qdsega::config::{positive, require, RangeError, Validate};
 use qdsega::engine::Qdsega;

@@ -15,7 +15,7 @@
 //!   bootstraps like every other (the end of an episode is a time limit, as in the engine:
 //!   no state is terminal, there is no penalty).
 //! * Budget: `budget` simulated seconds of learning episodes (QDSEGA's learning budget,
-//!   [`crate::snake::links::SnakeSetup::qdsega_seconds`]).
+//!   [`crate::snake::setup::SnakeSetup::qdsega_seconds`]).
 //! * Result: the greedy policy (lowest action index among ties: at a state never visited,
 //!   zero torque) rolled out over one episode from the initial state, as QDSEGA's final greedy
 //!   behaviour is re-simulated. It is also rolled out after every `1/evaluations` of the

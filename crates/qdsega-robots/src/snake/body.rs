@@ -14,7 +14,7 @@
 //! behaviour is then re-simulated continuously, without any reset, and judged on that
 //! (`repro`).
 //!
-//! With [`Execution::Continuous`] a move instead starts from the state the previous one
+//! With [`MoveExecution::Continuous`] a move instead starts from the state the previous one
 //! left (joint residuals, joint and body velocities kept), exactly as the judged
 //! re-simulation executes it; nothing is memoised then (the state reached is a continuum),
 //! so every learning step costs one simulation.
@@ -89,7 +89,7 @@ impl JointLevels {
 
 /// Where a move starts during learning.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum Execution {
+pub enum MoveExecution {
     /// From the rest state of the current levels (joints exactly at their levels, nothing
     /// moving), carried by the rigid motion of the actual pose; memoised. Default.
     #[default]
@@ -110,7 +110,7 @@ pub struct SnakeBody {
     /// The upper agent's joint levels.
     pub levels: JointLevels,
     /// Where a learning move starts.
-    pub execution: Execution,
+    pub execution: MoveExecution,
     memo: BTreeMap<(Levels, Levels), Option<SnakeState>>,
     simulated: usize,
 }
@@ -123,14 +123,14 @@ impl SnakeBody {
             model,
             lower,
             levels,
-            execution: Execution::RestToRest,
+            execution: MoveExecution::RestToRest,
             memo: BTreeMap::new(),
             simulated: 0,
         }
     }
 
     /// The same body executing moves as `execution` says.
-    pub fn with_execution(mut self, execution: Execution) -> Self {
+    pub fn with_execution(mut self, execution: MoveExecution) -> Self {
         self.execution = execution;
         self
     }
@@ -256,10 +256,10 @@ impl Body for SnakeBody {
 
     fn try_move(&mut self, current: &[u8], physical: &SnakeState, desired: &[u8]) -> MoveResult<SnakeState> {
         let next = match self.execution {
-            Execution::RestToRest => self
+            MoveExecution::RestToRest => self
                 .canonical_move(current, desired)
                 .map(|c| transform(&c, physical.heading(), physical.p)),
-            Execution::Continuous => self.continuous_move(physical, desired),
+            MoveExecution::Continuous => self.continuous_move(physical, desired),
         };
         next.map_or(MoveResult::Penalty, MoveResult::Realised)
     }

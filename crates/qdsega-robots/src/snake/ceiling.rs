@@ -396,7 +396,7 @@ pub fn ceiling_rows(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::snake::body::{Execution, GoalParams, JointLevels};
+    use crate::snake::body::{GoalParams, JointLevels, MoveExecution};
     use crate::snake::diagnosis::{repeat, rollout, wave_cycle};
     use crate::snake::dynamics::SnakeParams;
 
@@ -409,7 +409,7 @@ mod tests {
             SnakeModel::new(&SnakeParams::default()).unwrap(),
             lower,
             JointLevels::default(),
-            Execution::Continuous,
+            MoveExecution::Continuous,
         )
     }
 

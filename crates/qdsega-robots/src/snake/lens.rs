@@ -26,7 +26,7 @@ use std::collections::BTreeSet;
 
 use serde::{Deserialize, Serialize};
 
-use super::body::Execution;
+use super::body::MoveExecution;
 use super::lower::Realisation;
 use super::rule::RuleBody;
 use qdsega::engine::lens::RunDiagnosis;
@@ -130,7 +130,7 @@ impl WindingLens {
             ));
         }
         Ok(Self {
-            body: body.with_execution(Execution::RestToRest),
+            body: body.with_execution(MoveExecution::RestToRest),
             horizon,
             min_changes,
             checks: 0,
@@ -229,7 +229,7 @@ mod tests {
             SnakeModel::new(&SnakeParams::default()).unwrap(),
             LowerAgentParams::default(),
             JointLevels::default(),
-            Execution::RestToRest,
+            MoveExecution::RestToRest,
         )
     }
 

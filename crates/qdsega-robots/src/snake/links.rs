@@ -21,7 +21,7 @@ use std::sync::OnceLock;
 use super::dynamics::{SnakeModel, SnakeParams};
 use super::gait::{simulate_gait, GaitParams};
 use super::lower::LowerAgentParams;
-pub use super::setup::SnakeSetup;
+use super::setup::SnakeSetup;
 use qdsega::config::{RangeError, Validate};
 
 /// The number of links the shipped snake has, and whose torque limit the rule scales.

@@ -1,13 +1,13 @@
 //! The snake body under any realisation rule of its lower agents (`lower::Realisation`),
 //! and the judged continuous re-simulation under that rule.
 //!
-//! A learning move is executed in one of two ways ([`Execution`]):
+//! A learning move is executed in one of two ways ([`MoveExecution`]):
 //!
 //! * **Continuous**: from the physical state the previous move left, the reference starting
 //!   where the previous move's reference ended under rule (c) and at the measured joint
 //!   angles under (a) and (b) (as the judged re-simulation, [`rule_replay`]). Nothing is
 //!   memoised: the state reached is a continuum, so every learning step is a simulation.
-//! * **Reset** (`Execution::RestToRest`, the learner's memoised model): from a canonical
+//! * **Reset** (`MoveExecution::RestToRest`, the learner's memoised model): from a canonical
 //!   state fixed by a key of levels, carried to the actual pose by the rigid motion
 //!   $g = (R(\bar\theta), p)$ (exact by the invariance SN.D8):
 //!   - (a), (b): key (current, desired), start at rest at the current levels, reference
@@ -30,7 +30,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::body::{transform, Execution, JointLevels, Locomotion, SnakeBody, SnakePhysical};
+use super::body::{transform, JointLevels, Locomotion, MoveExecution, SnakeBody, SnakePhysical};
 use super::dynamics::{SnakeModel, SnakeState};
 use super::lower::{execute_move_from, LowerAgentParams, LowerError, MoveTrace, Realisation, RefPoint};
 use qdsega::engine::{Body, Levels, MoveResult, Reward, Task};
@@ -62,7 +62,7 @@ pub struct RuleBody {
     /// The upper agent's joint levels.
     pub levels: JointLevels,
     /// How a learning move starts (module docs).
-    pub execution: Execution,
+    pub execution: MoveExecution,
     memo: BTreeMap<(Levels, Levels, Levels), Option<SnakeState>>,
     simulated: usize,
 }
@@ -79,7 +79,7 @@ pub fn moving_state(phi: &[f64], phi_dot: &[f64]) -> SnakeState {
 impl RuleBody {
     /// A body of `model` with lower agents `lower` and levels `levels`, executing learning
     /// moves as `execution` says.
-    pub fn new(model: SnakeModel, lower: LowerAgentParams, levels: JointLevels, execution: Execution) -> Self {
+    pub fn new(model: SnakeModel, lower: LowerAgentParams, levels: JointLevels, execution: MoveExecution) -> Self {
         Self {
             model,
             lower,
@@ -91,7 +91,7 @@ impl RuleBody {
     }
 
     /// The same body executing as `execution`, with an empty memo.
-    pub fn with_execution(&self, execution: Execution) -> Self {
+    pub fn with_execution(&self, execution: MoveExecution) -> Self {
         Self::new(self.model.clone(), self.lower.clone(), self.levels.clone(), execution)
     }
 
@@ -180,7 +180,7 @@ impl Body for RuleBody {
     fn try_move(&mut self, current: &[u8], physical: &RulePhysical, desired: &[u8]) -> MoveResult<RulePhysical> {
         let to = self.levels.angles(desired);
         let next = match self.execution {
-            Execution::RestToRest => self.canonical_move(&physical.previous, current, desired).map(|c| {
+            MoveExecution::RestToRest => self.canonical_move(&physical.previous, current, desired).map(|c| {
                 let s = &physical.state;
                 let start = RefPoint {
                     value: self.levels.angles(current),
@@ -188,7 +188,7 @@ impl Body for RuleBody {
                 };
                 (transform(&c, s.heading(), s.p), self.lower.reference_end(&start, &to))
             }),
-            Execution::Continuous => {
+            MoveExecution::Continuous => {
                 self.simulated += 1;
                 let start = self.continuous_start(physical);
                 let mut s = physical.state.clone();
@@ -469,7 +469,7 @@ mod tests {
                 realisation,
                 ..Default::default()
             };
-            let mut body = RuleBody::new(model.clone(), lower, JointLevels::default(), Execution::RestToRest);
+            let mut body = RuleBody::new(model.clone(), lower, JointLevels::default(), MoveExecution::RestToRest);
             let mut rng = qdsega::rng::stream(100, 7);
             let h = history_dependence(&mut body, &task, &pool, 30, 6, &mut rng);
             assert!(h.moves > 30 && h.triple_groups >= h.pair_groups.min(1));

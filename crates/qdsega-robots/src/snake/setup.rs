@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::body::{Execution, GoalParams, JointLevels, Locomotion, SnakeBody};
+use super::body::{GoalParams, JointLevels, Locomotion, MoveExecution, SnakeBody};
 use super::dynamics::{SnakeModel, SnakeParams};
 use super::lower::LowerAgentParams;
 use qdsega::config::{RangeError, Validate};
@@ -25,7 +25,7 @@ pub struct SnakeSetup {
     /// The upper agent's joint levels.
     pub levels: JointLevels,
     /// Where a learning move starts.
-    pub execution: Execution,
+    pub execution: MoveExecution,
     /// The far goal.
     pub goal: GoalParams,
     /// The upper agent.
@@ -40,7 +40,7 @@ impl Default for SnakeSetup {
             robot: SnakeParams::default(),
             lower: LowerAgentParams::default(),
             levels: JointLevels::default(),
-            execution: Execution::RestToRest,
+            execution: MoveExecution::RestToRest,
             goal: GoalParams::default(),
             qdsega: shipped_qdsega(),
         }
@@ -82,7 +82,7 @@ impl SnakeSetup {
     ///
     /// # Errors
     /// As [`Self::body`].
-    pub fn body_executing(&self, execution: Execution) -> Result<SnakeBody, RangeError> {
+    pub fn body_executing(&self, execution: MoveExecution) -> Result<SnakeBody, RangeError> {
         let model = SnakeModel::new(&self.robot)?;
         Ok(SnakeBody::new(model, self.lower.clone(), self.levels.clone()).with_execution(execution))
     }
