@@ -99,11 +99,12 @@ impl SnakeSetup {
     }
 
     /// Learning steps (moves) the upper agent takes at most, its greedy rollouts included:
-    /// generations × (episodes × steps + steps).
+    /// generations × (episodes × steps + steps), saturating (a config may give any `usize`).
     pub fn qdsega_steps(&self) -> u64 {
         let lp = &self.qdsega.learning;
-        let per = (lp.episodes as u64) * (lp.max_steps as u64) + lp.max_steps as u64;
-        per * self.qdsega.ga.generations as u64
+        let steps = lp.max_steps as u64;
+        let per = (lp.episodes as u64).saturating_mul(steps).saturating_add(steps);
+        per.saturating_mul(self.qdsega.ga.generations as u64)
     }
 
     /// The same budget in simulated seconds (every move lasts one step time).
@@ -124,5 +125,19 @@ impl Validate for SnakeSetup {
         self.levels.validate().map_err(|e| e.within("levels"))?;
         self.goal.validate().map_err(|e| e.within("goal"))?;
         self.qdsega.validate().map_err(|e| e.within("qdsega"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_learning_budget_saturates_instead_of_overflowing() {
+        // A config may give any `usize` (the run-set's cost bound then refuses it).
+        let mut s = SnakeSetup::default();
+        assert_eq!(s.qdsega_steps(), 10 * (200 * 20 + 20));
+        s.qdsega.learning.episodes = usize::MAX;
+        assert_eq!(s.qdsega_steps(), u64::MAX);
     }
 }
