@@ -26,7 +26,7 @@ use std::collections::BTreeSet;
 
 use serde::{Deserialize, Serialize};
 
-use super::body::Execution;
+use super::body::MoveExecution;
 use super::lower::Realisation;
 use super::rule::RuleBody;
 use qdsega::engine::lens::RunDiagnosis;
@@ -35,7 +35,7 @@ use qdsega::engine::{Behaviour, Levels, Space};
 /// Most joints the lens packs (4 bits each in a `u64`).
 pub const MAX_LENS_JOINTS: usize = 16;
 
-/// What the lens found in one generation (columns of the round-2 generation rows).
+/// What the lens found in one generation (columns of `examples/snake_round2.rs`'s generation rows).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WindingDiagnosis {
     /// Interior states of the subset reachable from the initial state (itself included).
@@ -130,7 +130,7 @@ impl WindingLens {
             ));
         }
         Ok(Self {
-            body: body.with_execution(Execution::RestToRest),
+            body: body.with_execution(MoveExecution::RestToRest),
             horizon,
             min_changes,
             checks: 0,
@@ -229,7 +229,7 @@ mod tests {
             SnakeModel::new(&SnakeParams::default()).unwrap(),
             LowerAgentParams::default(),
             JointLevels::default(),
-            Execution::RestToRest,
+            MoveExecution::RestToRest,
         )
     }
 
