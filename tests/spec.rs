@@ -110,7 +110,10 @@ fn every_spec_row_names_an_existing_test_carrying_its_id() {
                     errors.push(format!("{}: {id}: cannot place `{test}`", spec.display()));
                     continue;
                 };
-                let src = std::fs::read_to_string(&file).unwrap();
+                let Ok(src) = std::fs::read_to_string(&file) else {
+                    errors.push(format!("{}: {id}: no file {}", spec.display(), rel(&file)));
+                    continue;
+                };
                 let Some(at) = src.find(&format!("fn {name}(")) else {
                     errors.push(format!("{}: {id}: no fn {name} in {}", spec.display(), rel(&file)));
                     continue;
