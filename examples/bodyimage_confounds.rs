@@ -1,4 +1,4 @@
-//! Development runs of round 1's confounds (spec/bodyimage.md, *Round 2*): every arm learner
+//! Development runs of the arm learners' confounds (spec/bodyimage.md, *Round 2*): every arm learner
 //! as shipped beside its variants — (b) exploring with QDSEGA's first-population
 //! distribution, QDSEGA with a uniform first population, and every terminal transition
 //! shaped alike — on the body-image arms, development seeds only (100–199).
@@ -16,7 +16,7 @@ use anyhow::bail;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use qdsega_harness::reproductions::bodyimage::config::Stage;
+use qdsega_harness::reproductions::bodyimage::config::SeedStage;
 use qdsega_harness::reproductions::bodyimage::{BodyImageConfig, BodyImagePlan, DEFAULT_CONFIG};
 use qdsega_robots::bodyimage::confounds::ArmVariant;
 use qdsega_robots::bodyimage::learner::LearnerKind;
@@ -71,7 +71,7 @@ fn main() -> anyhow::Result<()> {
         bail!("{config}: seed {s} is outside the development seeds 100-199");
     }
     let mut base: BodyImageConfig = qdsega_runset::config::parse("built in", DEFAULT_CONFIG)?;
-    base.stage = Stage::Development;
+    base.stage = SeedStage::Development;
     let plan = BodyImagePlan::new(base)?;
     let mut runs = Vec::new();
     for name in &cfg.tasks {

@@ -13,9 +13,11 @@
 //!
 //! 1. **Run kinds** — [`runs`]: the typed runs every reproduction is made of (one QDSEGA
 //!    run of the arm, a witness search, a snake seed, a baseline gait, …), each with its
-//!    spec and its record.
+//!    spec and its record; and what several reproductions share (the handstand config,
+//!    the row of one run of the arm).
 //! 2. **Reproductions** — [`reproductions`]: handstand, reachable, snake, study and
-//!    bodyimage, each a folder of `config`, `plan`, `judge` and `write`.
+//!    bodyimage, each a folder of `config`, `plan`, `rows`, `judge` and `write` (a round of
+//!    one, a folder of the same shape inside it).
 //! 3. **Registry and command line** — [`registry`] (the list of reproductions), [`cli`].
 
 // Every public item says what it is (CI denies warnings, so a missing doc comment fails it).

@@ -11,9 +11,10 @@ mod common;
 use common::{files, options, reproduce, shards, verify};
 use qdsega::engine::{Body, Levels, MoveResult, QdsegaParams, Reward, Task};
 use qdsega::math;
-use qdsega_harness::reproductions::bodyimage::{judge, write, BodyImageConfig, BodyImagePlan, DEFAULT_CONFIG};
+use qdsega_harness::reproductions::bodyimage::rows::{self, WitnessRow};
+use qdsega_harness::reproductions::bodyimage::{judge, BodyImageConfig, BodyImagePlan, DEFAULT_CONFIG};
 use qdsega_harness::runs::learner::LearnerRow as RunRow;
-use qdsega_robots::bodyimage::env::{Env, Progress};
+use qdsega_robots::bodyimage::env::{Env, TaskProgress};
 use qdsega_robots::bodyimage::learner::{Learner, LearnerKind, QParams};
 use qdsega_robots::bodyimage::limit;
 use qdsega_robots::bodyimage::qdsega::QdsegaLearner;
@@ -79,8 +80,15 @@ fn every_arm_of_the_run_set_has_a_realisable_handstand() {
     // by realisable moves: BFS on 2–3 links, the planner's witness (re-checked by
     // Arm::check_move) on 4–10; at least 2 moves, since the swing-up is blocked.
     let p = plan("()");
-    for &n in &p.cfg.links {
-        let w = write::witness(&p, n).unwrap();
+    for (k, &n) in p.cfg.links.iter().enumerate() {
+        let run = p.witness.get(k).unwrap();
+        let record = run.run(None).unwrap();
+        let bfs = p
+            .bfs
+            .specs()
+            .find(|b| b.n_links == n)
+            .map(|b| b.run(None).unwrap().optimum);
+        let w = WitnessRow::of(n, run.witness.limit, p.cfg.limit_share, &record, bfs.flatten());
         let fewest = w.bfs_fewest_moves.or(w.witness_moves);
         assert!(fewest.is_some_and(|m| m >= 2), "{w:?}");
         assert!(w.straight_swing_up_blocked, "{w:?}");
@@ -130,7 +138,7 @@ impl Task<Stub> for Never {
 }
 
 fn stub_env(penalise: bool, budget: u64) -> Env<Stub, Never> {
-    let progress: Progress = Box::new(|_| 0.0);
+    let progress: TaskProgress = Box::new(|_| 0.0);
     Env::new(Stub { penalise, calls: 0 }, Never, progress, budget)
 }
 
@@ -151,7 +159,7 @@ fn small_qdsega() -> QdsegaLearner {
     }
 }
 
-fn learn_any(kind: LearnerKind, env: &mut Env<Stub, Never>) -> qdsega_robots::bodyimage::Outcome {
+fn learn_any(kind: LearnerKind, env: &mut Env<Stub, Never>) -> qdsega_robots::bodyimage::LearnerOutcome {
     match kind {
         LearnerKind::Qdsega => small_qdsega().learn(env, 1),
         LearnerKind::BodyImage => Tabular {
@@ -453,7 +461,7 @@ fn claims_follow_the_rows() {
         ids.map(|i| (i.to_owned(), Verdict::Fail)).to_vec()
     );
     // Censoring: raw-joints's fit uses the budget for its failures.
-    let (fit, censored) = judge::steps_fit(&world(true), "handstand", LearnerKind::RawJoints.label(), 100_000);
+    let (fit, censored) = rows::steps_fit(&world(true), "handstand", LearnerKind::RawJoints.label(), 100_000);
     let fit = fit.unwrap();
     assert_eq!(censored, 8);
     let (y2, y) = (
@@ -532,8 +540,7 @@ fn the_shipped_config_is_the_pre_registered_one() {
     assert_eq!(p.cfg.links, vec![2, 3, 4, 5, 6, 8, 10]);
     assert_eq!(p.cfg.seeds(), (1000..1020).collect::<Vec<u64>>());
     assert_eq!(p.cfg.learners, LearnerKind::ALL.to_vec());
-    let hs: qdsega_harness::reproductions::handstand::HandstandConfig =
-        qdsega_runset::config::parse("hs", qdsega_harness::reproductions::handstand::DEFAULT_CONFIG).unwrap();
+    let hs = qdsega_harness::runs::arm_config::shipped_handstand().unwrap();
     let shipped: QdsegaParams = hs.qdsega;
     assert_eq!(p.hs.qdsega, shipped);
     let lp = &shipped.learning;

@@ -421,8 +421,8 @@ fn terminal_shaping_telescopes_to_the_start_potential() {
     let penalty = shaped.penalty_shaping(&pose(&path[1]), &path[1]);
     assert!((first + gamma * penalty + start).abs() < 1e-12);
     assert_eq!(Task::penalty_shaping(&hs, &pose(&path[1]), &path[1]), 0.0);
-    // A shipped run's spec does not name a variant (so it is written as before variants
-    // existed); a variant's row is labelled with it; a variant that does not apply is refused.
+    // A shipped run's spec does not name a variant; a variant's row is labelled with it; a
+    // variant that does not apply is refused.
     let shipped = plan.learner_run(0, 2, LearnerKind::BodyImage, 100);
     assert!(!ron::to_string(&shipped).unwrap().contains("variant"));
     let mut run = shipped.clone();
@@ -612,9 +612,10 @@ fn the_round_two_config_is_the_pre_registered_one() {
     assert_eq!((r2.claims.rate, r2.claims.by_links), (0.5, 9));
     assert_eq!((cfg.claims.bi3_gap, cfg.claims.bi3_links), (0.3, 10));
     let plan = BodyImagePlan::new(cfg).unwrap();
-    assert_eq!(plan.snake.len(), 20 * 4 * 5);
-    assert_eq!(plan.runs.len(), 7 * 20 * (4 + 5));
-    assert!(plan
+    let round2 = plan.round2.as_ref().unwrap();
+    assert_eq!(round2.snake.len(), 20 * 4 * 5);
+    assert_eq!(plan.runs.len() + round2.variants.len(), 7 * 20 * (4 + 5));
+    assert!(round2
         .snake
         .specs()
         .all(|r| r.setup.base == shipped_snake() && r.setup.budget_factor == 1.0));

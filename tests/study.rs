@@ -5,15 +5,18 @@ mod common;
 
 use common::{listed, reproduce, verify};
 use qdsega::engine::{Behaviour, GenerationRecord};
-use qdsega_harness::reproductions::handstand::judge::{judge_row, RunRow};
-use qdsega_harness::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG as SHIPPED};
-use qdsega_harness::reproductions::study::config::Stage;
-use qdsega_harness::reproductions::study::judge::ReducedSummary;
-use qdsega_harness::reproductions::study::round2::{self, judge_r2, R2Claims, R2Row, R2Stage, SizeReading};
+use qdsega_harness::reproductions::study::config::ArmStage;
+use qdsega_harness::reproductions::study::judge;
+use qdsega_harness::reproductions::study::round2::config::{R2Claims, R2Stage, SizeReading, StudyRound2Config};
+use qdsega_harness::reproductions::study::round2::judge::{judge as round2_judge, judge_r2, summaries};
+use qdsega_harness::reproductions::study::round2::rows::R2Row;
+use qdsega_harness::reproductions::study::rows::ReducedSummary;
 use qdsega_harness::reproductions::study::{
     arm_config, StudyConfig, StudyPlan, DEFAULT_CONFIG, FIRST_READING, LITERAL,
 };
 use qdsega_harness::runs::arm::ArmRecord;
+use qdsega_harness::runs::arm_config::{HandstandConfig, HANDSTAND_CONFIG as SHIPPED};
+use qdsega_harness::runs::arm_row::{arm_claims, ArmRunRow};
 use qdsega_runset::config;
 use qdsega_runset::stats::Rate;
 
@@ -41,8 +44,8 @@ fn seeds_are_split_by_stage() {
     let plan = StudyPlan::new(cfg.clone()).unwrap();
     for (arm, runs) in cfg.arms.iter().zip(&plan.runs) {
         let range = match arm.stage {
-            Stage::Screening => &cfg.dev_seeds,
-            Stage::Judged => &cfg.heldout_seeds,
+            ArmStage::Screening => &cfg.dev_seeds,
+            ArmStage::Judged => &cfg.heldout_seeds,
         };
         let seeds: Vec<u64> = runs.specs().map(|r| r.seed).collect();
         assert_eq!(seeds, range.seeds(), "{}", arm.name);
@@ -114,7 +117,7 @@ fn arms_are_the_paper_literal_config_with_their_changes() {
     assert_eq!(via_cli, literal);
 }
 
-fn row(role: &str, reached: bool, moves: usize) -> RunRow {
+fn row(role: &str, reached: bool, moves: usize) -> ArmRunRow {
     let arm = qdsega_robots::handstand::arm::Arm::new(&HandstandConfig::default().arm);
     let record = ArmRecord {
         records: vec![GenerationRecord {
@@ -141,7 +144,7 @@ fn row(role: &str, reached: bool, moves: usize) -> RunRow {
         },
         moves_realisable: true,
     };
-    RunRow::of(0, role, 1, 25.5, &record)
+    ArmRunRow::of(0, role, 1, 25.5, &record)
 }
 
 #[test]
@@ -149,10 +152,9 @@ fn the_claims_are_judged_from_the_rows() {
     // STUDY.R1, STUDY.R2, STUDY.R3: H<k>-<arm> are Wilson rates of the per-run claims;
     // M-best compares the median moves with twice the planner's fewest; R4-<n>-best uses the
     // reduced summary.
-    // STUDY.R6: a finished study re-judges from its files to exactly its claims.csv.
     let cfg: StudyConfig = config::parse("small", SMALL).unwrap();
     let plan = StudyPlan::new(cfg).unwrap();
-    let mut rows: Vec<RunRow> = (0..10).map(|_| row("best", true, 3)).collect();
+    let mut rows: Vec<ArmRunRow> = (0..10).map(|_| row("best", true, 3)).collect();
     rows.extend((0..10).map(|_| row("paper-literal", false, 20)));
     let reduced = ReducedSummary {
         n_links: 2,
@@ -166,7 +168,7 @@ fn the_claims_are_judged_from_the_rows() {
         learned_then_lost: 0,
         kept: 3,
     };
-    let claims = plan.claims(&rows, Some(2), &reduced);
+    let claims = judge::claims(&plan, &rows, Some(2), &reduced);
     let verdict = |id: &str| {
         claims
             .iter()
@@ -187,7 +189,7 @@ fn the_claims_are_judged_from_the_rows() {
         let per: Vec<_> = rows
             .iter()
             .filter(|r| r.role == role)
-            .map(|r| judge_row(r, &thresholds))
+            .map(|r| arm_claims(r, &thresholds))
             .collect();
         for k in 0..6 {
             let passed = per.iter().filter(|c| c[k].verdict.to_string() == "pass").count();
@@ -202,9 +204,9 @@ fn the_claims_are_judged_from_the_rows() {
     }
     assert_eq!(seen.len(), 2, "the rows give both verdicts");
     // 7 of 10 reaching the goal is a 70% rate whose Wilson lower end (0.40) is below 0.5.
-    let mut mixed: Vec<RunRow> = (0..7).map(|_| row("best", true, 3)).collect();
+    let mut mixed: Vec<ArmRunRow> = (0..7).map(|_| row("best", true, 3)).collect();
     mixed.extend((0..3).map(|_| row("best", false, 3)));
-    let h6 = plan.claims(&mixed, Some(2), &reduced);
+    let h6 = judge::claims(&plan, &mixed, Some(2), &reduced);
     assert_eq!(
         h6.iter().find(|c| c.id == "H6-best").unwrap().verdict.to_string(),
         "fail"
@@ -212,7 +214,7 @@ fn the_claims_are_judged_from_the_rows() {
     // Median 3 moves ≤ 2 × 2.
     assert_eq!(verdict("M-best"), "pass");
     assert_eq!(
-        plan.claims(&rows, Some(1), &reduced)
+        judge::claims(&plan, &rows, Some(1), &reduced)
             .iter()
             .find(|c| c.id == "M-best")
             .unwrap()
@@ -223,7 +225,7 @@ fn the_claims_are_judged_from_the_rows() {
     assert_eq!(verdict("R4-2-best"), "pass");
     // R4 fails on too few successes, too long a behaviour, or no runs.
     let r4 = |r: &ReducedSummary| {
-        plan.claims(&rows, Some(2), r)
+        judge::claims(&plan, &rows, Some(2), r)
             .iter()
             .find(|c| c.id == "R4-2-best")
             .unwrap()
@@ -253,7 +255,11 @@ fn the_claims_are_judged_from_the_rows() {
         }),
         "fail"
     );
+}
 
+#[test]
+fn a_finished_study_rejudges_to_its_claims() {
+    // STUDY.R6: a finished study re-judges from its files to exactly its claims.csv.
     let out = tempfile::tempdir().unwrap();
     let cfg_path = out.path().join("study.ron");
     std::fs::write(&cfg_path, SMALL).unwrap();
@@ -455,13 +461,17 @@ fn round2_heldout_runs_wait_for_the_selection() {
     // first-reading on the held-out seeds; overlapping ranges are refused.
     let plan = StudyPlan::new(config::parse("r2", &small_round2("None")).unwrap()).unwrap();
     let seeds: Vec<Vec<u64>> = plan
-        .r2_runs
+        .round2
+        .as_ref()
+        .unwrap()
+        .runs
         .iter()
         .map(|r| r.specs().map(|s| s.seed).collect())
         .collect();
     assert_eq!(seeds, vec![vec![80, 81], vec![80, 81]]);
     let plan = StudyPlan::new(config::parse("r2", &small_round2(r#"Some("y")"#)).unwrap()).unwrap();
-    let names: Vec<(&str, R2Stage)> = plan.r2_arms.iter().map(|(n, s, _)| (n.as_str(), *s)).collect();
+    let r2 = plan.round2.as_ref().unwrap();
+    let names: Vec<(&str, R2Stage)> = r2.arms.iter().map(|(n, s, _)| (n.as_str(), *s)).collect();
     assert_eq!(
         names,
         vec![
@@ -473,12 +483,12 @@ fn round2_heldout_runs_wait_for_the_selection() {
         ]
     );
     let literal: HandstandConfig = config::parse("literal.ron", LITERAL).unwrap();
-    assert_eq!(plan.r2_arms[3].2, literal);
+    assert_eq!(r2.arms[3].2, literal);
     assert_eq!(
-        plan.r2_arms[4].2,
+        r2.arms[4].2,
         config::parse::<HandstandConfig>("first-reading.ron", FIRST_READING).unwrap()
     );
-    for r in &plan.r2_runs[2..] {
+    for r in &r2.runs[2..] {
         assert_eq!(r.specs().map(|s| s.seed).collect::<Vec<_>>(), vec![2000, 2001, 2002]);
     }
     // The literal file differs from first-reading only in its first population and seeds.
@@ -518,10 +528,11 @@ fn round2_selection_follows_the_rule() {
     let mut rows: Vec<R2Row> = (0..10).map(|_| slow.clone()).collect();
     rows.extend((0..10).map(|_| good.clone()));
     let order = vec![("x".to_owned(), R2Stage::Dev), ("y".to_owned(), R2Stage::Dev)];
-    let s = round2::summaries(&rows, &order, c, SizeReading::Dense);
+    let s = summaries(&rows, &order, c, SizeReading::Dense);
     assert_eq!((s[0].rank, s[1].rank), (Some(2), Some(1)));
-    let sel = |r2: &round2::Round2, rows: &[R2Row]| {
-        round2::claims(r2, rows)
+    let sel = |r2: &StudyRound2Config, rows: &[R2Row]| {
+        round2_judge(r2, rows)
+            .claims
             .into_iter()
             .find(|c| c.id == "SEL-r2")
             .unwrap()
@@ -529,7 +540,7 @@ fn round2_selection_follows_the_rule() {
             .to_string()
     };
     assert_eq!(sel(&r2, &rows), "fail");
-    let chose_y = round2::Round2 {
+    let chose_y = StudyRound2Config {
         chosen: Some("y".into()),
         ..r2.clone()
     };
@@ -547,14 +558,16 @@ fn round2_selection_follows_the_rule() {
         size_peak: 5000,
         ..r2_row("y", R2Stage::Dev)
     }));
-    let s = round2::summaries(&rows, &order, c, SizeReading::Dense);
+    let s = summaries(&rows, &order, c, SizeReading::Dense);
     assert_eq!((s[0].passing, s[1].passing), (5, 5));
     // Equal counts: the larger rate sum (x: 5 + 0.6 = 5.6 > y: 5) wins.
     assert_eq!(s[0].rank, Some(1));
     // Held-out claims exist only for the chosen arm and the two beside it.
-    let ids: Vec<String> = round2::claims(&r2, &rows).into_iter().map(|c| c.id).collect();
+    let ids: Vec<String> = round2_judge(&r2, &rows).claims.into_iter().map(|c| c.id).collect();
     assert!(ids.contains(&"H3-r2".to_owned()) && ids.contains(&"H5-r2-first-reading".to_owned()));
-    assert!(round2::claims(&round2::Round2 { chosen: None, ..r2 }, &rows).is_empty());
+    assert!(round2_judge(&StudyRound2Config { chosen: None, ..r2 }, &rows)
+        .claims
+        .is_empty());
 }
 
 #[test]

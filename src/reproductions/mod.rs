@@ -1,7 +1,11 @@
 //! The reproductions, one folder each, shaped alike: `config` (the configuration),
-//! `plan` (the run set: typed lists of run kinds, [`crate::runs`]), `judge` (the claims,
-//! from the written rows alone) and `write` (the files, through the sink); `mod.rs` ties
-//! them to the runner ([`qdsega_runset::Reproduction`], [`qdsega_runset::Plan`]).
+//! `plan` (the run set: typed lists of run kinds, [`crate::runs`]), `rows` (the rows, made
+//! from the records once), `judge` (the claims, from the rows alone) and `write` (the
+//! files, through the sink: it formats the rows and the judge's verdicts); `mod.rs` ties
+//! them to the runner ([`qdsega_runset::Reproduction`], [`qdsega_runset::Plan`]) and hands
+//! the rows to the judge and the writers, which never call each other. A round of a
+//! reproduction (`study::round2`, `bodyimage::round2`) is a folder of the same shape inside
+//! it. What several share is in [`crate::runs`].
 //!
 //! | reproduction | paper | outputs |
 //! |---|---|---|

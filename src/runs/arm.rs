@@ -6,10 +6,11 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use qdsega::engine::observers::Checkpoint;
-use qdsega::engine::{Behaviour, BodyObserver, GenerationRecord, Qdsega, QdsegaParams};
+use qdsega::engine::{Behaviour, BodyObserver, CheckpointError, GenerationRecord, ObserverError, Qdsega, QdsegaParams};
 use qdsega_robots::handstand::arm::{Arm, ArmParams, MoveCheck, ReferencePose};
 use qdsega_robots::handstand::body::{ArmBody, Handstand, TaskParams};
 use qdsega_robots::handstand::lens::ArmLens;
+use qdsega_robots::handstand::work;
 use qdsega_runset::config::config_text;
 use qdsega_runset::{sha256_hex, ReproError, Run, RunCost, Shared};
 
@@ -54,6 +55,20 @@ impl ArmSetup {
     }
 }
 
+/// Why an [`ArmRun`] could not run to its end.
+#[derive(Debug, thiserror::Error)]
+pub enum ArmRunError {
+    /// Its checkpoint could not be read.
+    #[error("loading the checkpoint: {0}")]
+    LoadCheckpoint(#[source] CheckpointError),
+    /// Its checkpoint could not be saved.
+    #[error("saving the checkpoint: {0}")]
+    SaveCheckpoint(#[source] ObserverError),
+    /// The config runs no generation, so there is no behaviour.
+    #[error("the run has no generation (generations: 0?)")]
+    NoGeneration,
+}
+
 /// One QDSEGA run of the handstand arm with `seed` under the limit of `reference`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ArmRun {
@@ -95,7 +110,9 @@ impl ArmRun {
         let tag = sha256_hex(config_text(self).as_bytes());
         let mut saver = checkpoint.map(|p| Checkpoint::new(p, &tag, usize::MAX, |_: &ArmBody| ()));
         let saved = match &saver {
-            Some(c) => c.load::<()>().map_err(|e| ReproError::Other(e.to_string()))?,
+            Some(c) => c
+                .load::<()>()
+                .map_err(|e| ReproError::domain(ArmRunError::LoadCheckpoint(e)))?,
             None => None,
         };
         let q = match saved {
@@ -108,16 +125,15 @@ impl ArmRun {
             watchers.push(c);
         }
         q.run_with(&mut [], &mut watchers)
-            .map_err(|e| ReproError::Other(format!("saving the checkpoint: {e}")))?;
+            .map_err(|e| ReproError::domain(ArmRunError::SaveCheckpoint(e)))?;
         let records = q.state().records.clone();
         let behaviour = q
             .final_behaviour()
-            .ok_or_else(|| ReproError::Other("the run has no generation (generations: 0?)".into()))?;
+            .ok_or_else(|| ReproError::domain(ArmRunError::NoGeneration))?;
         let moves_realisable = behaviour.penalised.is_none()
-            && behaviour
-                .states
-                .windows(2)
-                .all(|w| q.body.arm.check_move(&w[0], &w[1], q.body.limit, q.body.max_step_deg) == MoveCheck::Realised);
+            && behaviour.states.windows(2).all(|w| {
+                work::check_move(&q.body.arm, &w[0], &w[1], q.body.limit, q.body.max_step_deg) == MoveCheck::Realised
+            });
         Ok((
             ArmRecord {
                 records,

@@ -1,21 +1,31 @@
-//! The handstand's configuration (`reproductions/handstand/config.ron`): the arm, its
-//! reference pose and resolution, the task, the upper agent, the seeds, the torque-limit
-//! sweep and its witnesses, and the claims' thresholds.
+//! The handstand config (`reproductions/handstand/config.ron`): the arm, its reference pose
+//! and resolution, the task, the upper agent, the seeds, the torque-limit sweep and its
+//! witnesses, and the claims' thresholds. The handstand reproduction runs it; reachable
+//! checks its figure run, bodyimage borrows its learner, reward and resolution, and every
+//! arm of the study is a variant of it, so it lives below them all.
 
 use serde::{Deserialize, Serialize};
 
 use qdsega::config::{at_least, in_closed, positive, require, RangeError, Validate, MIN_STEP_DEG};
 
-use crate::runs::arm::ArmSetup;
+use super::arm::ArmSetup;
 use qdsega::engine::QdsegaParams;
 use qdsega_robots::handstand::arm::{Arm, ArmParams, ReferencePose};
 use qdsega_robots::handstand::body::TaskParams;
 use qdsega_robots::handstand::planner::{WitnessParams, MAX_PLANNER_LINKS};
-use qdsega_runset::config::SeedRange;
+use qdsega_runset::config::{ConfigError, SeedRange};
 use qdsega_runset::Shared;
 
-/// The embedded default configuration.
-pub const DEFAULT_CONFIG: &str = include_str!("../../../reproductions/handstand/config.ron");
+/// The built-in handstand config (`reproductions/handstand/config.ron`).
+pub const HANDSTAND_CONFIG: &str = include_str!("../../reproductions/handstand/config.ron");
+
+/// The name the built-in config goes by in messages.
+pub const HANDSTAND_CONFIG_NAME: &str = "reproductions/handstand/config.ron (built in)";
+
+/// The built-in handstand config, as this build has it.
+pub fn shipped_handstand() -> Result<HandstandConfig, ConfigError> {
+    qdsega_runset::config::parse(HANDSTAND_CONFIG_NAME, HANDSTAND_CONFIG)
+}
 
 /// The torque-limit sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -98,7 +108,7 @@ pub struct HandstandConfig {
     pub claims: ClaimThresholds,
 }
 
-/// The first-reading configuration (`reproductions/handstand/variants/first-reading.ron`, round 1's paper-literal);
+/// The first-reading configuration (`reproductions/handstand/variants/first-reading.ron`);
 /// the shipped `config.ron` is the study's best one (spec/study.md).
 impl Default for HandstandConfig {
     fn default() -> Self {

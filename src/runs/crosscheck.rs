@@ -17,6 +17,7 @@ use qdsega_robots::crosscheck::lp::{cross_check_move, cross_check_pose, CrossChe
 use qdsega_robots::crosscheck::socp::{inside, tip_bound, BoundPoint};
 use qdsega_robots::handstand::arm::{Arm, ArmParams, MoveCheck};
 use qdsega_robots::handstand::body::{Handstand, TaskParams};
+use qdsega_robots::handstand::work;
 use qdsega_runset::{ReproError, Run, RunCost};
 
 /// A handstand run cross-checked: every configuration it visited and every move of its
@@ -60,7 +61,6 @@ impl Run for CrossCheckRun {
     type Record = CrossCheckRecord;
 
     fn run(&self, _checkpoint: Option<&Path>) -> Result<CrossCheckRecord, ReproError> {
-        let bad = |e: &dyn std::fmt::Display| ReproError::Other(e.to_string());
         let (run, body) = self.run.run_with_body(None)?;
         let arm = body.arm.clone();
         let limit = body.limit;
@@ -95,7 +95,7 @@ impl Run for CrossCheckRun {
         for p in parts {
             tally.merge(p);
         }
-        let bound = tip_bound(&arm, limit, self.directions).map_err(|e| bad(&e))?;
+        let bound = tip_bound(&arm, limit, self.directions).map_err(ReproError::domain)?;
         let mut samples = Vec::new();
         let mut tries = 0usize;
         while samples.len() < self.tip_samples && tries < self.tip_samples * 1000 {
@@ -199,7 +199,7 @@ impl Run for OneMoveRun {
             goal_uniform: 0,
             goal_around_hanging: 0,
         };
-        let ok = |a: &[u8], b: &[u8]| arm.check_move(a, b, limit, h) == MoveCheck::Realised;
+        let ok = |a: &[u8], b: &[u8]| work::check_move(&arm, a, b, limit, h) == MoveCheck::Realised;
         for _ in 0..self.samples {
             let c: Vec<u8> = (0..n).map(|_| rng.random_range(0..levels as u8)).collect();
             o.goal_uniform += usize::from(task.reached(&c));

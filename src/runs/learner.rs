@@ -11,8 +11,8 @@ use qdsega::engine::{Body, Exploration, QdsegaParams, Task};
 use qdsega_robots::bodyimage::confounds::{
     first_population_prior, uniform_first_population, ArmVariant, TerminalShaped,
 };
-use qdsega_robots::bodyimage::env::{Env, Progress};
-use qdsega_robots::bodyimage::learner::{Learner, LearnerKind, Outcome, QParams};
+use qdsega_robots::bodyimage::env::{Env, TaskProgress};
+use qdsega_robots::bodyimage::learner::{Learner, LearnerKind, LearnerOutcome, QParams};
 use qdsega_robots::bodyimage::limit;
 use qdsega_robots::bodyimage::qdsega::QdsegaLearner;
 use qdsega_robots::bodyimage::random::RandomSearch;
@@ -36,6 +36,19 @@ pub struct LearnerSetup {
     pub qdsega: QdsegaParams,
 }
 
+/// Why a [`LearnerRun`] could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum LearnerRunError {
+    /// The run's variant is not one of its learner's.
+    #[error("{variant:?} does not apply to {learner:?}")]
+    VariantDoesNotApply {
+        /// The variant.
+        variant: ArmVariant,
+        /// The learner.
+        learner: LearnerKind,
+    },
+}
+
 /// One learning run: `learner` with `seed` on the `n_links`-link arm under the share rule's
 /// limit, on task `task`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,7 +69,7 @@ pub struct LearnerRun {
     /// parameters say).
     pub episode_steps: usize,
     /// The learner's variant ([`qdsega_robots::bodyimage::confounds`]); the shipped learner is not
-    /// written, so a shipped run's spec is the same as before variants existed.
+    /// written, so a shipped run's spec names no variant.
     #[serde(default, skip_serializing_if = "ArmVariant::is_shipped")]
     pub variant: ArmVariant,
 }
@@ -79,7 +92,7 @@ impl LearnerRun {
 
     /// Runs the learner on `env`, an arm of `self.n_links` links with `levels` levels, in
     /// its variant.
-    pub fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, levels: usize) -> Outcome {
+    pub fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, levels: usize) -> LearnerOutcome {
         let n = self.n_links;
         let (q, seed, stream) = (self.qparams(), self.seed, self.learner.stream());
         let tabular_b = Tabular {
@@ -121,7 +134,7 @@ impl LearnerRun {
     }
 
     /// The row of a finished run on `env` (limit `lim`).
-    fn row<T: Task<ArmBody>>(&self, env: &Env<ArmBody, T>, out: &Outcome, lim: f64) -> LearnerRow {
+    fn row<T: Task<ArmBody>>(&self, env: &Env<ArmBody, T>, out: &LearnerOutcome, lim: f64) -> LearnerRow {
         let inner = env.body.inner();
         LearnerRow {
             task: self.task.clone(),
@@ -171,12 +184,12 @@ impl Run for LearnerRun {
         let handstand = Handstand::new(arm.clone(), self.goal.clone(), s.qdsega.learning.gamma);
         let length = n as f64 * arm.params().link_length;
         let watch = handstand.clone();
-        let progress: Progress = Box::new(move |l: &[u8]| watch.tip_height(l) / length);
+        let progress: TaskProgress = Box::new(move |l: &[u8]| watch.tip_height(l) / length);
         if !self.variant.applies_to(self.learner) {
-            return Err(ReproError::Other(format!(
-                "{:?} does not apply to {:?}",
-                self.variant, self.learner
-            )));
+            return Err(ReproError::domain(LearnerRunError::VariantDoesNotApply {
+                variant: self.variant,
+                learner: self.learner,
+            }));
         }
         if self.variant == ArmVariant::TerminalShaping {
             let shaped = TerminalShaped {

@@ -56,15 +56,14 @@ impl Run for BfsRun {
     type Record = BfsRecord;
 
     fn run(&self, _checkpoint: Option<&Path>) -> Result<BfsRecord, ReproError> {
-        let bad = |e: &dyn std::fmt::Display| ReproError::Other(e.to_string());
         let arm = Arm::new(&ArmParams::with_links(self.n_links));
         let options = ExploreOptions {
             count_edges: self.full,
             stop_at_goal: !self.full,
         };
-        let set = explore_with(&arm, self.limit, self.max_step_deg, options).map_err(|e| bad(&e))?;
+        let set = explore_with(&arm, self.limit, self.max_step_deg, options).map_err(ReproError::domain)?;
         let lp = match self.full {
-            true => Some(cross_check_configs(&arm, self.limit).map_err(|e| bad(&e))?),
+            true => Some(cross_check_configs(&arm, self.limit).map_err(ReproError::domain)?),
             false => None,
         };
         Ok(BfsRecord {

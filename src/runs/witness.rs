@@ -11,6 +11,7 @@ use qdsega_robots::crosscheck::lp::{cross_check_move, CrossCheck};
 use qdsega_robots::handstand::arm::{Arm, ArmParams, MoveCheck};
 use qdsega_robots::handstand::critical::{critical_upper_bound, lower_bound, Bisect, BisectRecord};
 use qdsega_robots::handstand::planner::{find_witness, Witness, WitnessParams};
+use qdsega_robots::handstand::work;
 use qdsega_runset::{ReproError, Run, RunCost};
 
 /// The planner's witness on `arm` at `limit`, searched above the proven lower bound
@@ -72,7 +73,7 @@ impl Run for WitnessRun {
             let realised = witness.is_some()
                 && moves
                     .iter()
-                    .all(|m| arm.check_move(&m[0], &m[1], limit, h) == MoveCheck::Realised);
+                    .all(|m| work::check_move(&arm, &m[0], &m[1], limit, h) == MoveCheck::Realised);
             let parts: Vec<CrossCheck> = moves
                 .par_iter()
                 .map(|m| {

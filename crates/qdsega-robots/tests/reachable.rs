@@ -16,7 +16,7 @@ use std::time::Instant;
 use proptest::prelude::*;
 use qdsega_robots::crosscheck::lp::{
     cross_check_configs, cross_check_move, cross_check_pose, holdable, min_max_torque, verdict_band, CrossCheck,
-    LpOutcome, Verdict, T_REL_TOL,
+    HoldVerdict, LpOutcome, T_REL_TOL,
 };
 use qdsega_robots::crosscheck::socp::{inside, tip_bound, BoundPoint};
 use qdsega_robots::handstand::arm::{Arm, ArmParams, MoveCheck, LIMIT_REL_TOL};
@@ -69,13 +69,13 @@ proptest! {
         let limit = frac * horizontal_torque(n);
         let closed = a.holds(&q, limit);
         match holdable(&a, &q, limit) {
-            Verdict::Holdable => prop_assert!(closed),
-            Verdict::NotHoldable => prop_assert!(!closed),
-            Verdict::Marginal { .. } => {
+            HoldVerdict::Holdable => prop_assert!(closed),
+            HoldVerdict::NotHoldable => prop_assert!(!closed),
+            HoldVerdict::Marginal { .. } => {
                 let t = a.max_abs_torque(&q);
                 prop_assert!((t - limit).abs() <= 2.0 * verdict_band(&a, limit));
             }
-            Verdict::Unresolved(s) => prop_assert!(false, "unresolved: {s}"),
+            HoldVerdict::Unresolved(s) => prop_assert!(false, "unresolved: {s}"),
         }
     }
 

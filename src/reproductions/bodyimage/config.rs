@@ -2,11 +2,12 @@
 //! `spec/bodyimage.md`: arms, tasks, learners, the budget, the seeds and the claims'
 //! thresholds. QDSEGA's parameters, the reward's goal reward and shaping weight and the
 //! path resolution come from the shipped handstand config
-//! ([`crate::reproductions::handstand::DEFAULT_CONFIG`]), so that (a) is QDSEGA as shipped
-//! and (b)–(d) share its Q-learning parameters and reward.
+//! ([`crate::runs::arm_config::HANDSTAND_CONFIG`]), so that (a) is QDSEGA as shipped and
+//! (b)–(d) share its Q-learning parameters and reward.
 
 use serde::{Deserialize, Serialize};
 
+use super::round2::BodyImageRound2Config;
 use qdsega::config::{at_least, in_closed, in_open, require, RangeError, Validate};
 use qdsega_robots::bodyimage::learner::LearnerKind;
 use qdsega_robots::handstand::planner::WitnessParams;
@@ -48,11 +49,21 @@ impl Default for Episodes {
 
 /// Which seeds the run set uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Stage {
+pub enum SeedStage {
     /// The development seeds: for choosing h, budgets and episode lengths; never judged.
     Development,
     /// The held-out seeds: the judged runs.
     Heldout,
+}
+
+impl SeedStage {
+    /// How the claims name the seeds (a development run says it is not a verdict).
+    pub fn seeds_text(self) -> &'static str {
+        match self {
+            SeedStage::Heldout => "held-out seeds",
+            SeedStage::Development => "DEVELOPMENT seeds (not a verdict)",
+        }
+    }
 }
 
 /// The claims' thresholds, fixed before any judged run.
@@ -120,13 +131,13 @@ pub struct BodyImageConfig {
     /// Held-out seeds (disjoint from the development seeds).
     pub heldout_seeds: SeedRange,
     /// Which of the two the run set uses.
-    pub stage: Stage,
+    pub stage: SeedStage,
     /// The claims' thresholds.
     pub claims: Thresholds,
     /// Round 2 (spec/bodyimage.md, *Round 2*): the snake runs, the arm variants and their
-    /// claims. `None` (the shipped config): round 1 only, not written.
+    /// claims. `None` (the shipped config): no such runs, and nothing of it written.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub round2: Option<super::round2::Round2Config>,
+    pub round2: Option<BodyImageRound2Config>,
 }
 
 impl Default for BodyImageConfig {
@@ -154,7 +165,7 @@ impl Default for BodyImageConfig {
             witness: WitnessParams::default(),
             dev_seeds: SeedRange { first: 100, count: 100 },
             heldout_seeds: SeedRange { first: 1000, count: 20 },
-            stage: Stage::Heldout,
+            stage: SeedStage::Heldout,
             claims: Thresholds::default(),
             round2: None,
         }
@@ -165,8 +176,8 @@ impl BodyImageConfig {
     /// The seeds of the run set.
     pub fn seeds(&self) -> Vec<u64> {
         match self.stage {
-            Stage::Development => self.dev_seeds.seeds(),
-            Stage::Heldout => self.heldout_seeds.seeds(),
+            SeedStage::Development => self.dev_seeds.seeds(),
+            SeedStage::Heldout => self.heldout_seeds.seeds(),
         }
     }
 
@@ -234,8 +245,8 @@ impl Validate for BodyImageConfig {
         let overlap = d.first < h.first + h.count as u64 && h.first < d.first + d.count as u64;
         require(!overlap, "heldout_seeds", h, "disjoint from dev_seeds")?;
         let (field, seeds) = match self.stage {
-            Stage::Development => ("dev_seeds.count", self.dev_seeds.count),
-            Stage::Heldout => ("heldout_seeds.count", self.heldout_seeds.count),
+            SeedStage::Development => ("dev_seeds.count", self.dev_seeds.count),
+            SeedStage::Heldout => ("heldout_seeds.count", self.heldout_seeds.count),
         };
         let runs = self
             .tasks

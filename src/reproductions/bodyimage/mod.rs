@@ -8,15 +8,22 @@
 //!
 //! * [`config`] — the pre-registered configuration;
 //! * [`plan`] — the run set;
+//! * [`rows`] — the rows of the records: what the judge and the writers read;
 //! * [`judge`] — the claims BI1–BI3, from the written rows alone;
-//! * [`round2`] — round 2: the snake runs, the arm variants, their claims;
+//! * [`write`](mod@write) — the CSV files and figures;
+//! * [`round2`] — round 2, shaped alike: the snake runs, the arm variants, their claims;
 //! * [`snake`] — the shipped snake the round-2 snake runs start from;
-//! * [`write`](mod@write) — the CSV files and figures.
+//! * [`error`] — why the measurement cannot be planned.
+//!
+//! Data goes one way: records → rows → the judge and the writers, which never call each
+//! other.
 
 pub mod config;
+pub mod error;
 pub mod judge;
 pub mod plan;
 pub mod round2;
+pub mod rows;
 pub mod snake;
 pub mod write;
 
@@ -25,10 +32,10 @@ pub use plan::BodyImagePlan;
 
 use std::path::Path;
 
-use crate::reproductions::handstand::config::HandstandConfig;
-use crate::reproductions::handstand::HandstandReproduction;
+use crate::runs::arm_config::{shipped_handstand, HandstandConfig};
+use error::BodyImageError;
 use qdsega_runset::claims::Claim;
-use qdsega_runset::{builtin, Group, OnBase, Plan, Records, ReproError, Reproduction, RunOptions, Sink};
+use qdsega_runset::{Group, OnBase, Plan, Records, ReproError, Reproduction, RunOptions, Sink};
 
 /// The body-image measurement: its config on the shipped handstand config whose learner,
 /// reward and resolution it borrows.
@@ -47,15 +54,13 @@ impl Reproduction for BodyImageReproduction {
         opts.refuse_seeds("the bodyimage", "dev_seeds, heldout_seeds, stage")?;
         Ok(OnBase {
             config: cfg,
-            base: builtin::<HandstandReproduction>()?,
+            base: shipped_handstand()?,
         })
     }
 
     fn plan(cfg: Self::Config) -> Result<BodyImagePlan, ReproError> {
-        if cfg.base != builtin::<HandstandReproduction>()? {
-            return Err(ReproError::Other(
-                "the recorded bodyimage run used another handstand config than this build's".into(),
-            ));
+        if cfg.base != shipped_handstand()? {
+            return Err(ReproError::domain(BodyImageError::OtherHandstandConfig));
         }
         BodyImagePlan::with_base(cfg.config, cfg.base)
     }
@@ -64,17 +69,45 @@ impl Reproduction for BodyImageReproduction {
 impl Plan for BodyImagePlan {
     fn groups(&self) -> Vec<&dyn Group> {
         let mut groups: Vec<&dyn Group> = vec![&self.witness, &self.bfs, &self.runs];
-        if !self.snake.is_empty() {
-            groups.push(&self.snake);
+        if let Some(r2) = &self.round2 {
+            groups.extend(r2.groups());
         }
         groups
     }
 
     fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
-        write::write(self, records, out)
+        let rows = rows::BodyImageRows::of(self, records)?;
+        write::write(&self.cfg, &rows, out)?;
+        let Some(r2) = &self.round2 else {
+            return out.claims(judge::claims(&self.cfg, &rows.learners));
+        };
+        let r2_rows = round2::rows::BodyImageRound2Rows::of(r2, records)?;
+        round2::write::write(&r2.cfg, &r2_rows, out)?;
+        out.claims(round2::judge::judge(
+            &r2.cfg,
+            &self.bi3(),
+            &rows.learners,
+            &r2_rows.snake,
+        ))
     }
 
     fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
-        judge::rejudge(&self.cfg, dir)
+        match &self.round2 {
+            Some(r2) => round2::judge::rejudge(&r2.cfg, &self.bi3(), dir),
+            None => judge::rejudge(&self.cfg, dir),
+        }
+    }
+}
+
+impl BodyImagePlan {
+    /// What round 2's claims take from this run set's config.
+    fn bi3(&self) -> round2::judge::Bi3Setting<'_> {
+        let c = &self.cfg.claims;
+        round2::judge::Bi3Setting {
+            seeds: self.cfg.stage.seeds_text(),
+            task: &c.handstand_task,
+            links: c.bi3_links,
+            gap: c.bi3_gap,
+        }
     }
 }

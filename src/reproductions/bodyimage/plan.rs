@@ -1,13 +1,16 @@
 //! The body-image run set: per arm, its witness (the planner's, above the proven lower
-//! bound) and, on small arms, its BFS fewest moves; then per task, per arm, per learner, per
-//! seed, one learning run. Every run is seeded from its own spec.
+//! bound, with the straight swing-up's check and the shared reward's returns along it) and,
+//! on small arms, its BFS fewest moves; then per task, per arm, per learner, per seed, one
+//! learning run; then round 2's runs, with a `round2` section. Every run is seeded from its
+//! own spec.
 
 use super::config::BodyImageConfig;
-use super::snake::shipped_snake;
-use crate::reproductions::handstand::config::HandstandConfig;
+use super::error::BodyImageError;
+use super::round2::BodyImageRound2Plan;
+use crate::runs::arm_config::{shipped_handstand, HandstandConfig};
 use crate::runs::learner::{LearnerRun, LearnerSetup};
 use crate::runs::reduced::BfsRun;
-use crate::runs::snake_learner::{SnakeLearnerRun, SnakeLearnerSetup};
+use crate::runs::shaped_witness::ShapedWitnessRun;
 use crate::runs::witness::WitnessRun;
 use qdsega::engine::Exploration;
 use qdsega_robots::bodyimage::confounds::ArmVariant;
@@ -23,49 +26,49 @@ pub struct BodyImagePlan {
     pub cfg: BodyImageConfig,
     /// The shipped handstand config (QDSEGA's parameters, the reward, the path resolution).
     pub hs: HandstandConfig,
-    /// Each arm's witness, in `links` order.
-    pub witness: Runs<WitnessRun>,
+    /// Each arm's witness and the returns along it, in `links` order.
+    pub witness: Runs<ShapedWitnessRun>,
     /// The BFS of each arm of at most `bfs_max_links` links, in `links` order.
     pub bfs: Runs<BfsRun>,
-    /// The learning runs: per task, arm, learner and seed; then round 2's variants, per
-    /// task, arm, (learner, variant) and seed.
+    /// The learning runs: per task, arm, learner and seed.
     pub runs: Runs<LearnerRun>,
-    /// Round 2's snake runs: per snake arm, N and seed (empty without `round2`).
-    pub snake: Runs<SnakeLearnerRun>,
+    /// Round 2's runs (with a `round2` section).
+    pub round2: Option<BodyImageRound2Plan>,
 }
 
 impl BodyImagePlan {
     /// The plan of `cfg` on this build's shipped handstand config.
     pub fn new(cfg: BodyImageConfig) -> Result<Self, ReproError> {
-        let hs: HandstandConfig = qdsega_runset::config::parse(
-            "reproductions/handstand/config.ron (built in)",
-            crate::reproductions::handstand::config::DEFAULT_CONFIG,
-        )?;
-        Self::with_base(cfg, hs)
+        Self::with_base(cfg, shipped_handstand()?)
     }
 
     /// The plan of `cfg` on the handstand config `hs`.
     pub fn with_base(cfg: BodyImageConfig, hs: HandstandConfig) -> Result<Self, ReproError> {
         if !matches!(hs.qdsega.learning.exploration, Exploration::EpsilonGreedy { .. }) {
-            return Err(ReproError::Other(
-                "the handstand config's exploration must be EpsilonGreedy: learners (b) and (c) share its ε".into(),
-            ));
+            return Err(ReproError::domain(BodyImageError::NotEpsilonGreedy));
         }
         let mut order = Order::default();
         let mut witness = Runs::new("witness");
         let mut bfs = Runs::new("BFS");
+        let task = cfg.task_index(&cfg.claims.handstand_task).unwrap_or(0);
+        let lp = &hs.qdsega.learning;
         for &n in &cfg.links {
             let arm = limit::arm(n);
             let lim = limit::limit(&arm, cfg.limit_share);
             witness.push(
                 &mut order,
-                WitnessRun {
-                    arm: arm.params().clone(),
-                    limit: lim,
-                    max_step_deg: hs.max_step_deg,
-                    params: cfg.witness.clone(),
-                    lower_bound_tolerance: 1e-3,
-                    recheck: false,
+                ShapedWitnessRun {
+                    witness: WitnessRun {
+                        arm: arm.params().clone(),
+                        limit: lim,
+                        max_step_deg: hs.max_step_deg,
+                        params: cfg.witness.clone(),
+                        lower_bound_tolerance: 1e-3,
+                        recheck: false,
+                    },
+                    task: task_params(&cfg, &hs, task),
+                    gamma: lp.gamma,
+                    penalty: lp.penalty,
                 },
             );
             if n <= cfg.bfs_max_links {
@@ -86,68 +89,31 @@ impl BodyImagePlan {
             witness,
             bfs,
             runs: Runs::new("learning"),
-            snake: Runs::new("snake"),
+            round2: None,
         };
         let setup = plan.learner_setup();
-        let mut runs = Runs::new("learning");
         let seeds = plan.cfg.seeds();
         for task in 0..plan.cfg.tasks.len() {
             for &n in &plan.cfg.links {
                 for &learner in &plan.cfg.learners {
                     for &seed in &seeds {
-                        runs.push(&mut order, plan.learner_run_on(&setup, task, n, learner, seed));
+                        let run = plan.learner_run_on(&setup, task, n, learner, seed);
+                        plan.runs.push(&mut order, run);
                     }
                 }
             }
         }
         if let Some(r2) = plan.cfg.round2.clone() {
-            for task in 0..plan.cfg.tasks.len() {
-                for &n in &plan.cfg.links {
-                    for &(learner, variant) in &r2.variants {
-                        for &seed in &seeds {
-                            let mut run = plan.learner_run_on(&setup, task, n, learner, seed);
-                            run.variant = variant;
-                            runs.push(&mut order, run);
-                        }
-                    }
-                }
-            }
-            let shared = Shared::new(SnakeLearnerSetup {
-                base: shipped_snake(),
-                torque: r2.torque.clone(),
-                success_progress: r2.success_progress,
-                budget_factor: r2.budget_factor,
-            });
-            for arm in &r2.snake_arms {
-                for &n in &r2.snake_links {
-                    for &seed in &seeds {
-                        plan.snake.push(
-                            &mut order,
-                            SnakeLearnerRun {
-                                setup: shared.clone(),
-                                arm: arm.name.clone(),
-                                learner: arm.learner,
-                                alpha: arm.alpha,
-                                epsilon: arm.epsilon,
-                                n_links: n,
-                                seed,
-                            },
-                        );
-                    }
-                }
-            }
+            let make = |task, n, learner, seed| plan.learner_run_on(&setup, task, n, learner, seed);
+            let round2 = BodyImageRound2Plan::new(r2, plan.cfg.tasks.len(), &plan.cfg.links, &seeds, make, &mut order);
+            plan.round2 = Some(round2);
         }
-        plan.runs = runs;
         Ok(plan)
     }
 
     /// The task `task` of the config: the handstand's reward with the task's goal height.
     pub fn task_params(&self, task: usize) -> TaskParams {
-        TaskParams {
-            goal_height: self.cfg.tasks[task].goal_height,
-            goal_reward: self.hs.task.goal_reward,
-            shaping: self.hs.task.shaping,
-        }
+        task_params(&self.cfg, &self.hs, task)
     }
 
     /// The task `task` of the config on `arm`.
@@ -197,5 +163,14 @@ impl BodyImagePlan {
             episode_steps,
             variant: ArmVariant::Shipped,
         }
+    }
+}
+
+/// Task `task` of `cfg`: the reward of `hs` with the task's goal height.
+fn task_params(cfg: &BodyImageConfig, hs: &HandstandConfig, task: usize) -> TaskParams {
+    TaskParams {
+        goal_height: cfg.tasks[task].goal_height,
+        goal_reward: hs.task.goal_reward,
+        shaping: hs.task.shaping,
     }
 }

@@ -1,233 +1,60 @@
 //! The claims H1–H6 (spec/handstand.md), judged from the summary rows of `runs.csv` alone,
-//! so that `qdsega verify` re-judges from the written rows exactly what the run judged.
+//! so that `qdsega verify` re-judges from the written rows exactly what the run judged:
+//! the figure run's claims ([`arm_claims`]), each one's rate over the seeds, and every
+//! seed's verdicts for `seeds.csv`.
 
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
 use super::config::ClaimThresholds;
-use crate::runs::arm::{first_success, ArmRecord};
-use qdsega::engine::{GenerationRecord, RunDiagnosis};
-use qdsega::math;
+use super::error::HandstandError;
+use crate::runs::arm_row::{arm_claims, arm_verdicts, ArmRunRow};
 use qdsega_runset::claims::{rate_claims, Claim};
 use qdsega_runset::{read_csv, ReproError};
 
-/// The summary of one run that `runs.csv` keeps: everything the claims are judged from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunRow {
-    /// Position in the run set.
-    pub index: usize,
-    /// What the run is for (`figure`, `seed`, `sweep`, or a study arm's name).
-    pub role: String,
-    /// The seed.
-    pub seed: u64,
-    /// Torque limit, m g l.
-    pub limit: f64,
-    /// Generations run.
-    pub generations: usize,
-    /// Generation 1: gain.
-    pub first_gain: f64,
-    /// Generation 1: episodes that reached the goal.
-    pub first_goal_episodes: u64,
-    /// Generation 1: Q-table size.
-    pub first_q_size: usize,
-    /// First generation with a goal episode.
-    pub first_success: Option<usize>,
-    /// Largest Q-table before the first success (all generations if none).
-    pub peak_before_success: usize,
-    /// Largest Q-table.
-    pub peak_q_size: usize,
-    /// Last Q-table.
-    pub final_q_size: usize,
-    /// Largest gain.
-    pub max_gain: f64,
-    /// Mean gain of the generations after the first success.
-    pub mean_gain_after: Option<f64>,
-    /// The final greedy behaviour reaches the goal.
-    pub reached_goal: bool,
-    /// It ended in a penalty.
-    pub penalised: bool,
-    /// Its moves.
-    pub moves: usize,
-    /// Its moves re-checked from scratch are all realised.
-    pub moves_realisable: bool,
-    /// First generation whose closed subset was solvable (the lens).
-    pub first_solvable: Option<usize>,
-    /// Generations whose subset was solvable.
-    pub solvable_generations: usize,
-    /// Generations whose greedy behaviour reached the goal.
-    pub greedy_goal_generations: usize,
-    /// Where the run lost the task ([`RunDiagnosis`]).
-    pub diagnosis: RunDiagnosis,
-    /// Learning steps taken over the run (a move the lower agents try counts as one).
-    pub learning_steps: u64,
-    /// Move tests the lens asked (not learning steps).
-    pub lens_checks: u64,
+/// What the judge finds in the rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HandstandJudgement {
+    /// The claims: the figure run's H1–H6, then their rates over the seeds.
+    pub claims: Vec<Claim>,
+    /// Every seed's verdicts on H1–H6, in the order of the seed rows.
+    pub seed_verdicts: Vec<[bool; 6]>,
 }
 
-impl RunRow {
-    /// The row of `record`.
-    pub fn of(index: usize, role: &str, seed: u64, limit: f64, record: &ArmRecord) -> Self {
-        let r = &record.records;
-        let first = r.first();
-        let success = first_success(r);
-        let upto = success.unwrap_or(r.len());
-        let after: Vec<f64> = success.map_or(Vec::new(), |g| {
-            r.iter().filter(|x| x.generation > g).map(|x| x.gain).collect()
-        });
-        let solvable = |x: &GenerationRecord| x.subset.is_some_and(|d| d.subset_solvable);
-        let per_gen: Vec<(bool, bool)> = r.iter().map(|x| (solvable(x), x.greedy_goal)).collect();
-        let b = &record.behaviour;
-        Self {
-            index,
-            role: role.to_owned(),
-            seed,
-            limit,
-            generations: r.len(),
-            first_gain: first.map_or(0.0, |x| x.gain),
-            first_goal_episodes: first.map_or(0, |x| x.goal_episodes),
-            first_q_size: first.map_or(0, |x| x.q_size),
-            first_success: success,
-            peak_before_success: r[..upto].iter().map(|x| x.q_size).max().unwrap_or(0),
-            peak_q_size: r.iter().map(|x| x.q_size).max().unwrap_or(0),
-            final_q_size: r.last().map_or(0, |x| x.q_size),
-            max_gain: r.iter().map(|x| x.gain).fold(0.0, f64::max),
-            mean_gain_after: (!after.is_empty()).then(|| after.iter().sum::<f64>() / after.len() as f64),
-            reached_goal: b.reached_goal,
-            penalised: b.penalised.is_some(),
-            moves: b.states.len().saturating_sub(1),
-            moves_realisable: record.moves_realisable,
-            first_solvable: r.iter().find(|x| solvable(x)).map(|x| x.generation),
-            solvable_generations: r.iter().filter(|x| solvable(x)).count(),
-            greedy_goal_generations: r.iter().filter(|x| x.greedy_goal).count(),
-            diagnosis: RunDiagnosis::of(&per_gen),
-            learning_steps: r.iter().map(|x| x.steps).sum(),
-            lens_checks: r.iter().filter_map(|x| x.subset.map(|d| d.lens_checks)).sum(),
-        }
-    }
-
-    /// H6's test: the acquired behaviour reaches the goal with realisable moves only.
-    pub fn success(&self) -> bool {
-        self.reached_goal && !self.penalised && self.moves_realisable
-    }
-}
-
-/// Claims H1–H6 of one run, judged from its row alone (spec/handstand.md).
-pub fn judge_row(row: &RunRow, c: &ClaimThresholds) -> Vec<Claim> {
-    let mut out = Vec::new();
-    out.push(Claim::new(
-        "H1",
-        "Fig. 7",
-        "first generation: gain 0, the task is not realised",
-        format!("gain {:.4}, {} goal episodes", row.first_gain, row.first_goal_episodes),
-        "gain = 0 and no goal episode".into(),
-        row.first_gain == 0.0 && row.first_goal_episodes == 0,
-    ));
-    let upto = row.first_success.unwrap_or(row.generations);
-    let growth = row.peak_before_success as f64 / row.first_q_size.max(1) as f64;
-    out.push(Claim::new(
-        "H2",
-        "Fig. 7",
-        "the Q-table grows while the gain is 0",
-        format!(
-            "{} → {} (×{growth:.2}) by generation {upto}",
-            row.first_q_size, row.peak_before_success
-        ),
-        format!("growth ≥ ×{}", c.h2_min_growth),
-        growth >= c.h2_min_growth,
-    ));
-    out.push(Claim::new(
-        "H3",
-        "Fig. 7",
-        "the task is realised by the 2nd generation",
-        row.first_success.map_or("never".into(), |g| format!("generation {g}")),
-        format!("≤ generation {}", c.h3_latest_generation),
-        row.first_success.is_some_and(|g| g <= c.h3_latest_generation),
-    ));
-    let size_ratio = row.final_q_size as f64 / row.peak_q_size.max(1) as f64;
-    let mean_after = row.mean_gain_after.unwrap_or(0.0);
-    let gain_ratio = if row.max_gain > 0.0 {
-        mean_after / row.max_gain
-    } else {
-        0.0
-    };
-    out.push(Claim::new(
-        "H4",
-        "Fig. 7",
-        "after the 3rd generation the Q-table shrinks while the gain stays high",
-        format!("final/peak size {size_ratio:.2}; mean gain after first success / max gain {gain_ratio:.2}"),
-        format!(
-            "size ratio ≤ {}, gain ratio ≥ {}",
-            c.h4_max_final_size_ratio, c.h4_min_gain_ratio
-        ),
-        row.first_success.is_some() && size_ratio <= c.h4_max_final_size_ratio && gain_ratio >= c.h4_min_gain_ratio,
-    ));
-    let (lo, hi) = c.h5_size_range;
-    out.push(Claim::new(
-        "H5",
-        "§6.3",
-        "the largest Q-table is about 10 000 entries, against 19^20 in all",
-        format!(
-            "{} entries ({:.1e} of 19^20)",
-            row.peak_q_size,
-            row.peak_q_size as f64 / math::pow(19.0, 20.0)
-        ),
-        format!("in [{lo}, {hi}]"),
-        (lo..=hi).contains(&(row.peak_q_size as f64)),
-    ));
-    out.push(Claim::new(
-        "H6",
-        "Fig. 6",
-        "the acquired behaviour reaches the handstand using only realisable moves",
-        format!(
-            "{} in {} moves; all moves realisable: {}",
-            if row.reached_goal {
-                "reaches the goal"
-            } else {
-                "does not reach the goal"
-            },
-            row.moves,
-            row.moves_realisable && !row.penalised
-        ),
-        "goal reached, every move within the torque limit".into(),
-        row.success(),
-    ));
-    out
-}
-
-/// Claims from the summary rows: the figure run's H1–H6, then each one's rate over the
-/// seeds.
-pub fn judge(c: &ClaimThresholds, rows: &[RunRow]) -> Result<Vec<Claim>, ReproError> {
+/// The judgement of the summary rows.
+pub fn judge(c: &ClaimThresholds, rows: &[ArmRunRow]) -> Result<HandstandJudgement, ReproError> {
     let figure = rows
         .iter()
         .find(|r| r.role == "figure")
-        .ok_or_else(|| ReproError::Other("runs.csv has no figure run".into()))?;
-    let mut claims = judge_row(figure, c);
-    let per_seed: Vec<Vec<Claim>> = rows
-        .iter()
-        .filter(|r| r.role == "seed")
-        .map(|r| judge_row(r, c))
-        .collect();
+        .ok_or_else(|| ReproError::domain(HandstandError::NoFigureRun))?;
+    let mut claims = arm_claims(figure, c);
+    let seeds: Vec<&ArmRunRow> = rows.iter().filter(|r| r.role == "seed").collect();
+    let per_seed: Vec<Vec<Claim>> = seeds.iter().map(|r| arm_claims(r, c)).collect();
     let refs: Vec<&[Claim]> = per_seed.iter().map(Vec::as_slice).collect();
     claims.extend(rate_claims(&claims.clone(), &refs, c.min_rate));
-    // These are round 1's claims (history, spec/handstand.md); round 2's, in the paper's
-    // words, are the study's H1-r2 … H6-r2 (spec/study.md).
+    // The source names the claims' round (spec/handstand.md); the study's H1-r2 … H6-r2 are
+    // the claims in the paper's words.
     for x in &mut claims {
         x.source = format!("{} · round 1", x.source);
     }
-    Ok(claims)
+    Ok(HandstandJudgement {
+        claims,
+        seed_verdicts: seeds.iter().map(|r| arm_verdicts(r, c)).collect(),
+    })
 }
 
 /// The claims again, from `runs.csv` in `dir` alone.
 pub fn rejudge(c: &ClaimThresholds, dir: &Path) -> Result<Vec<Claim>, ReproError> {
-    judge(c, &read_csv(&dir.join("runs.csv"))?)
+    Ok(judge(c, &read_csv(&dir.join("runs.csv"))?)?.claims)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::runs::arm::ArmRecord;
+    use crate::runs::arm_config::HandstandConfig;
+    use qdsega::engine::GenerationRecord;
 
-    fn row(records: &[(usize, f64, usize)], reached: bool) -> RunRow {
+    fn row(role: &str, records: &[(usize, f64, usize)], reached: bool) -> ArmRunRow {
         let recs: Vec<GenerationRecord> = records
             .iter()
             .map(|&(generation, gain, q_size)| GenerationRecord {
@@ -247,8 +74,7 @@ mod tests {
                 subset: None,
             })
             .collect();
-        let cfg = super::super::config::HandstandConfig::default();
-        let arm = qdsega_robots::handstand::arm::Arm::new(&cfg.arm);
+        let arm = qdsega_robots::handstand::arm::Arm::new(&HandstandConfig::default().arm);
         let record = ArmRecord {
             records: recs,
             behaviour: qdsega::engine::Behaviour {
@@ -259,43 +85,34 @@ mod tests {
             },
             moves_realisable: true,
         };
-        RunRow::of(0, "figure", 1, 25.5, &record)
-    }
-
-    fn verdicts(r: &RunRow) -> Vec<bool> {
-        judge_row(r, &ClaimThresholds::default())
-            .iter()
-            .map(|c| c.verdict == qdsega_runset::claims::Verdict::Pass)
-            .collect()
-    }
-
-    #[test]
-    fn claims_follow_the_paper_shaped_run() {
-        // HS.R4: a run shaped like the paper's Fig. 7 — gain 0 and size 4 000 in generation 1,
-        // 9 000 and success in generation 2, then the size falls to 5 000 with the gain kept —
-        // passes H1–H5; the behaviour decides H6.
-        let r = row(
-            &[(1, 0.0, 4000), (2, 0.2, 9000), (3, 0.25, 7000), (4, 0.25, 5000)],
-            false,
-        );
-        assert_eq!(verdicts(&r), [true, true, true, true, true, false]);
+        ArmRunRow::of(0, role, 1, 25.5, &record)
     }
 
     #[test]
     fn the_handstands_own_claims_are_labelled_round_1() {
         // HS.R14: the figure run's claims and their rates carry "round 1" in their source, so
-        // they read as history beside the study's round-2 claims.
-        let mut seed = row(&[(1, 0.0, 4000), (2, 0.2, 9000)], true);
-        seed.role = "seed".into();
-        let c = judge(&ClaimThresholds::default(), &[row(&[(1, 0.0, 4000)], false), seed]).unwrap();
-        assert_eq!(c.len(), 12);
-        assert!(c.iter().all(|x| x.source.ends_with(" · round 1")), "{c:?}");
+        // they are told apart from the study's H1-r2 … H6-r2; every seed has its six verdicts
+        // (this one: growth ×2.25, first success in generation 2, final/peak size 1 > 0.7,
+        // peak 9 000 in range, goal reached: only H4 fails).
+        let seed = row("seed", &[(1, 0.0, 4000), (2, 0.2, 9000)], true);
+        let j = judge(
+            &ClaimThresholds::default(),
+            &[row("figure", &[(1, 0.0, 4000)], false), seed],
+        )
+        .unwrap();
+        assert_eq!(j.claims.len(), 12);
+        assert!(
+            j.claims.iter().all(|x| x.source.ends_with(" · round 1")),
+            "{:?}",
+            j.claims
+        );
+        assert_eq!(j.seed_verdicts, [[true, true, true, false, true, true]]);
     }
 
     #[test]
-    fn claims_fail_when_never_solved() {
-        // HS.R5: a run that never reaches the goal fails H3, H4 and H6 and keeps H1.
-        let r = row(&[(1, 0.0, 4000), (2, 0.0, 9000), (3, 0.0, 9000)], false);
-        assert_eq!(verdicts(&r), [true, true, false, false, true, false]);
+    fn a_run_set_without_its_figure_run_is_refused() {
+        // HS.R15: rows without the figure run cannot be judged, and the error says so.
+        let e = judge(&ClaimThresholds::default(), &[]).unwrap_err();
+        assert!(e.to_string().contains("no figure run"), "{e}");
     }
 }

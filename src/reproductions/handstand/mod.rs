@@ -1,15 +1,23 @@
 //! `qdsega reproduce handstand`: the paper's §6 (Figs. 6–7), on one figure seed, on many
 //! seeds, and over a sweep of the torque limit, as one run set.
 //!
-//! * [`config`] — the configuration;
+//! * [`config`] — the configuration (the handstand config every reproduction on the arm
+//!   shares);
 //! * [`plan`] — the run set: the figure seed, the seeds of the rates, then per sweep limit
 //!   a feasibility witness and the sweep's seeds;
+//! * [`rows`] — the rows of the records: what the judge and the writers read;
 //! * [`judge`] — the claims H1–H6 and their rates, from `runs.csv`'s rows alone;
-//! * [`write`](mod@write) — the files and figures.
+//! * [`write`](mod@write) — the files and figures;
+//! * [`error`] — why the rows cannot be judged.
+//!
+//! Data goes one way: records → [`rows::HandstandRows`] → the judge and the writers, which
+//! never call each other ([`Plan::write`] hands the judge's verdicts to the writers).
 
 pub mod config;
+pub mod error;
 pub mod judge;
 pub mod plan;
+pub mod rows;
 pub mod write;
 
 pub use config::{HandstandConfig, DEFAULT_CONFIG};
@@ -49,7 +57,10 @@ impl Plan for HandstandPlan {
     }
 
     fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
-        write::write(self, records, out)
+        let rows = rows::HandstandRows::of(self, records)?;
+        let judged = judge::judge(&self.cfg.claims, &rows.runs)?;
+        write::write(self, &rows, &judged.seed_verdicts, out)?;
+        out.claims(judged.claims)
     }
 
     fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {

@@ -1,11 +1,25 @@
 //! The handstand's run set: the figure seed (checkpointed after every generation), the
-//! seeds of the rates, then per sweep limit its feasibility witness and its seeds.
+//! seeds of the rates, then per sweep limit its feasibility witness and its seeds; and what
+//! the config itself says of each sweep limit.
 
 use super::config::{reference_label, HandstandConfig};
 use crate::runs::arm::ArmRun;
 use crate::runs::witness::WitnessRun;
-use qdsega_robots::handstand::arm::Arm;
+use qdsega_robots::handstand::arm::{Arm, MoveCheck, ReferencePose};
+use qdsega_robots::handstand::work;
 use qdsega_runset::{Order, Runs};
+
+/// A sweep limit as the config gives it: statics of the arm alone (one move check, no
+/// search), known before any run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepLimit {
+    /// The reference pose's label.
+    pub reference: String,
+    /// Its torque limit, m g l.
+    pub limit: f64,
+    /// The straight swing-up (hanging → handstand in one move) is realised under it.
+    pub straight_swing_possible: bool,
+}
 
 /// The handstand reproduction as a run set.
 pub struct HandstandPlan {
@@ -19,13 +33,15 @@ pub struct HandstandPlan {
     pub witnesses: Runs<WitnessRun>,
     /// The seeds at each sweep limit, in sweep order.
     pub sweep: Vec<Runs<ArmRun>>,
+    /// Each sweep limit, in sweep order.
+    pub limits: Vec<SweepLimit>,
 }
 
 impl HandstandPlan {
     /// The run set of `cfg`.
     pub fn new(cfg: HandstandConfig) -> Self {
         let setup = cfg.setup();
-        let arm = |reference: &qdsega_robots::handstand::arm::ReferencePose, seed: u64, checkpointed: bool| ArmRun {
+        let arm = |reference: &ReferencePose, seed: u64, checkpointed: bool| ArmRun {
             setup: setup.clone(),
             reference: reference.clone(),
             seed,
@@ -41,12 +57,22 @@ impl HandstandPlan {
         }
         let mut witnesses = Runs::new("sweep witnesses");
         let mut sweep = Vec::new();
+        let mut limits = Vec::new();
+        let statics = Arm::new(&cfg.arm);
         for (k, reference) in cfg.sweep.references.iter().enumerate() {
+            let limit = statics.torque_limit(reference);
+            let (hanging, handstand) = (statics.hanging(), statics.handstand());
+            limits.push(SweepLimit {
+                reference: reference_label(reference),
+                limit,
+                straight_swing_possible: work::check_move(&statics, &hanging, &handstand, limit, cfg.max_step_deg)
+                    == MoveCheck::Realised,
+            });
             witnesses.push(
                 &mut order,
                 WitnessRun {
                     arm: cfg.arm.clone(),
-                    limit: Arm::new(&cfg.arm).torque_limit(reference),
+                    limit,
                     max_step_deg: cfg.max_step_deg,
                     params: cfg.witness.clone(),
                     lower_bound_tolerance: 1e-3,
@@ -65,6 +91,7 @@ impl HandstandPlan {
             seeds,
             witnesses,
             sweep,
+            limits,
         }
     }
 }
@@ -78,7 +105,7 @@ mod tests {
     fn the_plan_lists_figure_seeds_witnesses_and_sweep() {
         // HS.R12: run-set order: figure, the seeds of the rates, then per sweep limit its
         // witness and its seeds; every run of a list is of its kind, with its own seed and
-        // limit.
+        // limit; each sweep limit's label, limit and straight swing-up come with the plan.
         let cfg: HandstandConfig = qdsega_runset::config::parse(
             "t",
             "(seeds: (first: 5, count: 2), sweep: (references: [FirstKHorizontal(k: 2)], seeds: 1))",
@@ -105,5 +132,8 @@ mod tests {
         let sweep = plan.sweep[0].get(0).unwrap();
         assert_eq!((sweep.seed, sweep.limit()), (5, 18.0));
         assert_eq!(plan.witnesses.get(0).unwrap().limit, 18.0);
+        let at = &plan.limits[0];
+        assert_eq!((at.reference.as_str(), at.limit), ("first 2 horizontal", 18.0));
+        assert!(!at.straight_swing_possible, "the straight swing-up needs 50 m g l");
     }
 }

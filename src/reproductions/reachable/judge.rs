@@ -3,116 +3,12 @@
 
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
 use super::config::ReachableConfig;
-use crate::runs::crosscheck::OneMove;
-use crate::runs::reduced::{ReducedSeed, SeedTally};
-use qdsega_robots::crosscheck::lp::CrossCheck;
-use qdsega_robots::crosscheck::socp::BoundPoint;
+use super::error::ReachableError;
+use super::rows::Summary;
+use crate::runs::reduced::SeedTally;
 use qdsega_runset::claims::Claim;
 use qdsega_runset::ReproError;
-
-/// One reduced arm's results (a row of `reduced.csv`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ReducedRow {
-    /// Links.
-    pub n_links: usize,
-    /// Torque limit, m g l.
-    pub limit: f64,
-    /// Configurations.
-    pub configs: usize,
-    /// Holdable configurations.
-    pub holdable: usize,
-    /// Reachable from hanging.
-    pub reachable: usize,
-    /// BFS fewest moves, if reachable.
-    pub optimum: Option<usize>,
-    /// QDSEGA seeds whose acquired behaviour reached the handstand.
-    pub qdsega_successes: usize,
-    /// QDSEGA seeds run.
-    pub qdsega_runs: usize,
-    /// Median over successful seeds of moves / optimum.
-    pub median_ratio: Option<f64>,
-    /// Seeds whose subset never held a solution (lens diagnosis).
-    pub never_in_subset: usize,
-    /// Seeds whose subset held one that Q-learning did not learn.
-    pub in_subset_not_learned: usize,
-    /// Seeds that learned it and lost it to selection.
-    pub learned_then_lost: usize,
-    /// Seeds that kept it.
-    pub kept: usize,
-    /// LP cross-check of every configuration: poses.
-    pub lp_poses: u64,
-    /// Disagreements.
-    pub lp_disagreements: usize,
-    /// Unresolved LPs.
-    pub lp_unresolved: u64,
-}
-
-/// The critical limit: the smallest torque limit under which the handstand is realisable.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CriticalLimit {
-    /// Proven: no grid configuration with the first link horizontal (a pose every path
-    /// passes through) is held below this, m g l.
-    pub lower_bound: f64,
-    /// Found: the planner realises a handstand at this limit, m g l.
-    pub upper_bound: Option<f64>,
-    /// Moves of the witness at the upper bound.
-    pub upper_bound_moves: Option<usize>,
-    /// The bisection's calls (limit, found).
-    pub bisection: Vec<(f64, bool)>,
-}
-
-/// The witness at the handstand's limit (`summary.ron`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct WitnessSummary {
-    /// The handstand's limit, m g l.
-    pub limit: f64,
-    /// A witness was found.
-    pub found: bool,
-    /// Its fewest moves.
-    pub moves: Option<usize>,
-    /// Its unit-step path's length.
-    pub path_steps: Option<usize>,
-    /// Largest static torque over every sample, m g l.
-    pub peak_torque: Option<f64>,
-    /// The limit its path was planned at, and the joints per unit step.
-    pub planned_at: Option<(f64, usize)>,
-    /// Every move realised by `check_move`.
-    pub realised: bool,
-    /// LP poses checked.
-    pub lp_poses: u64,
-    /// LP disagreements.
-    pub lp_disagreements: usize,
-    /// LP unresolved.
-    pub lp_unresolved: u64,
-    /// Planner expansions.
-    pub expansions: usize,
-}
-
-/// Everything measured (`summary.ron`): what the claims are judged from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Summary {
-    /// Reduced arms.
-    pub reduced: Vec<ReducedRow>,
-    /// Every QDSEGA seed on the reduced arms.
-    pub reduced_seeds: Vec<ReducedSeed>,
-    /// LP cross-check of the 10-link handstand run.
-    pub handstand_cross_check: CrossCheck,
-    /// Distinct configurations and moves the handstand run visited, and moves checked.
-    pub handstand_visited: (usize, usize, usize),
-    /// SOCP bound.
-    pub bound: Vec<BoundPoint>,
-    /// Poses tested against the bound, and how many were outside.
-    pub bound_tested: (usize, usize),
-    /// The witness at the handstand's limit.
-    pub witness: WitnessSummary,
-    /// Bounds on the critical limit.
-    pub critical_limit: CriticalLimit,
-    /// Random configurations as one-move stepping stones.
-    pub one_move: OneMove,
-}
 
 /// Claims from the summary alone.
 pub fn judge(cfg: &ReachableConfig, s: &Summary) -> Vec<Claim> {
@@ -217,6 +113,6 @@ pub fn rejudge(cfg: &ReachableConfig, dir: &Path) -> Result<Vec<Claim>, ReproErr
     let path = dir.join("summary.ron");
     let text = qdsega::io::read_text(&path)?;
     let s: Summary =
-        ron::from_str(&text).map_err(|e| ReproError::Other(format!("{}: unreadable: {e}", path.display())))?;
+        ron::from_str(&text).map_err(|source| ReproError::domain(ReachableError::Unreadable { path, source }))?;
     Ok(judge(cfg, &s))
 }

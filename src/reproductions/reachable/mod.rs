@@ -21,23 +21,31 @@
 //!
 //! * [`config`] — the configuration;
 //! * [`plan`] — the run set;
+//! * [`rows`] — the rows of the records (`summary.ron` and what the figure draws);
 //! * [`judge`] — the claims R1–R5, from `summary.ron` alone;
-//! * [`write`](mod@write) — the files and the figure.
+//! * [`write`](mod@write) — the files and the figure;
+//! * [`error`] — why it cannot be configured or judged.
+//!
+//! Data goes one way: records → rows → the judge and the writers, which never call each
+//! other.
 
 pub mod config;
+pub mod error;
 pub mod judge;
 pub mod plan;
+pub mod rows;
 pub mod write;
 
 pub use config::{ReachableConfig, DEFAULT_CONFIG};
 pub use plan::ReachablePlan;
 
-use crate::reproductions::handstand::{HandstandConfig, HandstandReproduction};
-use qdsega_runset::config::SeedRange;
 use std::path::Path;
 
+use crate::runs::arm_config::{shipped_handstand, HandstandConfig};
+use error::ReachableError;
 use qdsega_runset::claims::Claim;
-use qdsega_runset::{builtin, Group, OnBase, Plan, Records, ReproError, Reproduction, RunOptions, Sink};
+use qdsega_runset::config::SeedRange;
+use qdsega_runset::{Group, OnBase, Plan, Records, ReproError, Reproduction, RunOptions, Sink};
 
 /// The reachable reproduction: its own config on the shipped handstand config (whose
 /// figure run it checks).
@@ -53,16 +61,14 @@ impl Reproduction for ReachableReproduction {
 
     fn effective(mut cfg: ReachableConfig, opts: &RunOptions) -> Result<Self::Config, ReproError> {
         if opts.seed.is_some() {
-            return Err(ReproError::Other(
-                "reachable has no figure seed of its own (it checks the handstand config's figure run); --seed does not apply".into(),
-            ));
+            return Err(ReproError::domain(ReachableError::NoFigureSeed));
         }
         if let Some(r) = &opts.seeds {
             cfg.seeds = SeedRange::from_range(r);
         }
         Ok(OnBase {
             config: cfg,
-            base: builtin::<HandstandReproduction>()?,
+            base: shipped_handstand()?,
         })
     }
 
@@ -84,8 +90,21 @@ impl Plan for ReachablePlan {
         v
     }
 
+    /// A disagreement between the LP and the lower agents fails the run, after the files
+    /// are written so that it can be read.
     fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
-        write::write(self, records, out)
+        let rows = rows::ReachableRows::of(self, records)?;
+        let claims = judge::judge(&self.cfg, &rows.summary);
+        write::write(&rows, out)?;
+        let claims = out.claims(claims)?;
+        let bad = rows.summary.lp_disagreements();
+        if bad > 0 {
+            return Err(ReproError::CrossCheck(format!(
+                "the LP and the lower agents disagree on {bad} poses (see {})",
+                out.path("summary.ron").display()
+            )));
+        }
+        Ok(claims)
     }
 
     fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {

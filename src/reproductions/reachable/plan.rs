@@ -4,8 +4,8 @@
 //! one-move stepping stones.
 
 use super::config::ReachableConfig;
-use crate::reproductions::handstand::HandstandConfig;
 use crate::runs::arm::ArmRun;
+use crate::runs::arm_config::HandstandConfig;
 use crate::runs::crosscheck::{CrossCheckRun, OneMoveRun};
 use crate::runs::reduced::{BfsRun, ReducedArmRun};
 use crate::runs::witness::{CriticalLimitRun, WitnessRun};

@@ -1,36 +1,30 @@
 //! The study's configuration (`reproductions/study/config.ron`), pre-registered in
-//! `spec/study.md`: the seeds of each stage, the arms (each the paper-literal handstand
-//! config with the changes it names merged onto it), the curve, the reduced arm, the
+//! `spec/study.md`: the seeds of each stage, the arms (each the first-reading handstand
+//! config with the changes it names merged onto it, [`super::bases`]), the curve, the reduced arm, the
 //! planner and the claims' thresholds.
 
 use serde::{Deserialize, Serialize};
 
 use qdsega::config::{in_closed, require, RangeError, Validate};
 
-use crate::reproductions::handstand::HandstandConfig;
+use super::bases::{arm_config, first_reading, DEVELOPMENT_END};
+use super::round2::StudyRound2Config;
 use qdsega_robots::handstand::planner::WitnessParams;
 use qdsega_runset::config::SeedRange;
-use qdsega_runset::ReproError;
 
 /// The embedded study config.
 pub const DEFAULT_CONFIG: &str = include_str!("../../../reproductions/study/config.ron");
-/// The first-reading handstand config every round-1 arm starts from (round 1 called it
-/// paper-literal).
-pub const FIRST_READING: &str = include_str!("../../../reproductions/handstand/variants/first-reading.ron");
-
-/// Every development seed lies below this one (held-out seeds are 1000 and up).
-pub const DEVELOPMENT_END: u64 = 1000;
 
 /// Where an arm's runs go.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Stage {
+pub enum ArmStage {
     /// Development seeds; reported, never judged.
     Screening,
     /// Held-out seeds; the claims.
     Judged,
 }
 
-/// One arm: the paper-literal config with `changes` merged onto it.
+/// One arm: the first-reading config with `changes` merged onto it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StudyArm {
@@ -39,14 +33,13 @@ pub struct StudyArm {
     /// The date the arm was added to the protocol (YYYY-MM-DD).
     pub added: String,
     /// Development or held-out seeds.
-    pub stage: Stage,
-    /// A partial handstand config (RON), merged onto the paper-literal one.
+    pub stage: ArmStage,
+    /// A partial handstand config (RON), merged onto the first-reading one.
     pub changes: String,
     /// What the arm tests, and why.
     pub why: String,
     /// Seeds of a screening arm other than `dev_seeds` (development seeds only, below
-    /// 1000: the round-1 arms rerun on 120–139 and `best`'s own development result);
-    /// `None` = the stage's seeds.
+    /// 1000, e.g. 120–139); `None` = the stage's seeds.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seeds: Option<SeedRange>,
 }
@@ -55,9 +48,9 @@ impl StudyArm {
     /// The seeds this arm runs on in `cfg`.
     pub fn seeds<'a>(&'a self, cfg: &'a StudyConfig) -> &'a SeedRange {
         match (self.stage, &self.seeds) {
-            (Stage::Screening, Some(s)) => s,
-            (Stage::Screening, None) => &cfg.dev_seeds,
-            (Stage::Judged, _) => &cfg.heldout_seeds,
+            (ArmStage::Screening, Some(s)) => s,
+            (ArmStage::Screening, None) => &cfg.dev_seeds,
+            (ArmStage::Judged, _) => &cfg.heldout_seeds,
         }
     }
 }
@@ -142,7 +135,7 @@ pub struct StudyConfig {
     /// Round 2 (spec/study.md, *Round 2*): strict claims, screening, selection, fresh
     /// held-out seeds.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub round2: Option<super::round2::Round2>,
+    pub round2: Option<StudyRound2Config>,
 }
 
 impl Default for StudyConfig {
@@ -164,97 +157,8 @@ impl Default for StudyConfig {
 
 impl Validate for StudyConfig {
     fn validate(&self) -> Result<(), RangeError> {
-        self.dev_seeds.validate().map_err(|e| e.within("dev_seeds"))?;
-        self.heldout_seeds.validate().map_err(|e| e.within("heldout_seeds"))?;
-        let overlap = self.dev_seeds.first < self.heldout_seeds.first + self.heldout_seeds.count as u64
-            && self.heldout_seeds.first < self.dev_seeds.first + self.dev_seeds.count as u64;
-        require(
-            !overlap,
-            "heldout_seeds",
-            &self.heldout_seeds,
-            "disjoint from dev_seeds",
-        )?;
-        let disjoint = |a: &SeedRange, b: &SeedRange| {
-            a.first.saturating_add(a.count as u64) <= b.first || b.first.saturating_add(b.count as u64) <= a.first
-        };
-        require(
-            disjoint(&self.curve.seeds, &self.dev_seeds),
-            "curve.seeds",
-            &self.curve.seeds,
-            "disjoint from dev_seeds (the curve is judged on held-out seeds)",
-        )?;
-        require(
-            disjoint(&self.reduced.seeds, &self.dev_seeds),
-            "reduced.seeds",
-            &self.reduced.seeds,
-            "disjoint from dev_seeds (the reduced arm is judged on held-out seeds)",
-        )?;
-        require(
-            !self.arms.is_empty(),
-            "arms",
-            &self.arms,
-            "at least one arm (the study compares arms)",
-        )?;
-        let base: Option<HandstandConfig> = qdsega_runset::config::parse("first-reading.ron", FIRST_READING).ok();
-        for (i, a) in self.arms.iter().enumerate() {
-            require(
-                a.name != "curve",
-                &format!("arms[{i}].name"),
-                &a.name,
-                "not `curve` (the name of the curve's rows)",
-            )?;
-            if let (Some(base), Ok(cfg)) = (&base, arm_config(&a.changes)) {
-                require(
-                    cfg.claims == base.claims,
-                    &format!("arms[{i}].changes"),
-                    &a.changes,
-                    "changes that leave the claim thresholds as pre-registered (no `claims`)",
-                )?;
-            }
-            if let Some(seeds) = &a.seeds {
-                seeds.validate().map_err(|e| e.within(&format!("arms[{i}].seeds")))?;
-                require(
-                    a.stage == Stage::Screening
-                        && seeds.first.saturating_add(seeds.count as u64) <= DEVELOPMENT_END
-                        && disjoint(seeds, &self.heldout_seeds),
-                    &format!("arms[{i}].seeds"),
-                    seeds,
-                    "a screening arm's development seeds (below 1000, none held out)",
-                )?;
-            }
-            require(
-                !a.name.is_empty() && self.arms.iter().filter(|b| b.name == a.name).count() == 1,
-                &format!("arms[{i}].name"),
-                &a.name,
-                "a unique, non-empty name",
-            )?;
-            require(
-                a.added.len() == 10 && a.added.as_bytes()[4] == b'-' && a.added.as_bytes()[7] == b'-',
-                &format!("arms[{i}].added"),
-                &a.added,
-                "a date YYYY-MM-DD",
-            )?;
-            if let Err(e) = arm_config(&a.changes) {
-                return Err(RangeError::new(
-                    format!("arms[{i}].changes"),
-                    &a.changes,
-                    format!("a partial handstand config that loads onto the paper-literal one ({e})"),
-                ));
-            }
-        }
-        for (field, name) in [
-            ("literal", &self.literal),
-            ("best", &self.best),
-            ("curve.arm", &self.curve.arm),
-            ("reduced.arm", &self.reduced.arm),
-        ] {
-            require(
-                self.arms.iter().any(|a| &a.name == name && a.stage == Stage::Judged),
-                field,
-                name,
-                "the name of a judged arm",
-            )?;
-        }
+        self.validate_seeds()?;
+        self.validate_arms()?;
         require(
             !self.curve.limits.is_empty()
                 && self.curve.limits.iter().all(|l| l.is_finite() && *l > 0.0)
@@ -284,28 +188,7 @@ impl Validate for StudyConfig {
             ">= 1",
         )?;
         self.witness.validate().map_err(|e| e.within("witness"))?;
-        if let Some(r2) = &self.round2 {
-            r2.validate()?;
-            for (field, seeds) in [
-                ("round2.dev_seeds", &r2.dev_seeds),
-                ("round2.heldout_seeds", &r2.heldout_seeds),
-            ] {
-                for other in [&self.heldout_seeds, &self.curve.seeds, &self.reduced.seeds] {
-                    require(
-                        disjoint(seeds, other),
-                        field,
-                        seeds,
-                        "disjoint from round 1's held-out seeds",
-                    )?;
-                }
-            }
-            require(
-                disjoint(&r2.heldout_seeds, &r2.dev_seeds),
-                "round2.heldout_seeds",
-                &r2.heldout_seeds,
-                "disjoint from round2.dev_seeds",
-            )?;
-        }
+        self.validate_round2()?;
         require(
             self.max_moves_ratio >= 1.0,
             "max_moves_ratio",
@@ -315,11 +198,135 @@ impl Validate for StudyConfig {
     }
 }
 
-/// An arm's handstand config: its `changes` merged onto the paper-literal config.
-pub fn arm_config(changes: &str) -> Result<HandstandConfig, ReproError> {
-    Ok(qdsega_runset::config::parse_onto(
-        "an arm's changes",
-        changes,
-        FIRST_READING,
-    )?)
+/// Whether two seed ranges share no seed.
+fn disjoint(a: &SeedRange, b: &SeedRange) -> bool {
+    a.first.saturating_add(a.count as u64) <= b.first || b.first.saturating_add(b.count as u64) <= a.first
+}
+
+impl StudyConfig {
+    /// Development and held-out seeds apart; the curve and the reduced arm on held-out ones.
+    fn validate_seeds(&self) -> Result<(), RangeError> {
+        self.dev_seeds.validate().map_err(|e| e.within("dev_seeds"))?;
+        self.heldout_seeds.validate().map_err(|e| e.within("heldout_seeds"))?;
+        let overlap = self.dev_seeds.first < self.heldout_seeds.first + self.heldout_seeds.count as u64
+            && self.heldout_seeds.first < self.dev_seeds.first + self.dev_seeds.count as u64;
+        require(
+            !overlap,
+            "heldout_seeds",
+            &self.heldout_seeds,
+            "disjoint from dev_seeds",
+        )?;
+        require(
+            disjoint(&self.curve.seeds, &self.dev_seeds),
+            "curve.seeds",
+            &self.curve.seeds,
+            "disjoint from dev_seeds (the curve is judged on held-out seeds)",
+        )?;
+        require(
+            disjoint(&self.reduced.seeds, &self.dev_seeds),
+            "reduced.seeds",
+            &self.reduced.seeds,
+            "disjoint from dev_seeds (the reduced arm is judged on held-out seeds)",
+        )?;
+        Ok(())
+    }
+
+    /// Every arm well formed, and the arms the claims name judged ones.
+    fn validate_arms(&self) -> Result<(), RangeError> {
+        require(
+            !self.arms.is_empty(),
+            "arms",
+            &self.arms,
+            "at least one arm (the study compares arms)",
+        )?;
+        let base = first_reading().ok();
+        for (i, a) in self.arms.iter().enumerate() {
+            require(
+                a.name != "curve",
+                &format!("arms[{i}].name"),
+                &a.name,
+                "not `curve` (the name of the curve's rows)",
+            )?;
+            if let (Some(base), Ok(cfg)) = (&base, arm_config(&a.changes)) {
+                require(
+                    cfg.claims == base.claims,
+                    &format!("arms[{i}].changes"),
+                    &a.changes,
+                    "changes that leave the claim thresholds as pre-registered (no `claims`)",
+                )?;
+            }
+            if let Some(seeds) = &a.seeds {
+                seeds.validate().map_err(|e| e.within(&format!("arms[{i}].seeds")))?;
+                require(
+                    a.stage == ArmStage::Screening
+                        && seeds.first.saturating_add(seeds.count as u64) <= DEVELOPMENT_END
+                        && disjoint(seeds, &self.heldout_seeds),
+                    &format!("arms[{i}].seeds"),
+                    seeds,
+                    "a screening arm's development seeds (below 1000, none held out)",
+                )?;
+            }
+            require(
+                !a.name.is_empty() && self.arms.iter().filter(|b| b.name == a.name).count() == 1,
+                &format!("arms[{i}].name"),
+                &a.name,
+                "a unique, non-empty name",
+            )?;
+            require(
+                a.added.len() == 10 && a.added.as_bytes()[4] == b'-' && a.added.as_bytes()[7] == b'-',
+                &format!("arms[{i}].added"),
+                &a.added,
+                "a date YYYY-MM-DD",
+            )?;
+            if let Err(e) = arm_config(&a.changes) {
+                return Err(RangeError::new(
+                    format!("arms[{i}].changes"),
+                    &a.changes,
+                    format!("a partial handstand config that loads onto the first-reading one ({e})"),
+                ));
+            }
+        }
+        for (field, name) in [
+            ("literal", &self.literal),
+            ("best", &self.best),
+            ("curve.arm", &self.curve.arm),
+            ("reduced.arm", &self.reduced.arm),
+        ] {
+            require(
+                self.arms.iter().any(|a| &a.name == name && a.stage == ArmStage::Judged),
+                field,
+                name,
+                "the name of a judged arm",
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Round 2's protocol, on seeds no other stage uses.
+    fn validate_round2(&self) -> Result<(), RangeError> {
+        let Some(r2) = &self.round2 else {
+            return Ok(());
+        };
+        r2.validate()?;
+        for (field, seeds) in [
+            ("round2.dev_seeds", &r2.dev_seeds),
+            ("round2.heldout_seeds", &r2.heldout_seeds),
+        ] {
+            for other in [&self.heldout_seeds, &self.curve.seeds, &self.reduced.seeds] {
+                require(
+                    disjoint(seeds, other),
+                    field,
+                    seeds,
+                    "disjoint from round 1's held-out seeds",
+                )?;
+            }
+        }
+        require(
+            disjoint(&r2.heldout_seeds, &r2.dev_seeds),
+            "round2.heldout_seeds",
+            &r2.heldout_seeds,
+            "disjoint from round2.dev_seeds",
+        )?;
+        Ok(())
+    }
 }

@@ -1,41 +1,48 @@
 //! `qdsega reproduce study`: the pre-registered study of the choices the paper leaves open
 //! for the handstand (§6; `spec/study.md`), as one run set.
 //!
-//! Every arm is the paper-literal handstand config (`reproductions/handstand/variants/
-//! paper_literal.ron`: what the paper states, our readings where it is silent) with the
+//! Every arm is the first-reading handstand config (`reproductions/handstand/variants/
+//! first-reading.ron`: what the paper states, our readings where it is silent) with the
 //! changes the arm names merged onto it ([`qdsega_runset::ronmerge`]). Screening arms run on the
 //! development seeds, judged arms on the held-out seeds; the claims come only from the
 //! judged arms. Besides the arms: the best arm's success rate against the torque limit
 //! (with the planner's witness at each limit), the 3-link reduced arm under the best arm's
-//! learner (R4-3), and the planner's fewest moves at the handstand's limit.
+//! learner (R4-3), and the planner's fewest moves at the handstand's limit. Round 2
+//! ([`round2`]) is a round of its own in the same run set.
 //!
+//! * [`bases`] — the handstand configs the arms start from;
 //! * [`config`] — the pre-registered configuration;
 //! * [`plan`] — the run set;
+//! * [`rows`] — the rows of the records: what the judge and the writers read;
 //! * [`judge`] — the claims, from the written rows alone;
-//! * [`write`](mod@write) — the files and figures.
+//! * [`write`](mod@write) — the files and figures;
+//! * [`round2`] — round 2's protocol, runs, rows, judge and files;
+//! * [`error`] — why the study cannot be planned or judged.
+//!
+//! Data goes one way: records → rows → the judge and the writers, which never call each
+//! other ([`Plan::write`] hands the judge's verdicts to the writers).
 
+pub mod bases;
 pub mod config;
+pub mod error;
 pub mod judge;
 pub mod plan;
 pub mod round2;
+pub mod rows;
 pub mod write;
 
-pub use config::{arm_config, StudyConfig, DEFAULT_CONFIG, FIRST_READING};
+pub use bases::{arm_config, first_reading, FIRST_READING, LITERAL};
+pub use config::{StudyConfig, DEFAULT_CONFIG};
 pub use plan::StudyPlan;
-pub use round2::LITERAL;
 
 use std::path::Path;
 
-use crate::reproductions::handstand::config::HandstandConfig;
+use crate::runs::arm_config::HandstandConfig;
+use error::StudyError;
 use qdsega_runset::claims::Claim;
 use qdsega_runset::{Group, OnBase, Plan, Records, ReproError, Reproduction, RunOptions, Sink};
 
-/// The first-reading base of every round-1 arm, as this build has it.
-pub fn first_reading() -> Result<HandstandConfig, ReproError> {
-    Ok(qdsega_runset::config::parse("first-reading.ron", FIRST_READING)?)
-}
-
-/// The study: its config on the paper-literal handstand config every arm starts from.
+/// The study: its config on the first-reading handstand config every arm starts from.
 pub struct StudyReproduction;
 
 impl Reproduction for StudyReproduction {
@@ -56,9 +63,7 @@ impl Reproduction for StudyReproduction {
 
     fn plan(cfg: Self::Config) -> Result<StudyPlan, ReproError> {
         if cfg.base != first_reading()? {
-            return Err(ReproError::Other(
-                "the recorded study ran on another paper-literal base than this build's".into(),
-            ));
+            return Err(ReproError::domain(StudyError::OtherBase));
         }
         StudyPlan::new(cfg.config)
     }
@@ -70,16 +75,30 @@ impl Plan for StudyPlan {
         v.push(&self.curve_witness);
         v.extend(self.curve.iter().map(|r| r as &dyn Group));
         v.extend([&self.witness as &dyn Group, &self.bounds, &self.optimum, &self.reduced]);
-        // Round 2 after everything of round 1, so round 1's run indices stay as recorded.
-        v.extend(self.r2_runs.iter().map(|r| r as &dyn Group));
+        // Round 2's runs come last, so every other run keeps its index.
+        v.extend(self.round2.iter().flat_map(|r2| r2.groups()));
         v
     }
 
     fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
-        write::write(self, records, out)
+        let rows = rows::StudyRows::of(self, records)?;
+        let judged = judge::judge(self, &rows);
+        write::write(self, &rows, &judged.arm_verdicts, out)?;
+        let mut claims = judged.claims;
+        if let Some(r2) = &self.round2 {
+            let r2_rows = round2::rows::Round2Rows::of(r2, records)?;
+            let r2_judged = round2::judge::judge(&r2.cfg, &r2_rows.runs);
+            round2::write::write(&r2_rows, &r2_judged.summaries, out)?;
+            claims.extend(r2_judged.claims);
+        }
+        out.claims(claims)
     }
 
     fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
-        self.rejudge_files(dir)
+        let mut claims = judge::rejudge(self, dir)?;
+        if let Some(r2) = &self.round2 {
+            claims.extend(round2::judge::rejudge(&r2.cfg, dir)?);
+        }
+        Ok(claims)
     }
 }

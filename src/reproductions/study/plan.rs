@@ -2,12 +2,13 @@
 //! seeds, judged arms on the held-out seeds), the curve arm at every limit of the curve with
 //! the planner's witness there, the planner's fewest moves and the bounds on the critical
 //! limit at the paper-literal limit, and the reduced arm (its BFS optimum, then the
-//! reduced study's learner on it).
+//! reduced study's learner on it); round 2's runs after all of them.
 
-use super::config::{arm_config, StudyConfig};
-use super::round2::R2Stage;
-use crate::reproductions::handstand::config::HandstandConfig;
+use super::bases::arm_config;
+use super::config::StudyConfig;
+use super::round2::StudyRound2Plan;
 use crate::runs::arm::{ArmRun, ArmSetup};
+use crate::runs::arm_config::HandstandConfig;
 use crate::runs::reduced::{BfsRun, ReducedArmRun};
 use crate::runs::witness::{CriticalLimitRun, WitnessRun};
 use qdsega_robots::handstand::arm::{Arm, ArmParams, ReferencePose};
@@ -35,10 +36,12 @@ pub struct StudyPlan {
     pub optimum: Runs<BfsRun>,
     /// The reduced arm under the reduced study's learner.
     pub reduced: Runs<ReducedArmRun>,
-    /// Round 2's arms (name, stage, config), in run order.
-    pub r2_arms: Vec<(String, R2Stage, HandstandConfig)>,
-    /// Round 2's runs, one list per entry of `r2_arms`.
-    pub r2_runs: Vec<Runs<ArmRun>>,
+    /// The first-reading arm's torque limit, m g l (the witness's).
+    pub literal_limit: f64,
+    /// The reduced arm's torque limit, m g l.
+    pub reduced_limit: f64,
+    /// Round 2's runs (with a `round2` block).
+    pub round2: Option<StudyRound2Plan>,
 }
 
 impl StudyPlan {
@@ -143,32 +146,11 @@ impl StudyPlan {
                 },
             );
         }
-        let r2_arms = match &cfg.round2 {
-            Some(r2) => r2.arms_to_run()?,
-            None => Vec::new(),
+        let round2 = match &cfg.round2 {
+            Some(r2) => Some(StudyRound2Plan::new(r2.clone(), &mut order)?),
+            None => None,
         };
-        let mut r2_runs = Vec::new();
-        if let Some(r2) = &cfg.round2 {
-            for (name, stage, a) in &r2_arms {
-                let setup = a.setup();
-                let mut list = Runs::new(format!("round 2 {name} ({stage:?})"));
-                for seed in r2.seeds(*stage).seeds() {
-                    list.push(
-                        &mut order,
-                        ArmRun {
-                            setup: setup.clone(),
-                            reference: a.reference.clone(),
-                            seed,
-                            checkpointed: false,
-                        },
-                    );
-                }
-                r2_runs.push(list);
-            }
-        }
         Ok(Self {
-            r2_arms,
-            r2_runs,
             cfg,
             arms,
             runs,
@@ -178,6 +160,9 @@ impl StudyPlan {
             bounds,
             optimum,
             reduced,
+            literal_limit,
+            reduced_limit: limit,
+            round2,
         })
     }
 

@@ -1,4 +1,4 @@
-//! The confounds of round 1 (issue 18, item 3), as opt-in variants of the arm learners; the
+//! The confounds of the arm learners' comparison, as opt-in variants of the learners; the
 //! shipped run set uses none of them.
 //!
 //! * **Exploration prior** ([`ArmVariant::BodyImageQdsegaPrior`]). QDSEGA's first

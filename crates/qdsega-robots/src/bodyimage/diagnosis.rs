@@ -18,7 +18,7 @@ use qdsega::engine::Task;
 /// The discounted returns along `path` (hanging first): following it to its first goal
 /// state, and the best of following its first `t` moves then a penalty (`t` = 0 … up to
 /// the goal).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Returns {
     /// Moves to the first goal state of the path (or its length if none).
     pub moves: usize,

@@ -20,6 +20,7 @@
 use std::cell::Cell;
 use std::rc::Rc;
 
+use crate::handstand::work::{self, Work};
 use qdsega::engine::{Body, Levels, MoveResult, Reward, Task};
 
 /// What the meter and the watch count, shared between them.
@@ -86,6 +87,7 @@ impl<B: Body> Body for Meter<B> {
         } else {
             t.steps.set(t.steps.get() + 1);
         }
+        work::add(Work::EnvSteps, 1);
         self.inner.try_move(current, physical, desired)
     }
 }
@@ -112,13 +114,13 @@ impl<B: Body> Body for &mut Meter<B> {
 }
 
 /// How far a state is toward the goal (for the record only; no learner reads it).
-pub type Progress = Box<dyn Fn(&[u8]) -> f64>;
+pub type TaskProgress = Box<dyn Fn(&[u8]) -> f64>;
 
 /// The task with every goal test watched.
 pub struct Watch<T> {
     inner: T,
     tally: Rc<Tally>,
-    progress: Progress,
+    progress: TaskProgress,
 }
 
 impl<T> Watch<T> {
@@ -180,7 +182,7 @@ pub struct Env<B, T> {
 
 impl<B: Body, T: Task<B>> Env<B, T> {
     /// `body` and `task` with `budget` steps; `progress` measures a state's progress.
-    pub fn new(body: B, task: T, progress: Progress, budget: u64) -> Self {
+    pub fn new(body: B, task: T, progress: TaskProgress, budget: u64) -> Self {
         let tally = Rc::new(Tally::default());
         let (initial, _) = body.initial();
         tally.best_progress.set(progress(&initial));
@@ -229,7 +231,7 @@ impl<B: Body, T: Task<B>> Env<B, T> {
         self.tally.best_progress.get()
     }
 
-    /// From now on, moves are evaluation moves (`true`) or steps (`false`).
+    /// Moves after this call are evaluation moves (`true`) or steps (`false`).
     pub fn set_evaluating(&self, on: bool) {
         self.tally.evaluating.set(on);
     }

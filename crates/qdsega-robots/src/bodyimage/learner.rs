@@ -97,7 +97,7 @@ pub struct Evaluation {
 /// What a learner reports at the end of a run (the environment's tally says the rest:
 /// steps, the first goal, evaluation moves, progress).
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Outcome {
+pub struct LearnerOutcome {
     /// The step count at the first evaluation whose greedy policy reached the goal.
     pub greedy_success_at: Option<u64>,
     /// Moves of that greedy policy.
@@ -119,7 +119,7 @@ pub struct Outcome {
 /// policy reaches the goal.
 pub trait Learner {
     /// Runs with `seed`; the environment's tally holds the steps taken.
-    fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> Outcome;
+    fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> LearnerOutcome;
 }
 
 /// The Q-learning parameters (b) and (c) share with QDSEGA's learning dynamics.

@@ -22,6 +22,7 @@
 
 use crate::handstand::arm::{Arm, ArmParams, MoveCheck};
 use crate::handstand::body::ArmBody;
+use crate::handstand::work;
 
 /// The arm of `n` links with the handstand's geometry and levels.
 pub fn arm(n: usize) -> Arm {
@@ -43,5 +44,5 @@ pub fn body(n: usize, share: f64, max_step_deg: f64) -> ArmBody {
 
 /// Whether the straight swing-up (hanging → handstand in one move) is blocked.
 pub fn straight_swing_up_blocked(arm: &Arm, limit: f64, max_step_deg: f64) -> bool {
-    arm.check_move(&arm.hanging(), &arm.handstand(), limit, max_step_deg) != MoveCheck::Realised
+    work::check_move(arm, &arm.hanging(), &arm.handstand(), limit, max_step_deg) != MoveCheck::Realised
 }

@@ -18,7 +18,7 @@
 //! * [`snake`] — the round-2 snake runs: QDSEGA with its PD agents and (e), (f) on N-link
 //!   snakes under one per-N rule;
 //! * [`qdsega`] — (a) QDSEGA as shipped, the engine behind the same trait;
-//! * [`confounds`] — opt-in variants that remove round 1's confounds: (b) exploring with
+//! * [`confounds`] — opt-in variants that remove the learners' confounds: (b) exploring with
 //!   QDSEGA's first-population distribution, QDSEGA with a uniform one, every terminal
 //!   transition shaped alike;
 //! * [`diagnosis`] — what the shared reward pays along a known solution, to the goal or
@@ -37,4 +37,4 @@ pub mod tabular;
 pub mod torque;
 pub mod torque_ga;
 
-pub use learner::{Learner, LearnerKind, Outcome};
+pub use learner::{Learner, LearnerKind, LearnerOutcome};

@@ -11,7 +11,7 @@
 use std::rc::Rc;
 
 use super::env::{Env, Tally};
-use super::learner::{Learner, Outcome};
+use super::learner::{Learner, LearnerOutcome};
 use qdsega::engine::{Body, GenerationOutcome, Observer, ObserverError, Qdsega, QdsegaParams, RunState, Task};
 
 /// QDSEGA with `params`.
@@ -37,7 +37,7 @@ struct Accounting<'a> {
     worst: u64,
     budget: u64,
     episodes: u64,
-    out: &'a mut Outcome,
+    out: &'a mut LearnerOutcome,
     done: bool,
 }
 
@@ -62,10 +62,10 @@ impl Observer for Accounting<'_> {
 }
 
 impl Learner for QdsegaLearner {
-    fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> Outcome {
-        let mut out = Outcome {
+    fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> LearnerOutcome {
+        let mut out = LearnerOutcome {
             generations: Some(0),
-            ..Outcome::default()
+            ..LearnerOutcome::default()
         };
         let mut accounting = Accounting {
             tally: env.tally(),

@@ -7,7 +7,7 @@
 use rand::Rng as _;
 
 use super::env::Env;
-use super::learner::{Learner, Outcome};
+use super::learner::{Learner, LearnerOutcome};
 use qdsega::engine::{Body, MoveResult, Task};
 use qdsega::rng;
 
@@ -21,11 +21,11 @@ pub struct RandomSearch {
 }
 
 impl Learner for RandomSearch {
-    fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> Outcome {
+    fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> LearnerOutcome {
         let mut rng = rng::stream(seed, self.stream);
         let levels = env.body.levels();
         let (initial, initial_phys) = env.body.initial();
-        let mut out = Outcome::default();
+        let mut out = LearnerOutcome::default();
         while env.remaining() > 0 {
             out.episodes += 1;
             let mut path = vec![initial.clone()];

@@ -294,35 +294,43 @@ pub struct SnakeRunRow {
     pub wall_s: f64,
 }
 
+impl SnakeRunRow {
+    /// The row of `learner`'s run on the `n`-link snake with `seed` under `torque_limit_nm`,
+    /// before the run: every measurement empty.
+    fn before(learner: SnakeLearner, n: usize, seed: u64, torque_limit_nm: f64) -> Self {
+        Self {
+            learner: learner.label().to_owned(),
+            n_links: n,
+            seed,
+            torque_limit_nm,
+            progress_m: 0.0,
+            speed_m_per_s: 0.0,
+            success: false,
+            entries: 0,
+            states: 0,
+            learning_s: 0.0,
+            episodes: 0,
+            generations: None,
+            moves_simulated: None,
+            behaviour_moves: None,
+            behaviour_realised: None,
+            behaviour_untried: None,
+            max_angle_deg: None,
+            max_torque_nm: None,
+            diverged: None,
+            late_episode_progress_m: None,
+            curve: String::new(),
+            wall_s: 0.0,
+        }
+    }
+}
+
 /// One run of `learner` on the `n`-link snake with `seed`.
 pub fn run_one(cfg: &SnakeDevConfig, n: usize, learner: SnakeLearner, seed: u64) -> Result<SnakeRunRow, RangeError> {
     cfg.validate()?;
     let setup = SnakeSetup::for_links(&cfg.base()?, n)?;
     let episode = setup.episode_seconds();
-    let mut row = SnakeRunRow {
-        learner: learner.label().to_owned(),
-        n_links: n,
-        seed,
-        torque_limit_nm: torque_limit(n)?,
-        progress_m: 0.0,
-        speed_m_per_s: 0.0,
-        success: false,
-        entries: 0,
-        states: 0,
-        learning_s: 0.0,
-        episodes: 0,
-        generations: None,
-        moves_simulated: None,
-        behaviour_moves: None,
-        behaviour_realised: None,
-        behaviour_untried: None,
-        max_angle_deg: None,
-        max_torque_nm: None,
-        diverged: None,
-        late_episode_progress_m: None,
-        curve: String::new(),
-        wall_s: 0.0,
-    };
+    let mut row = SnakeRunRow::before(learner, n, seed, torque_limit(n)?);
     let curve = |c: &[(f64, f64)]| c.iter().map(|(_, p)| format!("{p:.4}")).collect::<Vec<_>>().join(";");
     match learner {
         SnakeLearner::Qdsega => {

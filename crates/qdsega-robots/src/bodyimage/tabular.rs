@@ -20,7 +20,7 @@
 use rand::Rng as _;
 
 use super::env::Env;
-use super::learner::{EvalEnd, Evaluation, Learner, Outcome, QParams};
+use super::learner::{EvalEnd, Evaluation, Learner, LearnerOutcome, QParams};
 use super::sparse::SparseQ;
 use qdsega::engine::{Body, MoveResult, Task};
 use qdsega::rng::{self, Rng};
@@ -148,7 +148,7 @@ impl<S: ActionSpace> Tabular<S> {
 }
 
 impl<S: ActionSpace> Learner for Tabular<S> {
-    fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> Outcome {
+    fn learn<B: Body, T: Task<B>>(&self, env: &mut Env<B, T>, seed: u64) -> LearnerOutcome {
         self.learn_exploring(env, seed, None)
     }
 }
@@ -166,11 +166,11 @@ impl<S: ActionSpace> Tabular<S> {
         env: &mut Env<B, T>,
         seed: u64,
         mut prior: Option<Prior<'_>>,
-    ) -> Outcome {
+    ) -> LearnerOutcome {
         let mut rng: Rng = rng::stream(seed, self.stream);
         let levels = env.body.levels() as u64;
         let mut q = SparseQ::new(self.space.count());
-        let mut out = Outcome::default();
+        let mut out = LearnerOutcome::default();
         let eval_every = self.eval_every.max(1);
         let mut next_eval = eval_every;
         let (initial, initial_phys) = env.body.initial();

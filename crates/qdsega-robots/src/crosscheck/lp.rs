@@ -38,7 +38,7 @@
 //!   orders of margin.
 //! * Verdict band ([`VERDICT_REL_BAND`]): with $\beta = 10^{-6}\max(\tau_{\max}, mgl)$ the LP
 //!   says holdable if $t^\star \le \tau_{\max} - \beta$, not holdable if
-//!   $t^\star \ge \tau_{\max} + \beta$, and [`Verdict::Marginal`] in between: the LP cannot
+//!   $t^\star \ge \tau_{\max} + \beta$, and [`HoldVerdict::Marginal`] in between: the LP cannot
 //!   resolve such a pose, and the closed form (tolerance
 //!   [`LIMIT_REL_TOL`](crate::handstand::arm::LIMIT_REL_TOL) $= 10^{-9}$) decides it. Marginal
 //!   poses are counted and listed in the [`CrossCheck`] tally, not silently agreed. On the
@@ -52,6 +52,7 @@ use rayon::prelude::*;
 
 use crate::handstand::arm::{max_abs, Arm};
 use crate::handstand::graph::{config_count, config_of, GraphError, CHUNK};
+use crate::handstand::work::{self, Work};
 use qdsega::math;
 
 /// Relative tolerance (with absolute floor $10^{-6}\thinspace mgl$) for LP $t^\star$ vs closed form.
@@ -78,7 +79,7 @@ pub enum LpOutcome {
 
 /// The LP's verdict on holding a pose under a torque limit.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Verdict {
+pub enum HoldVerdict {
     /// $t^\star \le \tau_{\max} - \beta$.
     Holdable,
     /// $t^\star \ge \tau_{\max} + \beta$.
@@ -203,6 +204,7 @@ pub fn min_max_torque(arm: &Arm, q: &[f64]) -> LpOutcome {
         Ok(s) => s,
         Err(e) => return LpOutcome::Unresolved(format!("setup error: {e}")),
     };
+    work::add(Work::ConicSolves, 1);
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved => {
@@ -225,27 +227,27 @@ pub fn verdict_band(arm: &Arm, limit: f64) -> f64 {
 /// The LP's verdict on holding `q` under `limit` (module docs: band, outcomes).
 ///
 /// A NaN or infinite `limit` gives `Unresolved`.
-pub fn holdable(arm: &Arm, q: &[f64], limit: f64) -> Verdict {
+pub fn holdable(arm: &Arm, q: &[f64], limit: f64) -> HoldVerdict {
     if !limit.is_finite() {
-        return Verdict::Unresolved(format!("non-finite limit {limit}"));
+        return HoldVerdict::Unresolved(format!("non-finite limit {limit}"));
     }
     match min_max_torque(arm, q) {
         LpOutcome::Solved { t, .. } => verdict_of(arm, t, limit),
-        LpOutcome::Infeasible => Verdict::Unresolved(
+        LpOutcome::Infeasible => HoldVerdict::Unresolved(
             "PrimalInfeasible (the equilibrium equations always have a solution: solver failure)".to_owned(),
         ),
-        LpOutcome::Unresolved(s) => Verdict::Unresolved(s),
+        LpOutcome::Unresolved(s) => HoldVerdict::Unresolved(s),
     }
 }
 
-fn verdict_of(arm: &Arm, t: f64, limit: f64) -> Verdict {
+fn verdict_of(arm: &Arm, t: f64, limit: f64) -> HoldVerdict {
     let band = verdict_band(arm, limit);
     if t <= limit - band {
-        Verdict::Holdable
+        HoldVerdict::Holdable
     } else if t >= limit + band {
-        Verdict::NotHoldable
+        HoldVerdict::NotHoldable
     } else {
-        Verdict::Marginal { t }
+        HoldVerdict::Marginal { t }
     }
 }
 
@@ -384,8 +386,8 @@ pub fn cross_check_pose(arm: &Arm, q: &[f64], limit: f64, tally: &mut CrossCheck
         return;
     }
     let lp_holds = match verdict_of(arm, t, limit) {
-        Verdict::Holdable => true,
-        Verdict::NotHoldable => false,
+        HoldVerdict::Holdable => true,
+        HoldVerdict::NotHoldable => false,
         _ => {
             tally.marginal.push(MarginalPose {
                 pose: pose(),
@@ -464,13 +466,16 @@ mod tests {
         let r = ReferencePose::FirstKHorizontal { k: 3 };
         let lim = arm.torque_limit(&r);
         let q = arm.reference_angles(&r).unwrap_or_default();
-        assert!(matches!(holdable(&arm, &q, lim), Verdict::Marginal { .. }));
-        assert_eq!(holdable(&arm, &[0.0; 10], lim), Verdict::NotHoldable);
-        assert_eq!(holdable(&arm, &arm.angles(&arm.hanging()), lim), Verdict::Holdable);
+        assert!(matches!(holdable(&arm, &q, lim), HoldVerdict::Marginal { .. }));
+        assert_eq!(holdable(&arm, &[0.0; 10], lim), HoldVerdict::NotHoldable);
+        assert_eq!(holdable(&arm, &arm.angles(&arm.hanging()), lim), HoldVerdict::Holdable);
         assert!(matches!(
             min_max_torque(&arm, &[f64::NAN; 10]),
             LpOutcome::Unresolved(_)
         ));
-        assert!(matches!(holdable(&arm, &[0.0; 10], f64::NAN), Verdict::Unresolved(_)));
+        assert!(matches!(
+            holdable(&arm, &[0.0; 10], f64::NAN),
+            HoldVerdict::Unresolved(_)
+        ));
     }
 }

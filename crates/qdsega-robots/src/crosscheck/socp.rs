@@ -32,6 +32,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 
 use super::lp::status_name;
 use crate::handstand::arm::{Arm, LIMIT_REL_TOL};
+use crate::handstand::work::{self, Work};
 use qdsega::math;
 
 /// One support point: direction $d$, value $h(d)$ and a maximising (relaxed) tip.
@@ -126,6 +127,7 @@ pub fn support(arm: &Arm, limit: f64, d: [f64; 2]) -> Result<BoundPoint, SocpErr
         d,
         status: format!("setup error: {e}"),
     })?;
+    work::add(Work::ConicSolves, 1);
     solver.solve();
     if solver.solution.status != SolverStatus::Solved {
         return Err(SocpError::Unresolved {

@@ -23,6 +23,7 @@ use std::hash::{BuildHasherDefault, Hasher};
 use serde::{Deserialize, Serialize};
 
 use super::arm::{Arm, MoveCheck};
+use super::work;
 use qdsega::config::{non_negative, positive, require, RangeError, Validate};
 use qdsega::engine::{Body, Levels, MoveResult, Reward, Task};
 
@@ -152,13 +153,13 @@ impl ArmBody {
                 return *self
                     .memo
                     .entry(key)
-                    .or_insert_with(|| arm.check_move(from, to, limit, h));
+                    .or_insert_with(|| work::check_move(arm, from, to, limit, h));
             }
         }
         *self
             .memo_other
             .entry((from.to_vec(), to.to_vec()))
-            .or_insert_with(|| arm.check_move(from, to, limit, h))
+            .or_insert_with(|| work::check_move(arm, from, to, limit, h))
     }
 
     /// Number of distinct moves checked so far.

@@ -25,6 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use super::arm::{Arm, LIMIT_REL_TOL};
 use super::planner::{self, PlannerParams};
+use super::work::{self, Work};
 use qdsega::math;
 
 /// Bucket width of the torque intervals in [`lower_bound`], m g l.
@@ -34,6 +35,7 @@ pub const LB_BUCKET: f64 = 1e-2;
 /// proves that none is (module docs). Needs a level step that divides 360° (absolute angles
 /// are then tracked modulo a turn); otherwise it answers `true` (no proof).
 pub fn horizontal_first_link_may_hold(arm: &Arm, limit: f64) -> bool {
+    work::add(Work::BoundProbes, 1);
     let n = arm.n_links();
     let step = arm.params().step_deg;
     let per_turn = (360.0 / step).round();

@@ -47,6 +47,7 @@ use std::sync::atomic::{AtomicU8, Ordering};
 use rayon::prelude::*;
 
 use super::arm::{Arm, ReferencePose};
+use super::work::{self, Work};
 
 /// Largest configuration space [`explore`] accepts ($2^{24}$ configurations).
 pub const MAX_CONFIGS: usize = 1 << 24;
@@ -406,29 +407,13 @@ pub fn explore_with(
         }
         optimal_path.reverse();
     }
-    let edges = options.count_edges.then(|| {
-        let sources: Vec<usize> = (0..configs).filter(|&i| oracle.holdable[i]).collect();
-        sources
-            .par_chunks(CHUNK.min(16))
-            .map(|chunk| {
-                chunk
-                    .iter()
-                    .map(|&s| {
-                        let from = config_of(arm, s);
-                        let mut buf = [0u8; MAX_GRAPH_LINKS];
-                        let target = &mut buf[..arm.n_links()];
-                        sources
-                            .iter()
-                            .filter(|&&t| {
-                                decode(arm.levels(), t, target);
-                                t != s && oracle.realised(&from, target)
-                            })
-                            .count() as u64
-                    })
-                    .sum::<u64>()
-            })
-            .sum()
-    });
+    let edges = options.count_edges.then(|| count_edges(arm, &oracle));
+    let tested = if options.count_edges {
+        holdable_count * holdable_count.saturating_sub(1)
+    } else {
+        0
+    };
+    work::add(Work::BfsMoves, moves_checked + tested as u64);
     Ok(ReachableSet {
         n_links: arm.n_links(),
         limit,
@@ -444,6 +429,31 @@ pub fn explore_with(
         moves_checked,
         layers,
     })
+}
+
+/// The realisable moves between distinct holdable configurations of `oracle`'s arm.
+fn count_edges(arm: &Arm, oracle: &MoveTable) -> u64 {
+    let sources: Vec<usize> = (0..oracle.holdable.len()).filter(|&i| oracle.holdable[i]).collect();
+    sources
+        .par_chunks(CHUNK.min(16))
+        .map(|chunk| {
+            chunk
+                .iter()
+                .map(|&s| {
+                    let from = config_of(arm, s);
+                    let mut buf = [0u8; MAX_GRAPH_LINKS];
+                    let target = &mut buf[..arm.n_links()];
+                    sources
+                        .iter()
+                        .filter(|&&t| {
+                            decode(arm.levels(), t, target);
+                            t != s && oracle.realised(&from, target)
+                        })
+                        .count() as u64
+                })
+                .sum::<u64>()
+        })
+        .sum()
 }
 
 /// Limit of the reference "first `k` links horizontal, rest hanging" on this arm.

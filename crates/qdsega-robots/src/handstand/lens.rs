@@ -4,6 +4,7 @@
 
 use super::arm::{Arm, MoveCheck};
 use super::body::{Handstand, IntMap};
+use super::work;
 use crate::handstand::planner::pack;
 use qdsega::engine::lens::{closed_subset, Lens, MoveOracle, SubsetDiagnosis};
 use qdsega::engine::{Behaviour, Space};
@@ -49,7 +50,7 @@ impl MoveOracle for ArmLens {
             return *self
                 .memo_other
                 .entry((from.to_vec(), to.to_vec()))
-                .or_insert_with(|| arm.check_move(from, to, limit, h) == MoveCheck::Realised);
+                .or_insert_with(|| work::check_move(arm, from, to, limit, h) == MoveCheck::Realised);
         }
         let (a, b) = (pack(from), pack(to));
         let key = (u128::from(a) << 64) | u128::from(b);
@@ -58,7 +59,7 @@ impl MoveOracle for ArmLens {
         }
         let (arm, limit) = (&self.arm, self.limit);
         let held = *self.holds.entry(b).or_insert_with(|| arm.holds(&arm.angles(to), limit));
-        let ok = held && arm.check_move(from, to, limit, self.max_step_deg) == MoveCheck::Realised;
+        let ok = held && work::check_move(arm, from, to, limit, self.max_step_deg) == MoveCheck::Realised;
         self.memo.insert(key, ok);
         ok
     }

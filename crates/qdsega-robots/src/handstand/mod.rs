@@ -8,7 +8,9 @@
 //! * [`critical`] — bounds on the critical limit (the weakest actuators that still allow
 //!   it);
 //! * [`graph`] — reduced arms exhaustively: every configuration, every move, the exact
-//!   fewest moves.
+//!   fewest moves;
+//! * [`work`] — the simulation work done, counted (so a test can show that code which
+//!   must only format ran none).
 
 pub mod arm;
 pub mod body;
@@ -16,3 +18,4 @@ pub mod critical;
 pub mod graph;
 pub mod lens;
 pub mod planner;
+pub mod work;

@@ -43,6 +43,7 @@ use std::collections::BinaryHeap;
 
 use super::arm::{Arm, MoveCheck};
 use super::body::IntMap;
+use super::work::{self, Work};
 
 /// Most joints [`pack`] handles (5 bits each in a `u64`).
 pub const MAX_PLANNER_LINKS: usize = 12;
@@ -213,7 +214,7 @@ pub fn find_witness(
 
 /// What one planner call found.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Plan {
+pub struct PlannerSearch {
     /// The unit-step path from hanging to the handstand, if found (re-checked by
     /// [`Arm::check_move`] step by step).
     pub path: Option<Vec<Vec<u8>>>,
@@ -290,9 +291,9 @@ fn unit_step_ok(arm: &Arm, from: &[u8], dir: &[i8], to: &mut [u8], limit: f64, h
 
 /// Finds a unit-step path from hanging to the straight-up handstand under `limit` (module
 /// docs), or gives up after `params.max_expansions` expansions.
-pub fn plan(arm: &Arm, limit: f64, max_step_deg: f64, params: &PlannerParams) -> Plan {
+pub fn plan(arm: &Arm, limit: f64, max_step_deg: f64, params: &PlannerParams) -> PlannerSearch {
     let n = arm.n_links();
-    let mut out = Plan {
+    let mut out = PlannerSearch {
         path: None,
         expansions: 0,
         steps_tested: 0,
@@ -367,6 +368,7 @@ pub fn plan(arm: &Arm, limit: f64, max_step_deg: f64, params: &PlannerParams) ->
             });
         }
     }
+    work::add(Work::PlannerExpansions, out.expansions as u64);
     let Some((a, b)) = meet else {
         return out;
     };
@@ -380,7 +382,7 @@ pub fn plan(arm: &Arm, limit: f64, max_step_deg: f64, params: &PlannerParams) ->
     // Re-check every unit step exactly; a mirrored step that rounds differently is rejected.
     let ok = path
         .windows(2)
-        .all(|w| arm.check_move(&w[0], &w[1], limit, max_step_deg) == MoveCheck::Realised);
+        .all(|w| work::check_move(arm, &w[0], &w[1], limit, max_step_deg) == MoveCheck::Realised);
     if ok {
         out.path = Some(path);
     }
@@ -402,7 +404,8 @@ pub fn merge(arm: &Arm, path: &[Vec<u8>], limit: f64, max_step_deg: f64) -> Vec<
             if best[i] == usize::MAX || best[i] + 1 >= best[j] {
                 continue;
             }
-            let ok = j == i + 1 || arm.check_move(&path[i], &path[j], limit, max_step_deg) == MoveCheck::Realised;
+            let ok =
+                j == i + 1 || work::check_move(arm, &path[i], &path[j], limit, max_step_deg) == MoveCheck::Realised;
             if ok {
                 best[j] = best[i] + 1;
                 pred[j] = i;

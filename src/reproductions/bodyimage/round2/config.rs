@@ -1,28 +1,14 @@
-//! Round 2 of the body-image measurement (spec/bodyimage.md, *Round 2*): the paper's
-//! contrast on the snake — QDSEGA with its PD lower agents against torque learners without
-//! any, on N = 3, 5, 7, 9 links — and round 1's confounds removed on the arms. Opt-in: the
-//! `round2` section of the config (`reproductions/bodyimage/round2/config.ron`); the shipped
-//! config has none, so round 1's run set and files are unchanged.
-//!
-//! * the snake runs ([`SnakeLearnerRun`](crate::runs::snake_learner::SnakeLearnerRun)) are written to `snake.csv`, one row per arm, N and
-//!   seed (their columns differ from `bodyimage.csv`'s), and summarised per (arm, N) in
-//!   `snake_summary.csv`, with the figures `snake_success.svg` and `snake_entries.svg`
-//!   (log axis) against N;
-//! * the arm variants ([`ArmVariant`]) are rows of `bodyimage.csv` labelled
-//!   `learner/variant`;
-//! * the claims BI3-prior, BI3-uniform, BI4, BI4-tuned and BI5 are judged from those two
-//!   files alone ([`claims`]), so `qdsega verify` re-judges them.
+//! The protocol of the body-image measurement's round 2 (the `round2` section of
+//! `reproductions/bodyimage/variants/round2.ron`, spec/bodyimage.md *Round 2*): the snake
+//! links and arms, the torque learners' settings and budget, the arm learners' variants,
+//! and the arms and thresholds of the claims.
 
 use serde::{Deserialize, Serialize};
 
-use crate::runs::learner::LearnerRow;
 use qdsega::config::{in_closed, require, RangeError, Validate};
-use qdsega_plot::{self as plot, Axis, Band, PlotError, Series, Style};
 use qdsega_robots::bodyimage::confounds::ArmVariant;
 use qdsega_robots::bodyimage::learner::LearnerKind;
-use qdsega_robots::bodyimage::snake::{SnakeLearner, SnakeRunRow, TorqueSettings};
-use qdsega_runset::claims::Claim;
-use qdsega_runset::stats::{quantile, Rate};
+use qdsega_robots::bodyimage::snake::{SnakeLearner, TorqueSettings};
 
 /// One snake arm: a learner and, for a torque learner, α and ε when not QDSEGA's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -62,7 +48,7 @@ pub struct Round2Claims {
 /// The round-2 section of the config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Round2Config {
+pub struct BodyImageRound2Config {
     /// Links N of the snakes.
     pub snake_links: Vec<usize>,
     /// The snake arms.
@@ -81,7 +67,7 @@ pub struct Round2Config {
     pub claims: Round2Claims,
 }
 
-impl Validate for Round2Config {
+impl Validate for BodyImageRound2Config {
     fn validate(&self) -> Result<(), RangeError> {
         require(
             !self.snake_links.is_empty() && self.snake_links.iter().all(|n| (2..=12).contains(n)),
@@ -138,223 +124,4 @@ impl Validate for Round2Config {
 
 fn one() -> f64 {
     1.0
-}
-
-/// The success rate of snake arm `arm` at `n` links.
-pub fn snake_rate(rows: &[SnakeRunRow], arm: &str, n: usize) -> Rate {
-    let mine: Vec<&SnakeRunRow> = rows.iter().filter(|r| r.learner == arm && r.n_links == n).collect();
-    Rate::wilson(mine.iter().filter(|r| r.success).count(), mine.len())
-}
-
-/// One row of `snake_summary.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SnakeSummaryRow {
-    learner: String,
-    n_links: usize,
-    torque_limit_nm: f64,
-    runs: usize,
-    successes: usize,
-    success_rate: f64,
-    success_lo: f64,
-    success_hi: f64,
-    progress_median_m: f64,
-    speed_median_m_per_s: f64,
-    entries_median: f64,
-    states_median: f64,
-    max_torque_nm: Option<f64>,
-}
-
-/// The round-2 figures against N, one line per snake arm: `snake_success.svg` (success
-/// rate, 95% Wilson interval) and `snake_entries.svg` (median Q-table entries, log axis; the
-/// random reference, which stores none, has no line).
-pub fn figures(cfg: &Round2Config, summary: &[SnakeSummaryRow]) -> Result<Vec<(String, String)>, PlotError> {
-    let x = Axis::auto("links N");
-    let (mut success, mut bands, mut entries) = (Vec::new(), Vec::new(), Vec::new());
-    for arm in &cfg.snake_arms {
-        let rows: Vec<&SnakeSummaryRow> = summary.iter().filter(|r| r.learner == arm.name).collect();
-        success.push(Series::new(
-            arm.name.clone(),
-            rows.iter().map(|r| [r.n_links as f64, r.success_rate]).collect(),
-            Style::LineWithCircles,
-        ));
-        bands.push(Band {
-            name: String::new(),
-            x: rows.iter().map(|r| r.n_links as f64).collect(),
-            lo: rows.iter().map(|r| r.success_lo).collect(),
-            hi: rows.iter().map(|r| r.success_hi).collect(),
-        });
-        if arm.learner != SnakeLearner::TorqueRandom {
-            entries.push(Series::new(
-                arm.name.clone(),
-                rows.iter()
-                    .map(|r| [r.n_links as f64, r.entries_median.max(1.0)])
-                    .collect(),
-                Style::LineWithCircles,
-            ));
-        }
-    }
-    Ok(vec![
-        (
-            "snake_success.svg".into(),
-            plot::xy_chart(
-                &format!("snake: progress ≥ {} m in the judged 20 s", cfg.success_progress),
-                &x,
-                &Axis::fixed("success rate (95% Wilson interval)", 0.0, 1.05),
-                &success,
-                &bands,
-            )?,
-        ),
-        (
-            "snake_entries.svg".into(),
-            plot::log_y_chart(
-                "snake: Q-table entries",
-                &x,
-                &Axis::auto("entries (median)"),
-                &entries,
-                &[],
-            )?,
-        ),
-    ])
-}
-
-/// Per (arm, N): rate, medians of progress, speed, entries and states.
-pub fn snake_summary(cfg: &Round2Config, rows: &[SnakeRunRow]) -> Vec<SnakeSummaryRow> {
-    let mut out = Vec::new();
-    for arm in &cfg.snake_arms {
-        for &n in &cfg.snake_links {
-            let mine: Vec<&SnakeRunRow> = rows
-                .iter()
-                .filter(|r| r.learner == arm.name && r.n_links == n)
-                .collect();
-            if mine.is_empty() {
-                continue;
-            }
-            let med = |f: &dyn Fn(&SnakeRunRow) -> f64| {
-                let mut v: Vec<f64> = mine.iter().map(|r| f(r)).collect();
-                v.sort_by(f64::total_cmp);
-                quantile(&v, 0.5).unwrap_or(f64::NAN)
-            };
-            let r = snake_rate(rows, &arm.name, n);
-            out.push(SnakeSummaryRow {
-                learner: arm.name.clone(),
-                n_links: n,
-                torque_limit_nm: mine[0].torque_limit_nm,
-                runs: r.runs,
-                successes: r.successes,
-                success_rate: r.rate,
-                success_lo: r.lo,
-                success_hi: r.hi,
-                progress_median_m: med(&|r| r.progress_m),
-                speed_median_m_per_s: med(&|r| r.speed_m_per_s),
-                entries_median: med(&|r| r.entries as f64),
-                states_median: med(&|r| r.states as f64),
-                max_torque_nm: mine.iter().filter_map(|r| r.max_torque_nm).reduce(f64::max),
-            });
-        }
-    }
-    out
-}
-
-fn arm_rate(rows: &[LearnerRow], task: &str, n: usize, label: &str) -> Rate {
-    let mine: Vec<&LearnerRow> = rows
-        .iter()
-        .filter(|r| r.task == task && r.n_links == n && r.learner == label)
-        .collect();
-    Rate::wilson(mine.iter().filter(|r| r.success).count(), mine.len())
-}
-
-/// The round-2 claims, from the rows of `bodyimage.csv` and `snake.csv` alone. `seeds`
-/// names the seeds (a development run says it is not a verdict).
-pub fn claims(
-    cfg: &Round2Config,
-    seeds: &str,
-    task: &str,
-    bi3_links: usize,
-    bi3_gap: f64,
-    arms: &[LearnerRow],
-    snake: &[SnakeRunRow],
-) -> Vec<Claim> {
-    let c = &cfg.claims;
-    let links = &cfg.snake_links;
-    let per = |arm: &str| -> String {
-        links
-            .iter()
-            .map(|&n| {
-                let r = snake_rate(snake, arm, n);
-                format!("N={n} {}/{} [{:.2}, {:.2}]", r.successes, r.runs, r.lo, r.hi)
-            })
-            .collect::<Vec<_>>()
-            .join("; ")
-    };
-    let holds_everywhere = |arm: &str| {
-        links.iter().all(|&n| {
-            let r = snake_rate(snake, arm, n);
-            r.runs > 0 && r.lo >= c.rate
-        })
-    };
-    let falls_by = |arm: &str| {
-        links.iter().filter(|&&n| n <= c.by_links).any(|&n| {
-            let r = snake_rate(snake, arm, n);
-            r.runs > 0 && r.hi < c.rate
-        })
-    };
-    let mut out = Vec::new();
-    for (id, torque) in [("BI4", &c.torque), ("BI4-tuned", &c.torque_tuned)] {
-        out.push(Claim::new(
-            id,
-            "§5",
-            "without a body image the agent must learn to control the robot and to complete the task together, so learning fails as the DOF grow; with one (QDSEGA) it keeps working",
-            format!("{seeds}, snake: {} {}; {torque} {}", c.qdsega, per(&c.qdsega), per(torque)),
-            format!(
-                "{torque}'s Wilson upper end < {} at some N ≤ {}, {}'s lower end ≥ {} at every N",
-                c.rate, c.by_links, c.qdsega, c.rate
-            ),
-            falls_by(torque) && holds_everywhere(&c.qdsega),
-        ));
-    }
-    out.push(Claim::new(
-        "BI5",
-        "§4.4, §5",
-        "the GA's structuring alone, without the body image, does not make the learner work",
-        format!("{seeds}, snake: {} {}", c.torque_ga, per(&c.torque_ga)),
-        format!(
-            "{}'s Wilson upper end < {} at some N ≤ {}",
-            c.torque_ga, c.rate, c.by_links
-        ),
-        falls_by(&c.torque_ga),
-    ));
-    let gap = |a: &str, b: &str, id: &str, what: &str| {
-        let (ra, rb) = (arm_rate(arms, task, bi3_links, a), arm_rate(arms, task, bi3_links, b));
-        Claim::new(
-            id,
-            "§4.4, §5",
-            what,
-            format!(
-                "{seeds}, {task}, {bi3_links} links: {a} {ra}; {b} {rb}; difference {:.2}",
-                ra.rate - rb.rate
-            ),
-            format!("{a} rate − {b} rate ≥ {bi3_gap}"),
-            ra.runs > 0 && rb.runs > 0 && ra.rate - rb.rate >= bi3_gap,
-        )
-    };
-    let prior = format!("body-image/{}", ArmVariant::BodyImageQdsegaPrior.label());
-    let uniform = format!("qdsega/{}", ArmVariant::QdsegaUniformFirst.label());
-    let has = |l: LearnerKind, v: ArmVariant| cfg.variants.contains(&(l, v));
-    if has(LearnerKind::BodyImage, ArmVariant::BodyImageQdsegaPrior) {
-        out.push(gap(
-            LearnerKind::Qdsega.label(),
-            &prior,
-            "BI3-prior",
-            "BI3 with (b) exploring from QDSEGA's first-population distribution: the GA, not the distribution it starts from, makes the difference",
-        ));
-    }
-    if has(LearnerKind::Qdsega, ArmVariant::QdsegaUniformFirst) {
-        out.push(gap(
-            &uniform,
-            LearnerKind::BodyImage.label(),
-            "BI3-uniform",
-            "BI3 with QDSEGA starting from a uniform first population: the GA, not the distribution it starts from, makes the difference",
-        ));
-    }
-    out
 }
