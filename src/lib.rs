@@ -13,9 +13,11 @@
 //!
 //! 1. **Run kinds** — [`runs`]: the typed runs every reproduction is made of (one QDSEGA
 //!    run of the arm, a witness search, a snake seed, a baseline gait, …), each with its
-//!    spec and its record.
+//!    spec and its record; and what several reproductions share (the handstand config,
+//!    the row of one run of the arm).
 //! 2. **Reproductions** — [`reproductions`]: handstand, reachable, snake, study and
-//!    bodyimage, each a folder of `config`, `plan`, `judge` and `write`.
+//!    bodyimage, each a folder of `config`, `plan`, `rows`, `judge` and `write` (a round of
+//!    one, a folder of the same shape inside it).
 //! 3. **Tunes** — [`tune`]: `qdsega tune`, a recorded search of a config's open choices in
 //!    batches that are run sets of run kinds.
 //! 4. **Registry and command line** — [`registry`] (the lists of reproductions and tunes),

@@ -10,7 +10,7 @@ use std::ops::Range;
 
 use super::{Family, Objective};
 use crate::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG};
-use crate::reproductions::study::config::DEVELOPMENT_END;
+use crate::reproductions::study::DEVELOPMENT_END;
 use crate::runs::arm::ArmRun;
 use qdsega_runset::Shared;
 
