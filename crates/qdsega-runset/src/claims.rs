@@ -26,6 +26,10 @@ pub enum Verdict {
     Pass,
     /// It is not.
     Fail,
+    /// The claim is about a learner that does not beat the chance reference where it is
+    /// judged, so neither pass nor fail says anything about learning. `verify` counts it
+    /// as not passing (exit 1), as a fail.
+    Uninformative,
 }
 
 impl Verdict {
@@ -37,6 +41,16 @@ impl Verdict {
             Verdict::Fail
         }
     }
+
+    /// `Uninformative` unless the learner `beats_chance` ([`crate::stats::beats_chance`]);
+    /// then `Pass` iff `ok`.
+    pub fn against_chance(ok: bool, beats_chance: bool) -> Self {
+        if beats_chance {
+            Verdict::from_bool(ok)
+        } else {
+            Verdict::Uninformative
+        }
+    }
 }
 
 impl fmt::Display for Verdict {
@@ -44,6 +58,7 @@ impl fmt::Display for Verdict {
         f.write_str(match self {
             Verdict::Pass => "pass",
             Verdict::Fail => "fail",
+            Verdict::Uninformative => "uninformative",
         })
     }
 }
@@ -76,6 +91,13 @@ impl Claim {
             tolerance,
             verdict: Verdict::from_bool(ok),
         }
+    }
+
+    /// This claim with the verdict `uninformative` unless its learner `beats_chance`
+    /// ([`Verdict::against_chance`]).
+    pub fn against_chance(mut self, beats_chance: bool) -> Self {
+        self.verdict = Verdict::against_chance(self.verdict == Verdict::Pass, beats_chance);
+        self
     }
 }
 
@@ -183,6 +205,7 @@ pub fn markdown(sections: &[Section]) -> String {
                     let verdict = match c.verdict {
                         Verdict::Pass => "pass".to_owned(),
                         Verdict::Fail => "**fail**".to_owned(),
+                        Verdict::Uninformative => "*uninformative*".to_owned(),
                     };
                     out.push_str(&format!(
                         "| {} | {} | {} | {} | {} | {} | {} |\n",
@@ -338,6 +361,34 @@ mod tests {
         assert!(!sections[1].passes());
         assert!(markdown(&sections).contains("results missing"));
         assert!(text_table(&sections).contains("b/claims.csv"));
+    }
+
+    #[test]
+    fn an_uninformative_claim_is_written_read_shown_and_does_not_pass() {
+        // CL.R5: a claim whose learner does not beat chance is `uninformative` whatever its
+        // measurement; it round-trips through claims.csv, the tables show it, and a
+        // section holding it does not pass (verify exits 1 on it as on a fail).
+        let pass = sample()[0].clone();
+        assert_eq!(pass.clone().against_chance(true).verdict, Verdict::Pass);
+        let un = pass.clone().against_chance(false);
+        assert_eq!(un.verdict, Verdict::Uninformative);
+        let failed = sample()[1].clone().against_chance(false);
+        assert_eq!(failed.verdict, Verdict::Uninformative);
+        assert_eq!(sample()[1].clone().against_chance(true).verdict, Verdict::Fail);
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a/claims.csv");
+        write(&p, &[pass.clone(), un.clone()]).unwrap();
+        assert!(std::fs::read_to_string(&p)
+            .unwrap()
+            .trim_end()
+            .ends_with(",uninformative"));
+        assert_eq!(read(&p).unwrap(), vec![pass.clone(), un]);
+        let sections = collect(dir.path(), &["a"]);
+        assert!(!sections[0].passes());
+        assert!(markdown(&sections).contains("| *uninformative* |"));
+        assert!(text_table(&sections).contains("UNINFORMATIVE"));
+        write(&p, &[pass]).unwrap();
+        assert!(collect(dir.path(), &["a"])[0].passes());
     }
 
     #[test]

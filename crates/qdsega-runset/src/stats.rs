@@ -1,7 +1,10 @@
 //! Small statistics for multi-seed results: success rates with Wilson intervals, medians
-//! and quartiles.
+//! and quartiles, and the chance control (a one-sided Fisher exact test against a random
+//! reference).
 
 use serde::{Deserialize, Serialize};
+
+use qdsega::math;
 
 /// A success rate over independent runs with its 95% Wilson score interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -74,6 +77,49 @@ pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
     })
 }
 
+/// The significance level of the chance control: a learner beats chance where
+/// [`fisher_greater`] against the chance reference is below it.
+pub const CHANCE_P: f64 = 0.05;
+
+/// One-sided p-value of Fisher's exact test that group `a`'s success rate exceeds group
+/// `b`'s, each given as (successes, runs): with the margins fixed, the hypergeometric
+/// probability that `a` has at least its successes,
+/// $$ p = \sum_{x \ge k_a} \binom{K}{x}\binom{N-K}{n_a-x} \Big/ \binom{N}{n_a},
+/// \quad N = n_a + n_b,\ K = k_a + k_b. $$
+/// Computed from log-factorials with the crate's platform-independent `ln` and `exp`, so it
+/// is the same number everywhere. 1 when either group has no runs.
+///
+/// # Panics
+/// If a group has more successes than runs.
+pub fn fisher_greater(a: (usize, usize), b: (usize, usize)) -> f64 {
+    let ((ka, na), (kb, nb)) = (a, b);
+    assert!(ka <= na && kb <= nb, "successes above runs: {a:?}, {b:?}");
+    if na == 0 || nb == 0 {
+        return 1.0;
+    }
+    let (n, k) = (na + nb, ka + kb);
+    let ln_fact: Vec<f64> = std::iter::once(0.0)
+        .chain((1..=n).scan(0.0, |acc, i| {
+            *acc += math::ln(i as f64);
+            Some(*acc)
+        }))
+        .collect();
+    let ln_choose = |m: usize, r: usize| ln_fact[m] - ln_fact[r] - ln_fact[m - r];
+    let total = ln_choose(n, na);
+    let top = k.min(na);
+    let p: f64 = (ka..=top)
+        .filter(|&x| na - x <= n - k)
+        .map(|x| math::exp(ln_choose(k, x) + ln_choose(n - k, na - x) - total))
+        .sum();
+    p.clamp(0.0, 1.0)
+}
+
+/// Whether `learner` (successes, runs) beats `chance` (the random reference at the same
+/// setting): [`fisher_greater`] below [`CHANCE_P`].
+pub fn beats_chance(learner: (usize, usize), chance: (usize, usize)) -> bool {
+    fisher_greater(learner, chance) < CHANCE_P
+}
+
 /// Rounds to 1e-9 (what the output files keep of a float).
 pub fn round9(x: f64) -> f64 {
     (x * 1e9).round() / 1e9
@@ -92,6 +138,29 @@ mod tests {
         let all = Rate::wilson(20, 20);
         assert_eq!(all.hi, 1.0);
         assert!(all.lo > 0.83 && all.lo < 0.84, "{all:?}");
+    }
+
+    #[test]
+    fn fisher_matches_exact_hypergeometric_tails() {
+        // ST.R2: exact tails summed over binomials in rational arithmetic: 10/20 against
+        // 4/20 is 0.0479228 (below 0.05); 9/20 against 7/20 is 0.3737636; 3/20 against
+        // 3/20 is 0.6692902; 20/20 against 3/20 is 1.28476e-8; 0/20 against 0/20 is 1.
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.max(1e-12) + 1e-15;
+        for (a, b, p) in [
+            ((10, 20), (4, 20), 0.047_922_783_740_358_826),
+            ((9, 20), (7, 20), 0.373_763_641_283_103_1),
+            ((3, 20), (3, 20), 0.669_290_169_290_169_3),
+            ((20, 20), (3, 20), 1.284_762_130_145_889_9e-8),
+            ((0, 20), (0, 20), 1.0),
+            ((1, 20), (3, 20), 0.946_985_446_985_447),
+        ] {
+            let got = fisher_greater(a, b);
+            assert!(close(got, p), "{a:?} vs {b:?}: {got} against {p}");
+        }
+        assert!(beats_chance((10, 20), (4, 20)));
+        assert!(!beats_chance((9, 20), (7, 20)));
+        assert!(!beats_chance((3, 20), (3, 20)));
+        assert_eq!(fisher_greater((0, 0), (3, 20)), 1.0);
     }
 
     #[test]
