@@ -259,10 +259,12 @@ fn the_claims_are_judged_from_the_rows() {
 
 #[test]
 fn a_finished_study_rejudges_to_its_claims() {
-    // STUDY.R6: a finished study re-judges from its files to exactly its claims.csv.
+    // STUDY.R6: a finished study re-judges from its files to exactly its claims.csv. The
+    // file is laid onto the shipped config, so `round2: None` keeps the registered round 2
+    // (hundreds of full runs) out of this small study, and its manifest reads back as it ran.
     let out = tempfile::tempdir().unwrap();
     let cfg_path = out.path().join("study.ron");
-    std::fs::write(&cfg_path, SMALL).unwrap();
+    std::fs::write(&cfg_path, without_round2()).unwrap();
     let opts = qdsega_runset::RunOptions {
         out: out.path().to_path_buf(),
         config: Some(cfg_path),
@@ -283,10 +285,11 @@ fn a_finished_study_rejudges_to_its_claims() {
 
 #[test]
 fn merged_study_shards_equal_the_unsharded_study() {
-    // STUDY.R7: the study in three shards, merged, writes exactly the files of one run.
+    // STUDY.R7: the study in three shards, merged, writes exactly the files of one run (with
+    // a round 2 of two small arms in place of the registered one).
     let root = tempfile::tempdir().unwrap();
     let cfg_path = root.path().join("study.ron");
-    std::fs::write(&cfg_path, SMALL).unwrap();
+    std::fs::write(&cfg_path, small_round2(r#"Some("y")"#)).unwrap();
     let opts = |out: std::path::PathBuf, shard: Option<(usize, usize)>| qdsega_runset::RunOptions {
         out,
         config: Some(cfg_path.clone()),
@@ -436,6 +439,12 @@ fn round2_claims_follow_the_paper_words() {
         };
         assert!(!judge_r2(&r, &c, SizeReading::Dense)[4]);
     }
+}
+
+/// [`SMALL`] without a round 2 (a config file is laid onto the shipped config, whose round 2
+/// it would keep otherwise).
+fn without_round2() -> String {
+    SMALL.trim_end().trim_end_matches(')').to_owned() + "    round2: None,\n)"
 }
 
 fn small_round2(chosen: &str) -> String {
