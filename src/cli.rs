@@ -293,26 +293,6 @@ pub fn main_with(cli: Cli) -> ExitCode {
             allow_long,
             quiet,
         } => {
-            if name == ALL && config.is_some() {
-                eprintln!("error: --config names one reproduction's file; use it with a single name");
-                return ExitCode::from(2);
-            }
-            // Built once, before anything runs: every parallel loop uses the global pool.
-            if let Some(j) = jobs {
-                let cores = std::thread::available_parallelism().map_or(1, usize::from);
-                if let Err(e) = check_jobs(j, jobs_max, cores) {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
-                if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(j).build_global() {
-                    eprintln!("error: --jobs {j}: {e}");
-                    return ExitCode::from(2);
-                }
-            }
-            if let Err(e) = qdsega_runset::check_out_dir(&out) {
-                eprintln!("error: {e}");
-                return ExitCode::FAILURE;
-            }
             let opts = RunOptions {
                 out,
                 config,
@@ -323,79 +303,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
                 quiet,
                 allow_long,
             };
-            let entries: Vec<&dyn Entry> = match find(&name) {
-                Some(e) => vec![e],
-                None => REPRODUCTIONS.to_vec(),
-            };
-            // Every config and plan first, so that options one of them refuses (e.g. --seed
-            // for reachable) stop `all` before anything runs.
-            let refused: Vec<String> = entries
-                .iter()
-                .filter_map(|n| n.check(&opts).err().map(|e| format!("{}: {e}", n.name())))
-                .collect();
-            if !refused.is_empty() {
-                eprintln!("error: nothing was run:\n  {}", refused.join("\n  "));
-                return ExitCode::FAILURE;
-            }
-            let started = Instant::now();
-            let mut failed = false;
-            let mut summary = Vec::new();
-            for n in entries {
-                let t = Instant::now();
-                match n.reproduce(&opts) {
-                    Ok(Outcome::Finished(claims)) => {
-                        let (pass, fail) = tally(&claims);
-                        println!(
-                            "{}: {} claims, {pass} pass, {fail} fail → {} ({:.1} s)",
-                            n.name(),
-                            claims.len(),
-                            opts.dir(n.name()).join("claims.csv").display(),
-                            t.elapsed().as_secs_f64()
-                        );
-                        summary.push((
-                            n,
-                            ReproductionStatus::Done {
-                                pass,
-                                fail,
-                                seconds: t.elapsed().as_secs_f64(),
-                            },
-                        ));
-                    }
-                    Ok(Outcome::AlreadyFinished(claims)) => {
-                        let (pass, fail) = tally(&claims);
-                        println!(
-                            "{}: already finished, nothing to resume ({pass} claims pass, {fail} fail) → {}",
-                            n.name(),
-                            opts.dir(n.name()).display()
-                        );
-                    }
-                    Ok(Outcome::Shard { runs }) => {
-                        let (k, total) = opts.shard.unwrap_or((1, 1));
-                        println!(
-                            "{}: shard {k}/{total}: {runs} runs → {}; combine all {total} shards with `qdsega merge`",
-                            n.name(),
-                            opts.dir(n.name()).display()
-                        );
-                    }
-                    Err(e) => {
-                        eprintln!("error: {}: {e}", n.name());
-                        summary.push((n, ReproductionStatus::Skipped(e.to_string())));
-                        failed = true;
-                    }
-                }
-            }
-            if summary.len() > 1 {
-                let rows: Vec<(&str, ReproductionStatus)> =
-                    summary.iter().map(|(n, r)| (n.name(), r.clone())).collect();
-                for line in summary_lines(&rows, started.elapsed().as_secs_f64()) {
-                    println!("{line}");
-                }
-            }
-            if failed {
-                ExitCode::FAILURE
-            } else {
-                ExitCode::SUCCESS
-            }
+            reproduce_command(&name, opts, jobs, jobs_max)
         }
         Command::Tune {
             name,
@@ -438,106 +346,209 @@ pub fn main_with(cli: Cli) -> ExitCode {
             allow_dirty,
             report,
         } => {
-            let mut sections = Vec::new();
-            let mut broken = Vec::new();
             let rerun = match rerun_seed {
                 Some(seed) => Rerun { count: rerun, seed },
                 None => Rerun::drawn(rerun),
             };
-            if rerun.count > 0 && rerun.count != Rerun::ALL {
-                eprintln!(
-                    "verify: reruns drawn with seed {} (repeat this draw with --rerun-seed {})",
-                    rerun.seed, rerun.seed
+            verify_command(&dir, &only, VerifyOptions { rerun, allow_dirty }, report.as_deref())
+        }
+    }
+}
+
+/// `qdsega reproduce NAME`: checks every config and plan first, then runs each in turn and
+/// prints its claims (and a summary for more than one).
+fn reproduce_command(name: &str, opts: RunOptions, jobs: Option<usize>, jobs_max: Option<usize>) -> ExitCode {
+    if name == ALL && opts.config.is_some() {
+        eprintln!("error: --config names one reproduction's file; use it with a single name");
+        return ExitCode::from(2);
+    }
+    // Built once, before anything runs: every parallel loop uses the global pool.
+    if let Some(j) = jobs {
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        if let Err(e) = check_jobs(j, jobs_max, cores) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(j).build_global() {
+            eprintln!("error: --jobs {j}: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    if let Err(e) = qdsega_runset::check_out_dir(&opts.out) {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    let entries: Vec<&dyn Entry> = match find(name) {
+        Some(e) => vec![e],
+        None => REPRODUCTIONS.to_vec(),
+    };
+    // Every config and plan first, so that options one of them refuses (e.g. --seed
+    // for reachable) stop `all` before anything runs.
+    let refused: Vec<String> = entries
+        .iter()
+        .filter_map(|n| n.check(&opts).err().map(|e| format!("{}: {e}", n.name())))
+        .collect();
+    if !refused.is_empty() {
+        eprintln!("error: nothing was run:\n  {}", refused.join("\n  "));
+        return ExitCode::FAILURE;
+    }
+    let started = Instant::now();
+    let mut failed = false;
+    let mut summary = Vec::new();
+    for n in entries {
+        let t = Instant::now();
+        match n.reproduce(&opts) {
+            Ok(Outcome::Finished(claims)) => {
+                let (pass, fail) = tally(&claims);
+                println!(
+                    "{}: {} claims, {pass} pass, {fail} fail → {} ({:.1} s)",
+                    n.name(),
+                    claims.len(),
+                    opts.dir(n.name()).join("claims.csv").display(),
+                    t.elapsed().as_secs_f64()
+                );
+                summary.push((
+                    n,
+                    ReproductionStatus::Done {
+                        pass,
+                        fail,
+                        seconds: t.elapsed().as_secs_f64(),
+                    },
+                ));
+            }
+            Ok(Outcome::AlreadyFinished(claims)) => {
+                let (pass, fail) = tally(&claims);
+                println!(
+                    "{}: already finished, nothing to resume ({pass} claims pass, {fail} fail) → {}",
+                    n.name(),
+                    opts.dir(n.name()).display()
                 );
             }
-            let opts = VerifyOptions { rerun, allow_dirty };
-            for n in REPRODUCTIONS
-                .iter()
-                .filter(|n| only.is_empty() || only.iter().any(|o| o == n.name()))
-            {
-                let v = n.verify_with(&dir, &opts);
-                if let Some(p) = &v.provenance {
-                    eprintln!("{}: {}", n.name(), p.line());
-                    if let Some(w) = p.warning() {
-                        eprintln!("warning: {}: {w}", n.name());
-                    }
-                }
-                for note in &v.notes {
-                    eprintln!("note: {}: {note}", n.name());
-                }
-                if !v.reran.is_empty() {
-                    eprintln!("{}: reran {}: records identical", n.name(), v.reran.join(", "));
-                }
-                match v.verified {
-                    Verified::Claims(c) => sections.push(claims::Section {
-                        name: n.name().to_owned(),
-                        claims: Ok(c),
-                    }),
-                    Verified::Broken(why) => {
-                        broken.push(format!("{}: {why}", n.name()));
-                        sections.push(claims::Section {
-                            name: n.name().to_owned(),
-                            claims: Err(claims::ClaimsError::Broken(why)),
-                        });
-                    }
-                }
-            }
-            for t in TUNES
-                .iter()
-                .filter(|t| only.is_empty() || only.iter().any(|o| o == t.name()))
-            {
-                match t.verify(&dir, &opts) {
-                    crate::tune::TuneVerified::Absent => {}
-                    crate::tune::TuneVerified::Ok { batches, trials, reran } => eprintln!(
-                        "{} tune: {batches} batches, {trials} trials verified, each batch re-planned, trials.csv re-derived{}",
-                        t.name(),
-                        if reran.is_empty() {
-                            String::new()
-                        } else {
-                            format!("; reran {}: records identical", reran.join(", "))
-                        }
-                    ),
-                    crate::tune::TuneVerified::Broken(why) => broken.push(format!("{} tune: {why}", t.name())),
-                }
-            }
-            print!("{}", claims::text_table(&sections));
-            if let Some(report) = report {
-                if !broken.is_empty() {
-                    eprintln!(
-                        "error: {} not updated: results are missing or broken:\n  {}",
-                        report.display(),
-                        broken.join("\n  ")
-                    );
-                    return ExitCode::from(3);
-                }
-                match claims::update_report(&report, &claims::markdown(&sections)) {
-                    Ok(changed) => eprintln!(
-                        "{}: claims table {}",
-                        report.display(),
-                        if changed { "regenerated" } else { "already up to date" }
-                    ),
-                    Err(e) => {
-                        eprintln!("error: {e}");
-                        return ExitCode::FAILURE;
-                    }
-                }
-            }
-            if !broken.is_empty() {
-                eprintln!("verify: results missing or broken:\n  {}", broken.join("\n  "));
-                return ExitCode::from(3);
-            }
-            let fails: usize = sections.iter().filter(|s| !s.passes()).count();
-            if fails > 0 {
-                eprintln!(
-                    "verify: {fails} of {} reproductions have failing claims",
-                    sections.len()
+            Ok(Outcome::Shard { runs }) => {
+                let (k, total) = opts.shard.unwrap_or((1, 1));
+                println!(
+                    "{}: shard {k}/{total}: {runs} runs → {}; combine all {total} shards with `qdsega merge`",
+                    n.name(),
+                    opts.dir(n.name()).display()
                 );
-                ExitCode::FAILURE
-            } else {
-                eprintln!("verify: every claim passes");
-                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {}: {e}", n.name());
+                summary.push((n, ReproductionStatus::Skipped(e.to_string())));
+                failed = true;
             }
         }
+    }
+    if summary.len() > 1 {
+        let rows: Vec<(&str, ReproductionStatus)> = summary.iter().map(|(n, r)| (n.name(), r.clone())).collect();
+        for line in summary_lines(&rows, started.elapsed().as_secs_f64()) {
+            println!("{line}");
+        }
+    }
+    if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// `qdsega verify DIR`: every reproduction's (and tune's) results checked, re-judged and
+/// re-derived, the claims printed, REPORT.md's table regenerated with `report`.
+fn verify_command(dir: &Path, only: &[String], opts: VerifyOptions, report: Option<&Path>) -> ExitCode {
+    let mut sections = Vec::new();
+    let mut broken = Vec::new();
+    let rerun = opts.rerun;
+    if rerun.count > 0 && rerun.count != Rerun::ALL {
+        eprintln!(
+            "verify: reruns drawn with seed {} (repeat this draw with --rerun-seed {})",
+            rerun.seed, rerun.seed
+        );
+    }
+    for n in REPRODUCTIONS
+        .iter()
+        .filter(|n| only.is_empty() || only.iter().any(|o| o == n.name()))
+    {
+        let v = n.verify_with(dir, &opts);
+        if let Some(p) = &v.provenance {
+            eprintln!("{}: {}", n.name(), p.line());
+            if let Some(w) = p.warning() {
+                eprintln!("warning: {}: {w}", n.name());
+            }
+        }
+        for note in &v.notes {
+            eprintln!("note: {}: {note}", n.name());
+        }
+        if !v.reran.is_empty() {
+            eprintln!("{}: reran {}: records identical", n.name(), v.reran.join(", "));
+        }
+        match v.verified {
+            Verified::Claims(c) => sections.push(claims::Section {
+                name: n.name().to_owned(),
+                claims: Ok(c),
+            }),
+            Verified::Broken(why) => {
+                broken.push(format!("{}: {why}", n.name()));
+                sections.push(claims::Section {
+                    name: n.name().to_owned(),
+                    claims: Err(claims::ClaimsError::Broken(why)),
+                });
+            }
+        }
+    }
+    for t in TUNES
+        .iter()
+        .filter(|t| only.is_empty() || only.iter().any(|o| o == t.name()))
+    {
+        match t.verify(dir, &opts) {
+            crate::tune::TuneVerified::Absent => {}
+            crate::tune::TuneVerified::Ok { batches, trials, reran } => eprintln!(
+                "{} tune: {batches} batches, {trials} trials verified, each batch re-planned, trials.csv re-derived{}",
+                t.name(),
+                if reran.is_empty() {
+                    String::new()
+                } else {
+                    format!("; reran {}: records identical", reran.join(", "))
+                }
+            ),
+            crate::tune::TuneVerified::Broken(why) => broken.push(format!("{} tune: {why}", t.name())),
+        }
+    }
+    print!("{}", claims::text_table(&sections));
+    if let Some(report) = report {
+        if !broken.is_empty() {
+            eprintln!(
+                "error: {} not updated: results are missing or broken:\n  {}",
+                report.display(),
+                broken.join("\n  ")
+            );
+            return ExitCode::from(3);
+        }
+        match claims::update_report(report, &claims::markdown(&sections)) {
+            Ok(changed) => eprintln!(
+                "{}: claims table {}",
+                report.display(),
+                if changed { "regenerated" } else { "already up to date" }
+            ),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    if !broken.is_empty() {
+        eprintln!("verify: results missing or broken:\n  {}", broken.join("\n  "));
+        return ExitCode::from(3);
+    }
+    let fails: usize = sections.iter().filter(|s| !s.passes()).count();
+    if fails > 0 {
+        eprintln!(
+            "verify: {fails} of {} reproductions have failing or uninformative claims",
+            sections.len()
+        );
+        ExitCode::FAILURE
+    } else {
+        eprintln!("verify: every claim passes");
+        ExitCode::SUCCESS
     }
 }
 

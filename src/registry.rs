@@ -6,7 +6,7 @@ use crate::reproductions::handstand::HandstandReproduction;
 use crate::reproductions::reachable::ReachableReproduction;
 use crate::reproductions::snake::SnakeReproduction;
 use crate::reproductions::study::StudyReproduction;
-use crate::tune::handstand::Handstand;
+use crate::tune::handstand::HandstandFamily;
 use crate::tune::toy::Toy;
 use crate::tune::{TuneEntry, Tuned};
 use qdsega_runset::{Entry, Registered};
@@ -26,7 +26,7 @@ pub fn find(name: &str) -> Option<&'static dyn Entry> {
 }
 
 /// Every family `qdsega tune` can search, in the order `--help` and `verify` list them.
-pub static TUNES: [&dyn TuneEntry; 2] = [&Tuned::<Handstand>::new(), &Tuned::<Toy>::new()];
+pub static TUNES: [&dyn TuneEntry; 2] = [&Tuned::<HandstandFamily>::new(), &Tuned::<Toy>::new()];
 
 /// The tune family called `name`.
 pub fn find_tune(name: &str) -> Option<&'static dyn TuneEntry> {

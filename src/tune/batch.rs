@@ -3,7 +3,7 @@
 //! Its effective config ([`BatchConfig`], what `run.ron` records) holds the tune's name, the
 //! batch's index, the whole space and the batch's trials, so the run set follows from it
 //! alone (for `--resume`, `--shard`, `merge` and `verify`): for each trial in order, one run
-//! of the family's run kind per seed its rung adds ([`Space::new_seeds`]), on the trial's
+//! of the family's run kind per seed its rung adds ([`SearchSpace::new_seeds`]), on the trial's
 //! config (the base with its values). The writers judge every run by the space's objective
 //! and write `runs.csv` (`trial`, `rung`, `seed`, one 0/1 column per claim, `measure`) and a
 //! `claims.csv` with no claim: a batch measures, it judges nothing.
@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::space::Space;
+use super::space::SearchSpace;
 use super::trials::{BatchTrial, RunRow};
 use super::{objective, Family, Objective};
 use qdsega::config::{RangeError, Validate};
@@ -31,7 +31,7 @@ pub struct BatchConfig {
     /// The batch's index.
     pub batch: usize,
     /// The space.
-    pub space: Space,
+    pub space: SearchSpace,
     /// The trials, by id.
     pub trials: Vec<BatchTrial>,
 }

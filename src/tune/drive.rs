@@ -15,7 +15,7 @@
 use std::path::{Path, PathBuf};
 
 use super::batch::{self, BatchConfig, BatchPlan};
-use super::space::Space;
+use super::space::SearchSpace;
 use super::trials::State;
 use super::{objective, Family};
 use qdsega_runset::config::config_text;
@@ -120,7 +120,7 @@ pub fn batch_rows(bdir: &Path, m: &Manifest, claims: &[&str]) -> Result<Vec<supe
 }
 
 /// The config of batch `b` planned from `state`, or `None` when the tune is done.
-pub fn plan_config<F: Family>(state: &State, space: &Space) -> Result<Option<BatchConfig>, ReproError> {
+pub fn plan_config<F: Family>(state: &State, space: &SearchSpace) -> Result<Option<BatchConfig>, ReproError> {
     Ok(state.next_batch()?.map(|trials| BatchConfig {
         tune: F::NAME.to_owned(),
         batch: state.batches,
@@ -131,7 +131,7 @@ pub fn plan_config<F: Family>(state: &State, space: &Space) -> Result<Option<Bat
 
 /// Runs or continues the tune `opts` says (module docs).
 pub fn tune<F: Family>(opts: &TuneOptions) -> Result<TuneOutcome, ReproError> {
-    let space = Space::load::<F>(&opts.space)?;
+    let space = SearchSpace::load::<F>(&opts.space)?;
     let claims = objective::<F>(&space.objective)?.claims;
     qdsega_runset::check_out_dir(&opts.out)?;
     let dir = opts.out.join(F::NAME).join(TUNE_DIR);

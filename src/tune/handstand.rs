@@ -15,9 +15,9 @@ use crate::runs::arm::ArmRun;
 use qdsega_runset::Shared;
 
 /// The handstand family (module docs).
-pub struct Handstand;
+pub struct HandstandFamily;
 
-impl Family for Handstand {
+impl Family for HandstandFamily {
     const NAME: &'static str = "handstand";
     const ABOUT: &'static str =
         "The handstand arm on the shipped config; its objectives are registered by a study (none yet).";
@@ -40,7 +40,7 @@ impl Family for Handstand {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tune::space::{Kind, Parameter, Space};
+    use crate::tune::space::{Kind, Parameter, SearchSpace};
     use qdsega_runset::config::SeedRange;
     use qdsega_runset::ronmerge;
 
@@ -50,7 +50,7 @@ mod tests {
         // field alone; one run is an ArmRun of that config's setup and reference on the
         // seed, not checkpointed; the development seeds end where the study's held-out
         // seeds begin; no objective is registered. Nothing is run.
-        let space = Space {
+        let space = SearchSpace {
             objective: "none".into(),
             base: "()".into(),
             seed: 1,
@@ -66,7 +66,7 @@ mod tests {
                 why: "a test".into(),
             }],
         };
-        let base = space.base_text::<Handstand>("base").unwrap();
+        let base = space.base_text::<HandstandFamily>("base").unwrap();
         let shipped: HandstandConfig = qdsega_runset::config::parse("shipped", DEFAULT_CONFIG).unwrap();
         assert_eq!(base, qdsega_runset::config::config_text(&shipped));
         assert_eq!(
@@ -74,15 +74,15 @@ mod tests {
             Some("100")
         );
         let cfg = space
-            .trial_config::<Handstand>(&base, &["40".into()], "trial 0")
+            .trial_config::<HandstandFamily>(&base, &["40".into()], "trial 0")
             .unwrap();
         let mut expected = shipped.clone();
         expected.qdsega.ga.population = 40;
         assert_eq!(cfg, expected);
-        let run = Handstand::run(&Shared::new(cfg.clone()), 123);
+        let run = HandstandFamily::run(&Shared::new(cfg.clone()), 123);
         assert_eq!(*run.setup, *cfg.setup());
         assert_eq!((run.reference, run.seed, run.checkpointed), (cfg.reference, 123, false));
-        assert_eq!(Handstand::DEV_SEEDS, 100..1000);
-        assert!(Handstand::OBJECTIVES.is_empty());
+        assert_eq!(HandstandFamily::DEV_SEEDS, 100..1000);
+        assert!(HandstandFamily::OBJECTIVES.is_empty());
     }
 }

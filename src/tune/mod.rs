@@ -3,7 +3,7 @@
 //!
 //! A *family* ([`Family`]) is what NAME names: a config type with its built-in base, the
 //! run kind of one (config, seed), the development seeds every tune of it stays within, and
-//! the objectives ([`Objective`]) its trials may be judged by. A *space* ([`space::Space`])
+//! the objectives ([`Objective`]) its trials may be judged by. A *space* ([`space::SearchSpace`])
 //! is what FILE states: the parameters, the base, the sampler's seed, the budget, the batch
 //! size and the rungs. The tune asks the sampler ([`sampler`], TPE) for a batch of trials,
 //! runs every new trial on the first rung's seeds and every promoted trial on its next

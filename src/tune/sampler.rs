@@ -22,7 +22,7 @@
 use rand::Rng as _;
 use tpe::{categorical_range, histogram_estimator, parzen_estimator, range, TpeOptimizer};
 
-use super::space::Space;
+use super::space::SearchSpace;
 use qdsega_runset::ReproError;
 
 /// Our stream as rand 0.10's generator (for `tpe`).
@@ -59,7 +59,7 @@ pub struct Sampler {
 
 impl Sampler {
     /// A sampler told nothing yet.
-    pub fn new(space: &Space) -> Result<Self, ReproError> {
+    pub fn new(space: &SearchSpace) -> Result<Self, ReproError> {
         let mut optimizers = Vec::new();
         let mut intervals = Vec::new();
         for p in &space.parameters {
@@ -117,13 +117,13 @@ mod tests {
     use crate::tune::space::{Kind, Parameter};
     use qdsega_runset::config::SeedRange;
 
-    fn space(random_trials: usize) -> Space {
+    fn space(random_trials: usize) -> SearchSpace {
         let p = |name: &str, kind| Parameter {
             name: name.into(),
             kind,
             why: "a test".into(),
         };
-        Space {
+        SearchSpace {
             objective: "o".into(),
             base: "()".into(),
             seed: 5,

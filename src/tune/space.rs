@@ -22,7 +22,7 @@ use qdsega_runset::ronmerge;
 /// A search space (module docs).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Space {
+pub struct SearchSpace {
     /// The objective the trials are judged by: one of the family's.
     pub objective: String,
     /// A partial config (RON text) merged onto the family's built-in base: the config every
@@ -160,7 +160,7 @@ impl Validate for Kind {
     }
 }
 
-impl Validate for Space {
+impl Validate for SearchSpace {
     fn validate(&self) -> Result<(), RangeError> {
         use qdsega::config::{at_least, require};
         at_least("trials", self.trials, 1)?;
@@ -273,7 +273,7 @@ fn at_line(path: &str, line: usize, error: RangeError) -> ConfigError {
     }
 }
 
-impl Space {
+impl SearchSpace {
     /// The seeds of rung `r`: the first `rungs[r]` of `seeds`.
     pub fn rung_seeds(&self, r: usize) -> std::ops::Range<u64> {
         self.seeds.first..self.seeds.first + self.rungs[r] as u64
@@ -301,7 +301,7 @@ impl Space {
         Ok(runset_config::config_text(&cfg))
     }
 
-    /// The config of a trial: `base` (from [`Space::base_text`]) with `values` set at the
+    /// The config of a trial: `base` (from [`SearchSpace::base_text`]) with `values` set at the
     /// parameters' fields, parsed and validated (`label` names it in errors).
     pub fn trial_config<F: Family>(
         &self,
@@ -325,16 +325,16 @@ impl Space {
     /// objective's name, the base (its errors at the file's lines), every parameter naming
     /// a field of the base whose extreme values give a valid config, and the seeds within
     /// the family's development seeds. Every error names the file, the line and the field.
-    pub fn load<F: Family>(path: &Path) -> Result<Space, ConfigError> {
+    pub fn load<F: Family>(path: &Path) -> Result<SearchSpace, ConfigError> {
         let text = qdsega::io::read_text(path)?;
         Self::parse::<F>(&path.display().to_string(), &text)
     }
 
-    /// [`Space::load`] of the text `text` of file `path`.
-    pub fn parse<F: Family>(path: &str, text: &str) -> Result<Space, ConfigError> {
+    /// [`SearchSpace::load`] of the text `text` of file `path`.
+    pub fn parse<F: Family>(path: &str, text: &str) -> Result<SearchSpace, ConfigError> {
         // A parameter's range error at that parameter's line (the field's leaf, `name` or
         // `kind`, is on every parameter's).
-        let space: Space = runset_config::parse(path, text).map_err(|e| match e {
+        let space: SearchSpace = runset_config::parse(path, text).map_err(|e| match e {
             ConfigError::Range { path, line, error } => {
                 let line = parameter_index(&error.field).map_or(line, |i| parameter_line(text, i));
                 ConfigError::Range { path, line, error }
@@ -345,7 +345,7 @@ impl Space {
         Ok(space)
     }
 
-    /// The checks of [`Space::load`] that need the family (`text`, the file's text, gives the
+    /// The checks of [`SearchSpace::load`] that need the family (`text`, the file's text, gives the
     /// lines of errors; a recorded space has none).
     pub fn check<F: Family>(&self, path: &str, text: &str) -> Result<(), ConfigError> {
         let here = |field: &str| line_of_field(text, field);

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use super::halving::{self, Standing};
 use super::sampler::Sampler;
-use super::space::Space;
+use super::space::SearchSpace;
 use qdsega_runset::ReproError;
 
 /// One trial of a batch: a new one at rung 0, or a promoted one at its next rung.
@@ -83,7 +83,7 @@ pub struct Trial {
 /// The state of a tune (module docs).
 pub struct State {
     /// The space.
-    pub space: Space,
+    pub space: SearchSpace,
     /// The objective's claims.
     pub claims: Vec<String>,
     /// Every trial asked, by id.
@@ -96,7 +96,7 @@ pub struct State {
 
 impl State {
     /// A tune with no batch yet.
-    pub fn new(space: Space, claims: &[&str]) -> Self {
+    pub fn new(space: SearchSpace, claims: &[&str]) -> Self {
         Self {
             space,
             claims: claims.iter().map(|c| (*c).to_owned()).collect(),

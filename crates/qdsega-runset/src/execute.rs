@@ -15,7 +15,7 @@ use super::manifest::{
     SHARD_MANIFEST, WORK,
 };
 use super::options::{first_missing, remove_empty_up_to, ExecuteOptions};
-use super::plan::{order, Plan, RecordError, Records};
+use super::plan::{order, Group, Plan, RecordError, Records};
 use super::sink::{remove_previous_outputs, Sink};
 use crate::claims::Claim;
 use crate::ronfields::differing_fields;
@@ -97,43 +97,8 @@ fn execute_in(
         config: config.to_owned(),
     };
 
-    if exec.resume {
-        let wp = work.join("plan.ron");
-        if wp.exists() {
-            let theirs: WorkPlan = read_ron(&wp)?;
-            if (&theirs.reproduction, &theirs.config_sha256, theirs.runs)
-                != (&work_plan.reproduction, &hash, runs.len())
-            {
-                return Err(RunError::ConfigMismatch {
-                    dir: work,
-                    theirs: theirs.config_sha256,
-                    ours: hash,
-                    fields: differing_fields(&theirs.config, config).unwrap_or_default(),
-                }
-                .into());
-            }
-        } else if exec.shard.is_some() && dir.join(MANIFEST).exists() {
-            // A shard beside finished results would mix them with its work and shard.ron.
-            return Err(RunError::ShardOverFinished { dir: dir.clone() }.into());
-        } else if dir.join(MANIFEST).exists() {
-            let m: Manifest = read_ron(&dir.join(MANIFEST))?;
-            if m.config_sha256 != hash {
-                return Err(RunError::ConfigMismatch {
-                    dir: dir.clone(),
-                    theirs: m.config_sha256,
-                    ours: hash,
-                    fields: differing_fields(&m.config, config).unwrap_or_default(),
-                }
-                .into());
-            }
-            return Ok(Outcome::AlreadyFinished(crate::claims::read(&dir.join("claims.csv"))?));
-        }
-    } else {
-        // A fresh start: nothing of an earlier run may survive into this one.
-        remove_previous_outputs(&dir)?;
-        if work.exists() {
-            std::fs::remove_dir_all(&work).map_err(io_error(&work))?;
-        }
+    if let Some(finished) = prepare_work(&dir, &work, &work_plan, config, exec)? {
+        return Ok(finished);
     }
     write_atomic(&work.join("plan.ron"), ron_text(&work_plan)?.as_bytes())?;
 
@@ -154,31 +119,7 @@ fn execute_in(
             mine.len()
         );
     }
-    let progress = bar(todo.len(), name, exec.quiet);
-    todo.par_iter().try_for_each(|&i| -> Result<(), ReproError> {
-        let (g, k) = runs[i];
-        let cp = checkpoint_path(&dir, i);
-        let t = Instant::now();
-        g.run_and_store(k, &cp, &work, &hash)?;
-        // The figure run's own wall time (the runs beside it share the cores).
-        if g.checkpointed(k) && !exec.quiet {
-            let line = format!("{name}: {} in {:.2} s", g.label(k), t.elapsed().as_secs_f64());
-            match &progress {
-                Some(b) => b.println(line),
-                None => eprintln!("{line}"),
-            }
-        }
-        if cp.exists() {
-            std::fs::remove_file(&cp).map_err(io_error(&cp))?;
-        }
-        if let Some(b) = &progress {
-            b.inc(1);
-        }
-        Ok(())
-    })?;
-    if let Some(b) = progress {
-        b.finish_and_clear();
-    }
+    run_all(name, &runs, &todo, &dir, &work, &hash, exec)?;
 
     if let Some((k, n)) = exec.shard {
         let mut records = Vec::new();
@@ -212,6 +153,98 @@ fn execute_in(
     let claims = finish(name, config, plan, &records, &dir, runs.len(), started, None)?;
     std::fs::remove_dir_all(&work).map_err(io_error(&work))?;
     Ok(Outcome::Finished(claims))
+}
+
+/// Checks `dir` against an earlier run (a resume continues only the same config; a fresh
+/// start removes what an earlier run left): `Some` when the run set has finished already.
+fn prepare_work(
+    dir: &Path,
+    work: &Path,
+    work_plan: &WorkPlan,
+    config: &str,
+    exec: &ExecuteOptions,
+) -> Result<Option<Outcome>, ReproError> {
+    if exec.resume {
+        let wp = work.join("plan.ron");
+        if wp.exists() {
+            let theirs: WorkPlan = read_ron(&wp)?;
+            if (&theirs.reproduction, &theirs.config_sha256, theirs.runs)
+                != (&work_plan.reproduction, &work_plan.config_sha256, work_plan.runs)
+            {
+                return Err(RunError::ConfigMismatch {
+                    dir: work.to_path_buf(),
+                    theirs: theirs.config_sha256.clone(),
+                    ours: work_plan.config_sha256.clone(),
+                    fields: differing_fields(&theirs.config, config).unwrap_or_default(),
+                }
+                .into());
+            }
+        } else if exec.shard.is_some() && dir.join(MANIFEST).exists() {
+            // A shard beside finished results would mix them with its work and shard.ron.
+            return Err(RunError::ShardOverFinished { dir: dir.to_path_buf() }.into());
+        } else if dir.join(MANIFEST).exists() {
+            let m: Manifest = read_ron(&dir.join(MANIFEST))?;
+            if m.config_sha256 != work_plan.config_sha256 {
+                return Err(RunError::ConfigMismatch {
+                    dir: dir.to_path_buf(),
+                    theirs: m.config_sha256,
+                    ours: work_plan.config_sha256.clone(),
+                    fields: differing_fields(&m.config, config).unwrap_or_default(),
+                }
+                .into());
+            }
+            return Ok(Some(Outcome::AlreadyFinished(crate::claims::read(
+                &dir.join("claims.csv"),
+            )?)));
+        }
+    } else {
+        // A fresh start: nothing of an earlier run may survive into this one.
+        remove_previous_outputs(dir)?;
+        if work.exists() {
+            std::fs::remove_dir_all(work).map_err(io_error(work))?;
+        }
+    }
+    Ok(None)
+}
+
+/// Runs `todo` (indices into `runs`) on the thread pool, each stored in `work` as it
+/// finishes, with a progress bar unless quiet.
+fn run_all(
+    name: &str,
+    runs: &[(&dyn Group, usize)],
+    todo: &[usize],
+    dir: &Path,
+    work: &Path,
+    hash: &str,
+    exec: &ExecuteOptions,
+) -> Result<(), ReproError> {
+    let progress = bar(todo.len(), name, exec.quiet);
+    todo.par_iter().try_for_each(|&i| -> Result<(), ReproError> {
+        let (g, k) = runs[i];
+        let cp = checkpoint_path(dir, i);
+        let t = Instant::now();
+        g.run_and_store(k, &cp, work, hash)?;
+        // The figure run's own wall time (the runs beside it share the cores).
+        if g.checkpointed(k) && !exec.quiet {
+            let line = format!("{name}: {} in {:.2} s", g.label(k), t.elapsed().as_secs_f64());
+            match &progress {
+                Some(b) => b.println(line),
+                None => eprintln!("{line}"),
+            }
+        }
+        if cp.exists() {
+            std::fs::remove_file(&cp).map_err(io_error(&cp))?;
+        }
+        if let Some(b) = &progress {
+            b.inc(1);
+        }
+        Ok(())
+    })?;
+    if let Some(b) = progress {
+        b.finish_and_clear();
+    }
+
+    Ok(())
 }
 
 /// Where and when this process ran shard `k` of `n`, started at `started`, until now.

@@ -32,7 +32,7 @@ pub(crate) enum Node {
 /// A merge that could not be done (malformed text).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("cannot merge config text: {what} at byte {at}")]
-pub struct MergeError {
+pub struct RonMergeError {
     /// What is wrong.
     pub what: String,
     /// Where: the byte offset in the text that holds it.
@@ -54,8 +54,8 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn err<T>(&self, what: &str) -> Result<T, MergeError> {
-        Err(MergeError {
+    fn err<T>(&self, what: &str) -> Result<T, RonMergeError> {
+        Err(RonMergeError {
             what: what.to_owned(),
             at: self.i,
             over: false,
@@ -67,7 +67,7 @@ impl<'a> Parser<'a> {
     }
 
     /// Skips whitespace and comments.
-    fn ws(&mut self) -> Result<(), MergeError> {
+    fn ws(&mut self) -> Result<(), RonMergeError> {
         loop {
             match (self.peek(), self.s.get(self.i + 1).copied()) {
                 (Some(c), _) if c.is_ascii_whitespace() => self.i += 1,
@@ -119,7 +119,7 @@ impl<'a> Parser<'a> {
     }
 
     /// Copies one string or char literal to `out`.
-    fn literal(&mut self, out: &mut String) -> Result<(), MergeError> {
+    fn literal(&mut self, out: &mut String) -> Result<(), RonMergeError> {
         let start = self.i;
         match self.peek() {
             Some(b'r') => {
@@ -164,7 +164,7 @@ impl<'a> Parser<'a> {
             _ => return self.err("expected a literal"),
         }
         out.push_str(
-            std::str::from_utf8(&self.s[start..self.i.min(self.s.len())]).map_err(|e| MergeError {
+            std::str::from_utf8(&self.s[start..self.i.min(self.s.len())]).map_err(|e| RonMergeError {
                 what: e.to_string(),
                 at: self.i,
                 over: false,
@@ -174,7 +174,7 @@ impl<'a> Parser<'a> {
     }
 
     /// One value.
-    fn value(&mut self) -> Result<Node, MergeError> {
+    fn value(&mut self) -> Result<Node, RonMergeError> {
         self.ws()?;
         let id = self.ident_len();
         let name = if id > 0 && !(self.peek() == Some(b'r') && matches!(self.s.get(self.i + 1), Some(b'"' | b'#'))) {
@@ -200,7 +200,7 @@ impl<'a> Parser<'a> {
 
     /// At `(`: parses `( ident: value, … )` if the parenthesis holds named fields (or is
     /// empty); otherwise leaves the cursor at `(` and returns `None`.
-    fn try_struct(&mut self) -> Result<Option<Vec<(String, Node)>>, MergeError> {
+    fn try_struct(&mut self) -> Result<Option<Vec<(String, Node)>>, RonMergeError> {
         let open = self.i;
         self.i += 1;
         self.ws()?;
@@ -247,7 +247,7 @@ impl<'a> Parser<'a> {
     }
 
     /// Copies text up to the next `,` or closing bracket at depth 0, comments dropped.
-    fn text_until_delimiter(&mut self, out: &mut String) -> Result<(), MergeError> {
+    fn text_until_delimiter(&mut self, out: &mut String) -> Result<(), RonMergeError> {
         let mut depth = 0usize;
         loop {
             let before = self.i;
@@ -275,7 +275,7 @@ impl<'a> Parser<'a> {
                 Some(b'r') if matches!(self.s.get(self.i + 1), Some(b'"' | b'#')) => self.literal(out)?,
                 Some(_) => {
                     // One UTF-8 character.
-                    let rest = std::str::from_utf8(&self.s[self.i..]).map_err(|e| MergeError {
+                    let rest = std::str::from_utf8(&self.s[self.i..]).map_err(|e| RonMergeError {
                         what: e.to_string(),
                         at: self.i,
                         over: false,
@@ -290,7 +290,7 @@ impl<'a> Parser<'a> {
 }
 
 /// The value `text` holds.
-pub(crate) fn parse(text: &str) -> Result<Node, MergeError> {
+pub(crate) fn parse(text: &str) -> Result<Node, RonMergeError> {
     let mut p = Parser::new(text);
     let v = p.value()?;
     p.ws()?;
@@ -346,8 +346,8 @@ pub(crate) fn render(n: &Node, out: &mut String) {
 }
 
 /// `over` merged onto `base` (module docs), as RON text.
-pub fn merge(base: &str, over: &str) -> Result<String, MergeError> {
-    let over = parse(over).map_err(|e| MergeError { over: true, ..e })?;
+pub fn merge(base: &str, over: &str) -> Result<String, RonMergeError> {
+    let over = parse(over).map_err(|e| RonMergeError { over: true, ..e })?;
     let merged = merge_nodes(parse(base)?, over);
     let mut out = String::new();
     render(&merged, &mut out);
@@ -369,7 +369,7 @@ pub fn nest(path: &str, value: &str) -> String {
 /// The value (RON text, as [`merge`] renders it) of the dotted field `path` of the config
 /// `text`, or `None` when `path` names no field of it. A struct variant's fields are fields
 /// (`selection.size` of `Tournament(size: 2)`), as [`merge`] reaches them.
-pub fn field(text: &str, path: &str) -> Result<Option<String>, MergeError> {
+pub fn field(text: &str, path: &str) -> Result<Option<String>, RonMergeError> {
     let mut node = parse(text)?;
     for p in path.split('.') {
         let Node::Struct { fields, .. } = node else {

@@ -263,57 +263,23 @@ fn check<P: Plan>(
     provenance: &mut Option<Provenance>,
     notes: &mut Vec<String>,
 ) -> Result<(Vec<Claim>, Vec<String>), String> {
-    let broken = |m: String| -> Result<(Vec<Claim>, Vec<String>), String> { Err(m) };
     let mp = dir.join(MANIFEST);
-    if !mp.exists() {
-        return broken(if dir.join(WORK).exists() || dir.join(SHARD_MANIFEST).exists() {
-            format!(
-                "{}: incomplete run (no manifest; a run or shard did not finish)",
-                dir.display()
-            )
-        } else {
-            format!("{}: no results (missing {MANIFEST})", dir.display())
-        });
-    }
-    let m: Manifest = match read_ron(&mp) {
-        Ok(m) => m,
-        Err(e) => return broken(format!("corrupt manifest: {e}")),
-    };
+    let m = read_manifest(dir, &mp)?;
     let p = Provenance::of(&m);
     notes.extend(p.note());
     *provenance = Some(p.clone());
     if let Some(commits) = p.mixed_commits() {
-        return broken(format!(
+        return Err(format!(
             "{}: its shards ran on different commits ({commits}); the shards of one run set must run one build: run them again from one commit and merge them",
             mp.display()
         ));
     }
-    if sha256_hex(m.config.as_bytes()) != m.config_sha256 {
-        return broken(format!("{}: the config was changed after the run", mp.display()));
-    }
-    for (name, sha) in &m.files {
-        match std::fs::read(dir.join(name)) {
-            Ok(bytes) if &sha256_hex(&bytes) == sha => {}
-            Ok(_) => {
-                return broken(format!(
-                    "{}: changed after the run (hash differs)",
-                    dir.join(name).display()
-                ))
-            }
-            Err(_) => return broken(format!("{}: missing", dir.join(name).display())),
-        }
-    }
-    let plan = match plan_of(&m.config) {
-        Ok(p) => p,
-        Err(e) => return broken(format!("{}: the manifest's config does not load: {e}", mp.display())),
-    };
-    let order = match order(&plan) {
-        Ok(r) => r,
-        Err(e) => return broken(format!("{}: {e}", mp.display())),
-    };
+    check_hashes(dir, &mp, &m)?;
+    let plan = plan_of(&m.config).map_err(|e| format!("{}: the manifest's config does not load: {e}", mp.display()))?;
+    let order = order(&plan).map_err(|e| format!("{}: {e}", mp.display()))?;
     let runs = order.len();
     if m.reproduction != name || m.runs != runs {
-        return broken(format!(
+        return Err(format!(
             "{}: the manifest does not describe this reproduction's run set (its name or number of runs differ)",
             mp.display()
         ));
@@ -326,12 +292,60 @@ fn check<P: Plan>(
             unlisted.join(", ")
         ));
     }
-    let written = match crate::claims::read(&dir.join("claims.csv")) {
-        Ok(c) => c,
-        Err(e) => return broken(e.to_string()),
-    };
-    let claims = match plan.rejudge(dir) {
-        Ok(rejudged) if rejudged == written => rejudged,
+    let claims = rejudged_claims(dir, &plan)?;
+    let lines = read_records(dir, &mp, &m, runs)?;
+    check_outputs(dir, &mp, &m, &plan, &lines)?;
+    if p.dirty() && !opts.allow_dirty {
+        return Err(format!(
+            "{}: made by a dirty build ({}): no commit holds the code that made these results; regenerate them from a clean checkout, or give --allow-dirty to check them anyway",
+            mp.display(),
+            p.made.describe()
+        ));
+    }
+    let labels = rerun_runs(dir, &order, &lines, opts)?;
+    Ok((claims, labels))
+}
+
+/// The manifest `mp` of `dir`, or why there is none to check.
+fn read_manifest(dir: &Path, mp: &Path) -> Result<Manifest, String> {
+    if !mp.exists() {
+        return Err(if dir.join(WORK).exists() || dir.join(SHARD_MANIFEST).exists() {
+            format!(
+                "{}: incomplete run (no manifest; a run or shard did not finish)",
+                dir.display()
+            )
+        } else {
+            format!("{}: no results (missing {MANIFEST})", dir.display())
+        });
+    }
+    read_ron(mp).map_err(|e| format!("corrupt manifest: {e}"))
+}
+
+/// Every file the manifest lists has the hash it records, and so has its config.
+fn check_hashes(dir: &Path, mp: &Path, m: &Manifest) -> Result<(), String> {
+    if sha256_hex(m.config.as_bytes()) != m.config_sha256 {
+        return Err(format!("{}: the config was changed after the run", mp.display()));
+    }
+    for (name, sha) in &m.files {
+        match std::fs::read(dir.join(name)) {
+            Ok(bytes) if &sha256_hex(&bytes) == sha => {}
+            Ok(_) => {
+                return Err(format!(
+                    "{}: changed after the run (hash differs)",
+                    dir.join(name).display()
+                ))
+            }
+            Err(_) => return Err(format!("{}: missing", dir.join(name).display())),
+        }
+    }
+    Ok(())
+}
+
+/// The claims re-judged from the records, if `claims.csv` holds exactly them.
+fn rejudged_claims<P: Plan>(dir: &Path, plan: &P) -> Result<Vec<Claim>, String> {
+    let written = crate::claims::read(&dir.join("claims.csv")).map_err(|e| e.to_string())?;
+    match plan.rejudge(dir) {
+        Ok(rejudged) if rejudged == written => Ok(rejudged),
         Ok(rejudged) => {
             let diff = rejudged
                 .iter()
@@ -344,55 +358,58 @@ fn check<P: Plan>(
                     )
                 })
                 .unwrap_or_else(|| format!("{} claims re-judged, {} in claims.csv", rejudged.len(), written.len()));
-            return broken(format!(
+            Err(format!(
                 "{}: claims.csv does not follow from the records: {diff}",
                 dir.display()
-            ));
+            ))
         }
-        Err(e) => return broken(format!("{}: cannot re-judge: {e}", dir.display())),
-    };
+        Err(e) => Err(format!("{}: cannot re-judge: {e}", dir.display())),
+    }
+}
 
-    // Every output re-derived from the records file.
+/// The record lines of `dir`'s records file, one per run of the run set.
+fn read_records(dir: &Path, mp: &Path, m: &Manifest, runs: usize) -> Result<Vec<String>, String> {
     let rp = dir.join(RECORDS);
     if !m.files.iter().any(|f| f.0 == RECORDS) {
-        return broken(format!(
+        return Err(format!(
             "{}: the manifest lists no {RECORDS}, so no output can be re-derived (results written before records were kept: regenerate them)",
             mp.display()
         ));
     }
-    let text = match std::fs::read(&rp) {
-        Ok(bytes) => match gunzip(&bytes, &rp) {
-            Ok(t) => t,
-            Err(e) => return broken(e.to_string()),
-        },
-        Err(e) => return broken(format!("{}: {e}", rp.display())),
-    };
+    let bytes = std::fs::read(&rp).map_err(|e| format!("{}: {e}", rp.display()))?;
+    let text = gunzip(&bytes, &rp).map_err(|e| e.to_string())?;
     let mut lines = text.lines();
     if lines.next() != Some(RECORDS_HEADER) {
-        return broken(format!("{}: line 1: not a records file (wrong header)", rp.display()));
+        return Err(format!("{}: line 1: not a records file (wrong header)", rp.display()));
     }
     let lines: Vec<String> = lines.map(str::to_owned).collect();
     if lines.len() != runs {
-        return broken(format!(
+        return Err(format!(
             "{}: {} records for a run set of {runs} runs",
             rp.display(),
             lines.len()
         ));
     }
-    let records = Records::from_lines(lines.clone());
+    Ok(lines)
+}
+
+/// Every output re-derived from the records and compared byte for byte with its file; the
+/// writers write exactly the files the manifest lists.
+fn check_outputs<P: Plan>(dir: &Path, mp: &Path, m: &Manifest, plan: &P, lines: &[String]) -> Result<(), String> {
+    let records = Records::from_lines(lines.to_vec());
     let mut sink = Sink::in_memory(dir);
-    let derived = records_text(&plan, &records)
+    let derived = records_text(plan, &records)
         .and_then(|t| gzip(&t))
         .and_then(|z| sink.bytes(RECORDS, &z))
         .and_then(|()| plan.write(&records, &mut sink));
     if let Err(e) = derived {
-        return broken(format!(
+        return Err(format!(
             "{}: the outputs cannot be re-derived from the records: {e}",
             dir.display()
         ));
     }
     if let Some((file, _)) = sink.contents().find(|(n, _)| !m.files.iter().any(|f| f.0 == *n)) {
-        return broken(format!(
+        return Err(format!(
             "{}: the manifest does not describe this reproduction's outputs: the writers write {}, which it does not list",
             mp.display(),
             dir.join(file).display()
@@ -402,26 +419,28 @@ fn check<P: Plan>(
         let path = dir.join(file);
         let on_disk = std::fs::read(&path).unwrap_or_default();
         if on_disk != bytes {
-            return broken(output_difference(&path, &on_disk, bytes));
+            return Err(output_difference(&path, &on_disk, bytes));
         }
     }
     if let Some((file, _)) = m.files.iter().find(|f| !sink.contents().any(|(n, _)| n == f.0)) {
-        return broken(format!(
+        return Err(format!(
             "{}: listed in the manifest, but the writers do not write it",
             dir.join(file).display()
         ));
     }
+    Ok(())
+}
 
-    if p.dirty() && !opts.allow_dirty {
-        return broken(format!(
-            "{}: made by a dirty build ({}): no commit holds the code that made these results; regenerate them from a clean checkout, or give --allow-dirty to check them anyway",
-            mp.display(),
-            p.made.describe()
-        ));
-    }
-
-    // Runs re-executed and compared with their records.
-    let picks = rerun_picks(&order, opts.rerun.count, opts.rerun.seed);
+/// The runs `opts.rerun` draws, re-executed and compared with their record lines; the
+/// labels of those that agree.
+fn rerun_runs(
+    dir: &Path,
+    order: &[(&dyn Group, usize)],
+    lines: &[String],
+    opts: &VerifyOptions,
+) -> Result<Vec<String>, String> {
+    let rp = dir.join(RECORDS);
+    let picks = rerun_picks(order, opts.rerun.count, opts.rerun.seed);
     let reran: Vec<(usize, Result<String, ReproError>)> = picks
         .par_iter()
         .map(|&i| (i, order[i].0.rerun_line(order[i].1)))
@@ -434,14 +453,14 @@ fn check<P: Plan>(
             Ok(line) if line == lines[i] => labels.push(label),
             Ok(line) => {
                 let (_, col, a, b) = first_difference(&lines[i], &line).unwrap_or_default();
-                return broken(format!(
+                return Err(format!(
                     "{}: line {}, column {col}: the file has {a}, rerunning {label} gives {b}",
                     rp.display(),
                     i + 2
                 ));
             }
-            Err(e) => return broken(format!("{label} cannot be rerun: {e}")),
+            Err(e) => return Err(format!("{label} cannot be rerun: {e}")),
         }
     }
-    Ok((claims, labels))
+    Ok(labels)
 }

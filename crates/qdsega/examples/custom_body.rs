@@ -160,7 +160,7 @@ impl Observer<PlanarArm> for Log {
 }
 
 /// What a run acquired.
-pub struct Outcome {
+pub struct ArmOutcome {
     /// One record per generation.
     pub records: Vec<GenerationRecord>,
     /// The greedy behaviour of the last generation.
@@ -168,7 +168,7 @@ pub struct Outcome {
 }
 
 /// Runs QDSEGA on the arm for `generations` generations from `seed`.
-pub fn run(generations: usize, seed: u64) -> Result<Outcome, Box<dyn Error>> {
+pub fn run(generations: usize, seed: u64) -> Result<ArmOutcome, Box<dyn Error>> {
     let params = params(generations);
     let task = ReachBox {
         gamma: params.learning.gamma,
@@ -179,7 +179,7 @@ pub fn run(generations: usize, seed: u64) -> Result<Outcome, Box<dyn Error>> {
     let mut qdsega = Qdsega::new(PlanarArm, task, params, seed)?;
     qdsega.run(&mut [&mut Log])?;
     let behaviour = qdsega.final_behaviour().ok_or("no generation ran")?;
-    Ok(Outcome {
+    Ok(ArmOutcome {
         records: qdsega.state().records.clone(),
         behaviour,
     })
@@ -213,7 +213,7 @@ options:
 
 /// What the command line asks for.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Command {
+pub enum Invocation {
     /// Print the usage text.
     Help,
     /// Run on `seed` for `generations` generations; write the behaviour to `out` (stdout
@@ -230,14 +230,14 @@ pub enum Command {
 
 /// The command of `args` (without the program's name); an unknown option, a missing or
 /// malformed value or a second output path is an error in words.
-pub fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Command, String> {
+pub fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Invocation, String> {
     let (mut seed, mut generations, mut out) = (100, 30, None);
     let mut args = args.into_iter();
     let mut options = true;
     while let Some(a) = args.next() {
         let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
         match a.as_str() {
-            "-h" | "--help" if options => return Ok(Command::Help),
+            "-h" | "--help" if options => return Ok(Invocation::Help),
             "--seed" if options => {
                 let v = value("--seed")?;
                 seed = v.parse().map_err(|e| format!("--seed {v}: {e}"))?;
@@ -252,7 +252,7 @@ pub fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Command, Str
             _ => out = Some(std::path::PathBuf::from(a)),
         }
     }
-    Ok(Command::Run { seed, generations, out })
+    Ok(Invocation::Run { seed, generations, out })
 }
 
 /// `e` and the errors beneath it, one a line (a cause its message already shows is not
@@ -272,11 +272,11 @@ pub fn error_chain(e: &dyn Error) -> String {
 
 fn main() -> ExitCode {
     let (seed, generations, out) = match parse_args(std::env::args().skip(1)) {
-        Ok(Command::Help) => {
+        Ok(Invocation::Help) => {
             print!("{USAGE}");
             return ExitCode::SUCCESS;
         }
-        Ok(Command::Run { seed, generations, out }) => (seed, generations, out),
+        Ok(Invocation::Run { seed, generations, out }) => (seed, generations, out),
         Err(e) => {
             eprintln!("error: {e}\n\n{USAGE}");
             return ExitCode::from(2);

@@ -5,7 +5,7 @@
 #[allow(dead_code)]
 mod custom_body;
 
-use custom_body::{angles, in_target, path_is_free, Outcome, PlanarArm};
+use custom_body::{angles, in_target, path_is_free, ArmOutcome, PlanarArm};
 use qdsega::engine::Body;
 
 /// Generations of the test run and its seed. Seed 100's greedy behaviour first reaches the
@@ -17,7 +17,7 @@ const SEED: u64 = 100;
 /// Why `outcome` is not an acquired behaviour that reaches the box with every move
 /// realised, checked afresh: the tip of the last state in the box, and every move's path
 /// free of collisions at a resolution ten times finer than the lower agents' (0.1°).
-fn check(outcome: &Outcome) -> Result<(), String> {
+fn check(outcome: &ArmOutcome) -> Result<(), String> {
     let b = &outcome.behaviour;
     let (initial, _) = PlanarArm.initial();
     if b.states.first() != Some(&initial) {
@@ -123,13 +123,13 @@ fn the_command_line_takes_its_options_or_says_why_not() {
     // ENG.R27: `--help` and `-h` ask for the usage text (so nothing is written to a file
     // of that name); the options and one output path parse; an unknown option, a missing
     // or malformed value and a second output path are errors naming the argument.
-    use custom_body::{parse_args, Command};
+    use custom_body::{parse_args, Invocation};
     let args = |a: &[&str]| parse_args(a.iter().map(|s| (*s).to_owned()));
-    assert_eq!(args(&["--help"]), Ok(Command::Help));
-    assert_eq!(args(&["out.csv", "-h"]), Ok(Command::Help));
+    assert_eq!(args(&["--help"]), Ok(Invocation::Help));
+    assert_eq!(args(&["out.csv", "-h"]), Ok(Invocation::Help));
     assert_eq!(
         args(&["--seed", "7", "--generations", "3", "b.csv"]),
-        Ok(Command::Run {
+        Ok(Invocation::Run {
             seed: 7,
             generations: 3,
             out: Some("b.csv".into())
@@ -137,7 +137,7 @@ fn the_command_line_takes_its_options_or_says_why_not() {
     );
     assert_eq!(
         args(&[]),
-        Ok(Command::Run {
+        Ok(Invocation::Run {
             seed: 100,
             generations: 30,
             out: None
@@ -145,7 +145,7 @@ fn the_command_line_takes_its_options_or_says_why_not() {
     );
     assert_eq!(
         args(&["--", "--help"]),
-        Ok(Command::Run {
+        Ok(Invocation::Run {
             seed: 100,
             generations: 30,
             out: Some("--help".into())
