@@ -1,16 +1,17 @@
 //! The writers only write: re-deriving a reproduction's outputs from its records simulates
-//! nothing (the robots count every simulation they run, `qdsega_robots::simulations`).
+//! nothing (the robots count every simulation they run, `qdsega_robots::work`).
 
 mod common;
 
 use common::{run, verify};
 use qdsega_runset::Verified;
 
-/// Runs `f` on a one-thread pool, so that any parallel work it starts runs on the thread
-/// whose simulations are counted; its result and the simulations it ran.
-fn simulations_of<T: Send>(f: impl FnOnce() -> T + Send) -> (T, u64) {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    pool.install(|| qdsega_robots::simulations::counted(f))
+/// Runs `f`; its result and the snake units simulated meanwhile by any thread (this file
+/// holds one test, so nothing else counts beside it).
+fn simulations_of<T>(f: impl FnOnce() -> T) -> (T, u64) {
+    let before = qdsega_robots::work::done();
+    let value = f();
+    (value, qdsega_robots::work::done().since(&before).snake_units)
 }
 
 /// A small snake run set with every kind of run and a held-out seed executed under a rule

@@ -9,9 +9,9 @@
 //! other; the crate itself depends only on the library [`qdsega`] (and Clarabel, and the
 //! `cmaes` crate for one learner).
 //!
-//! 0. **Foundation** — [`codes`] (level vectors as numbers) and [`simulations`] (a count of
-//!    the simulations run on this thread, which lets a test show that a writer simulates
-//!    nothing).
+//! 0. **Foundation** — [`codes`] (level vectors as numbers) and [`work`] (the simulation
+//!    work done, counted by kind on every thread, which lets a test show that a writer
+//!    simulates nothing).
 //! 1. **Robots** — [`handstand`] (the 10-link manipulator of §6: statics, stepping-motor
 //!    moves, its lower agents, the feasibility witness and the critical limit) and
 //!    [`snake`] (the N-link snake robot of §7: dynamics, PD lower agents under each
@@ -29,5 +29,5 @@ pub mod bodyimage;
 pub mod codes;
 pub mod crosscheck;
 pub mod handstand;
-pub mod simulations;
 pub mod snake;
+pub mod work;

@@ -180,7 +180,7 @@ pub fn simulate_gait(model: &SnakeModel, lp: &LowerAgentParams, gait: &GaitParam
         gait.duration,
         "at most 1e9 integration steps",
     )?;
-    crate::simulations::record();
+    crate::work::add(crate::work::Work::SnakeUnits, 1);
     let nj = model.n_joints();
     let g = &gait.undulation;
     let [lo, hi] = gait.joint_range;

@@ -515,7 +515,7 @@ pub fn execute_move_from(
     check_input(model, lp, state, from, to, t0)?;
     let nj = model.n_joints();
     check_slope(start, nj)?;
-    crate::simulations::record();
+    crate::work::add(crate::work::Work::SnakeUnits, 1);
     let end = lp.reference_end(start, to);
     let n_steps = lp.n_steps();
     let h = lp.step();

@@ -287,7 +287,7 @@ impl TorqueSnake {
 
     /// Integrates the held torques `self.u` over one interval from `s`.
     fn hold(&mut self, s: &mut SnakeState) -> Option<f64> {
-        crate::simulations::record();
+        crate::work::add(crate::work::Work::SnakeUnits, 1);
         let before = self.goal.distance(s);
         let n = self.params.steps_per_interval();
         let h = self.params.interval / n as f64;
