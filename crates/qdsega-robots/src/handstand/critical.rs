@@ -35,6 +35,14 @@ pub const LB_BUCKET: f64 = 1e-2;
 /// proves that none is (module docs). Needs a level step that divides 360° (absolute angles
 /// are then tracked modulo a turn); otherwise it answers `true` (no proof).
 pub fn horizontal_first_link_may_hold(arm: &Arm, limit: f64) -> bool {
+    may_hold(arm, limit, true)
+}
+
+/// [`horizontal_first_link_may_hold`]; with `unite`, the buckets of link k+1 reachable
+/// from link k's angle are united over the joint angles before they are marked (a bucket's
+/// marks depend on the bucket and link k's own torque, not on the joint angle between the
+/// links), otherwise each joint angle's buckets are marked one by one: the same sets.
+fn may_hold(arm: &Arm, limit: f64, unite: bool) -> bool {
     work::add(Work::BoundProbes, 1);
     let n = arm.n_links();
     let step = arm.params().step_deg;
@@ -81,6 +89,7 @@ pub fn horizontal_first_link_may_hold(arm: &Arm, limit: f64) -> bool {
         let t = w(n - 1) * cos[a];
         mark(set, t - eps, t + eps);
     }
+    let mut united = vec![false; nb];
     for k in (0..n - 1).rev() {
         let mut next = vec![vec![false; nb]; per_turn as usize];
         for (a, set) in next.iter_mut().enumerate() {
@@ -89,11 +98,24 @@ pub fn horizontal_first_link_may_hold(arm: &Arm, limit: f64) -> bool {
                 continue;
             }
             let own = w(k) * cos[a];
-            for &r in &rel {
-                let src = (a as i64 + r).rem_euclid(per_turn) as usize;
-                for (b, _) in sets[src].iter().enumerate().filter(|(_, &on)| on) {
+            let mut mark_from = |from: &[bool]| {
+                for (b, _) in from.iter().enumerate().filter(|(_, &on)| on) {
                     let lo = origin + b as f64 * LB_BUCKET + own;
                     mark(set, lo - eps, lo + LB_BUCKET + eps);
+                }
+            };
+            let sources = rel.iter().map(|&r| (a as i64 + r).rem_euclid(per_turn) as usize);
+            if unite {
+                united.fill(false);
+                for src in sources {
+                    for (u, &on) in united.iter_mut().zip(&sets[src]) {
+                        *u |= on;
+                    }
+                }
+                mark_from(&united);
+            } else {
+                for src in sources {
+                    mark_from(&sets[src]);
                 }
             }
         }
@@ -206,5 +228,33 @@ pub fn critical_upper_bound(arm: &Arm, limit: f64, lower: f64, max_step_deg: f64
         calls,
         upper_bound: best.map(|b| b.0),
         upper_bound_moves: best.map(|b| b.1),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::handstand::arm::ArmParams;
+
+    #[test]
+    fn united_sources_give_the_per_angle_answer() {
+        // WIT.R9: uniting link k+1's buckets over the joint angles before marking answers
+        // exactly as marking them angle by angle, on 1-10 links at limits from 0 to beyond
+        // every pose's need (the answer changes from false to true inside the range).
+        for n in 1..=10 {
+            let arm = Arm::new(&ArmParams::with_links(n));
+            let top = 0.5 * (n * n) as f64 * arm.mgl();
+            let mut answers = Vec::new();
+            for i in 0..=20 {
+                let limit = top * f64::from(i) / 20.0 * 1.05;
+                let fast = may_hold(&arm, limit, true);
+                assert_eq!(fast, may_hold(&arm, limit, false), "{n} links at {limit}");
+                answers.push(fast);
+            }
+            assert!(answers.contains(&true), "{n} links: never held");
+            if n >= 2 {
+                assert!(answers.contains(&false), "{n} links: always held");
+            }
+        }
     }
 }
