@@ -65,6 +65,8 @@
 use qdsega::config::{at_least, non_negative, positive, RangeError, Validate};
 use qdsega::math;
 
+mod fixed;
+
 /// Physical parameters of the snake (SI units).
 ///
 /// Defaults are the values used with this model in published 5-link simulations
@@ -370,6 +372,28 @@ impl SnakeModel {
         assert_eq!(s.theta_dot.len(), n, "state has the wrong number of links");
         assert_eq!(u.len(), n - 1, "torque vector must have N-1 entries");
         assert_eq!(out_theta_ddot.len(), n, "output must have N entries");
+        fn fixed_size<const N: usize>(model: &SnakeModel, s: &SnakeState, u: &[f64], out: &mut [f64]) -> [f64; 2] {
+            let (theta, theta_dot) = (s.theta.as_slice().try_into(), s.theta_dot.as_slice().try_into());
+            let (theta, theta_dot) = (theta.expect("N links"), theta_dot.expect("N links"));
+            fixed::accelerations::<N>(model, theta, theta_dot, s.p_dot, u, out.try_into().expect("N entries"))
+        }
+        fixed::with_fixed_size!(
+            n,
+            fixed_size(self, s, u, out_theta_ddot),
+            self.accelerations_slices(ws, s, u, out_theta_ddot)
+        )
+    }
+
+    /// [`Self::accelerations_in`] for any number of links, on the workspace's slices: the
+    /// reference that the fixed-size kernels repeat operation for operation.
+    fn accelerations_slices(
+        &self,
+        ws: &mut Workspace,
+        s: &SnakeState,
+        u: &[f64],
+        out_theta_ddot: &mut [f64],
+    ) -> [f64; 2] {
+        let n = self.n;
         let (l, m, j) = (self.l, self.m, self.j);
         let (ct, cn) = (self.params.c_t, self.params.c_n);
         let ml2 = m * l * l;
@@ -452,7 +476,19 @@ impl SnakeModel {
     /// On mismatched lengths, as [`Self::accelerations`].
     pub fn rk4_step_in(&self, ws: &mut Workspace, s: &mut SnakeState, u: &[f64], dt: f64) {
         let n = self.n;
-        // Temporarily take the stage buffers out so `accelerations_in` can borrow `ws`.
+        assert_eq!(ws.n, n, "workspace built for another number of links");
+        assert_eq!(s.theta.len(), n, "state has the wrong number of links");
+        assert_eq!(s.theta_dot.len(), n, "state has the wrong number of links");
+        assert_eq!(u.len(), n - 1, "torque vector must have N-1 entries");
+        use fixed::rk4_step;
+        fixed::with_fixed_size!(n, rk4_step(self, s, u, dt), self.rk4_step_slices(ws, s, u, dt))
+    }
+
+    /// [`Self::rk4_step_in`] for any number of links, on the workspace's slices (the
+    /// reference of the fixed-size kernels).
+    fn rk4_step_slices(&self, ws: &mut Workspace, s: &mut SnakeState, u: &[f64], dt: f64) {
+        let n = self.n;
+        // Temporarily take the stage buffers out so `accelerations_slices` can borrow `ws`.
         let mut stage = std::mem::replace(
             &mut ws.stage,
             SnakeState {
@@ -482,7 +518,7 @@ impl SnakeModel {
             };
             k_vel[q].copy_from_slice(&src.theta_dot);
             ws.k_pvel[q] = src.p_dot;
-            ws.k_pacc[q] = self.accelerations_in(ws, src, u, &mut k_acc[q]);
+            ws.k_pacc[q] = self.accelerations_slices(ws, src, u, &mut k_acc[q]);
         }
         let w = dt / 6.0;
         for i in 0..n {
@@ -783,6 +819,61 @@ mod tests {
         assert!(!cholesky_solve_in_place(2, &mut not_spd, &mut [1.0, 1.0]));
         let mut nan = vec![f64::NAN];
         assert!(!cholesky_solve_in_place(1, &mut nan, &mut [1.0]));
+    }
+
+    /// SN.D17 — The fixed-size kernels (2–12 links) give the slice path's bits: the
+    /// accelerations of arbitrary states and torques, and 300 RK4 steps of a driven snake
+    /// from them, compared bit for bit (a NaN state included).
+    #[test]
+    fn fixed_sizes_give_the_slice_paths_bits() {
+        use proptest::prelude::*;
+        use proptest::test_runner::{Config, TestRunner};
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let state_bits = |s: &SnakeState| [bits(&s.theta), bits(&s.theta_dot), bits(&s.p), bits(&s.p_dot)];
+        let mut runner = TestRunner::new(Config {
+            cases: 64,
+            ..Config::default()
+        });
+        let case = (
+            2usize..=13,
+            proptest::collection::vec(-4.0f64..4.0, 4 * 13 + 2),
+            0.1f64..5.0,
+        );
+        runner
+            .run(&case, |(n, x, amplitude)| {
+                let model = SnakeModel::new(&SnakeParams {
+                    n_links: n,
+                    ..SnakeParams::default()
+                })
+                .expect("valid");
+                let mut ws = model.workspace();
+                let mut s = SnakeState::at_rest(&x[..n - 1], x[n], [x[n + 1], x[n + 2]]);
+                s.theta_dot.copy_from_slice(&x[2 * n..3 * n]);
+                s.p_dot = [x[3 * n], x[3 * n + 1]];
+                let u: Vec<f64> = x[3 * n + 2..4 * n + 1].iter().map(|v| amplitude * v).collect();
+                let (mut fast, mut slow) = (vec![0.0; n], vec![0.0; n]);
+                let pf = model.accelerations_in(&mut ws, &s, &u, &mut fast);
+                let ps = model.accelerations_slices(&mut ws, &s, &u, &mut slow);
+                prop_assert_eq!(bits(&fast), bits(&slow));
+                prop_assert_eq!(bits(&pf), bits(&ps));
+                let (mut a, mut b) = (s.clone(), s);
+                for k in 0..300 {
+                    let u: Vec<f64> = u.iter().map(|v| v * math::sin(0.01 * k as f64)).collect();
+                    model.rk4_step_in(&mut ws, &mut a, &u, 1e-3);
+                    model.rk4_step_slices(&mut ws, &mut b, &u, 1e-3);
+                }
+                prop_assert_eq!(state_bits(&a), state_bits(&b));
+                Ok(())
+            })
+            .expect("same bits");
+        let model = SnakeModel::new(&SnakeParams::default()).expect("valid");
+        let mut ws = model.workspace();
+        let mut s = SnakeState::at_rest(&[0.1; 4], 0.0, [0.0; 2]);
+        s.theta_dot[1] = f64::NAN;
+        let (mut fast, mut slow) = (vec![0.0; 5], vec![0.0; 5]);
+        model.accelerations_in(&mut ws, &s, &[0.5; 4], &mut fast);
+        model.accelerations_slices(&mut ws, &s, &[0.5; 4], &mut slow);
+        assert_eq!(bits(&fast), bits(&slow));
     }
 
     /// SN.D16 — A non-finite state gives NaN accelerations, never a panic.
