@@ -49,9 +49,11 @@
 //! that they are the same bits on every platform (faer's kernels dispatch on the CPU's
 //! SIMD features, FMA among them). In the hot loop $N$ is tiny (5): faer's general blocked
 //! Cholesky-and-solve of a $5\times5$ system costs about 590 ns (measured), more than half
-//! of an evaluation, so each evaluation assembles the lower triangle of $M_\theta$ into a
-//! preallocated [`Workspace`] and factors it with the same routine (checked against faer
-//! in the unit tests): no allocation and about 0.5 µs per evaluation in all.
+//! of an evaluation, so each evaluation assembles the lower triangle of $M_\theta$ and
+//! factors it with the same routine (checked against faer in the unit tests), with no
+//! allocation: for 2–12 links in a kernel of fixed size on the stack (`fixed`, the same
+//! operations in the same order, so the same bits), for other sizes in a preallocated
+//! [`Workspace`].
 //!
 //! # Integrator
 //!
