@@ -368,22 +368,23 @@ impl SnakeModel {
         u: &[f64],
         out_theta_ddot: &mut [f64],
     ) -> [f64; 2] {
+        self.assert_sizes(ws, s, u);
+        assert_eq!(out_theta_ddot.len(), self.n, "output must have N entries");
+        use fixed::accelerations_of;
+        fixed::with_fixed_size!(
+            self.n,
+            accelerations_of(self, s, u, out_theta_ddot),
+            self.accelerations_slices(ws, s, u, out_theta_ddot)
+        )
+    }
+
+    /// Panics unless `ws`, `s` and `u` are sized for this model's $N$ links.
+    fn assert_sizes(&self, ws: &Workspace, s: &SnakeState, u: &[f64]) {
         let n = self.n;
         assert_eq!(ws.n, n, "workspace built for another number of links");
         assert_eq!(s.theta.len(), n, "state has the wrong number of links");
         assert_eq!(s.theta_dot.len(), n, "state has the wrong number of links");
         assert_eq!(u.len(), n - 1, "torque vector must have N-1 entries");
-        assert_eq!(out_theta_ddot.len(), n, "output must have N entries");
-        fn fixed_size<const N: usize>(model: &SnakeModel, s: &SnakeState, u: &[f64], out: &mut [f64]) -> [f64; 2] {
-            let (theta, theta_dot) = (s.theta.as_slice().try_into(), s.theta_dot.as_slice().try_into());
-            let (theta, theta_dot) = (theta.expect("N links"), theta_dot.expect("N links"));
-            fixed::accelerations::<N>(model, theta, theta_dot, s.p_dot, u, out.try_into().expect("N entries"))
-        }
-        fixed::with_fixed_size!(
-            n,
-            fixed_size(self, s, u, out_theta_ddot),
-            self.accelerations_slices(ws, s, u, out_theta_ddot)
-        )
     }
 
     /// [`Self::accelerations_in`] for any number of links, on the workspace's slices: the
@@ -477,13 +478,9 @@ impl SnakeModel {
     /// # Panics
     /// On mismatched lengths, as [`Self::accelerations`].
     pub fn rk4_step_in(&self, ws: &mut Workspace, s: &mut SnakeState, u: &[f64], dt: f64) {
-        let n = self.n;
-        assert_eq!(ws.n, n, "workspace built for another number of links");
-        assert_eq!(s.theta.len(), n, "state has the wrong number of links");
-        assert_eq!(s.theta_dot.len(), n, "state has the wrong number of links");
-        assert_eq!(u.len(), n - 1, "torque vector must have N-1 entries");
+        self.assert_sizes(ws, s, u);
         use fixed::rk4_step;
-        fixed::with_fixed_size!(n, rk4_step(self, s, u, dt), self.rk4_step_slices(ws, s, u, dt))
+        fixed::with_fixed_size!(self.n, rk4_step(self, s, u, dt), self.rk4_step_slices(ws, s, u, dt))
     }
 
     /// [`Self::rk4_step_in`] for any number of links, on the workspace's slices (the

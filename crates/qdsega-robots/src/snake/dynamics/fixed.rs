@@ -125,6 +125,16 @@ pub(super) fn accelerations<const N: usize>(
     [fx_sum / nm, fy_sum / nm]
 }
 
+/// [`accelerations`] of state `s` (its lengths checked by the caller), into `out`.
+pub(super) fn accelerations_of<const N: usize>(
+    model: &SnakeModel,
+    s: &SnakeState,
+    u: &[f64],
+    out: &mut [f64],
+) -> [f64; 2] {
+    accelerations::<N>(model, array(&s.theta), array(&s.theta_dot), s.p_dot, u, array_mut(out))
+}
+
 /// `cholesky_solve_in_place` on an $N\times N$ array: the same operations.
 fn cholesky_solve<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
     for j in 0..N {
