@@ -5,6 +5,9 @@
 # then prints the ten functions of most self instructions, inlined copies summed by name.
 #
 #   benches/profile/run.sh [OUT [NAME ...]]    (OUT defaults to target/profile)
+#
+# QDSEGA_BIN=FILE profiles that binary instead of building target/release/qdsega (a copy of a
+# committed build, so that building on while the profiles run cannot change what they count).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:-target/profile}
@@ -12,7 +15,11 @@ shift || true
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(handstand reachable snake study bodyimage)
 command -v valgrind >/dev/null || { echo "run.sh: valgrind is not installed (Debian: apt-get install valgrind)" >&2; exit 2; }
-cargo build --release --locked --bin qdsega
+bin=${QDSEGA_BIN:-}
+if [ -z "$bin" ]; then
+  cargo build --release --locked --bin qdsega
+  bin=target/release/qdsega
+fi
 mkdir -p "$out"
 for name in "${names[@]}"; do
   case $name in
@@ -22,7 +29,7 @@ for name in "${names[@]}"; do
   esac
   rm -rf "$out/runs/$name"
   RAYON_NUM_THREADS=1 valgrind --tool=callgrind --callgrind-out-file="$out/$name.cg" \
-    target/release/qdsega reproduce "$name" "${args[@]}" --jobs 1 -q --out "$out/runs" 2>"$out/$name.log"
+    "$bin" reproduce "$name" "${args[@]}" --jobs 1 -q --out "$out/runs" 2>"$out/$name.log"
   # "count (pct) file:function [binary]" lines; summed by function, as inlining splits them by file.
   ann=$(callgrind_annotate --inclusive=no --auto=no --threshold=100 "$out/$name.cg")
   total=$(awk '/PROGRAM TOTALS/ { gsub(",", "", $1); print $1 }' <<<"$ann")

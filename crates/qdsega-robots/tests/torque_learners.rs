@@ -123,7 +123,7 @@ proptest! {
     }
 }
 
-/// The snake applies at most τ_max whatever torque it is asked for (the clamp of
+/// BI.R32: The snake applies at most τ_max whatever torque it is asked for (the clamp of
 /// `TorqueSnake::step_torques`), and whole episodes of huge random policies never apply more:
 /// the limit holds at the motor, not only in the policy.
 #[test]
@@ -166,7 +166,7 @@ fn ron(o: &PolicyOutcome) -> String {
     ron::to_string(o).unwrap()
 }
 
-/// The same seed gives the same run, bit for bit (every field of the outcome, compared as
+/// BI.R33: The same seed gives the same run, bit for bit (every field of the outcome, compared as
 /// values and as their serialised text), for ARS and CMA-ES; another seed gives another
 /// policy. A draw from an unseeded or shared generator, or an order that depends on anything
 /// but the seed, breaks the first; a stream that ignores the seed breaks the second.
@@ -183,7 +183,7 @@ fn the_same_seed_gives_the_same_run() {
     }
 }
 
-/// ARS's update equals a hand-computed step on a 2-parameter quadratic.
+/// BI.R34: ARS's update equals a hand-computed step on a 2-parameter quadratic.
 ///
 /// Objective (a return, to be maximised): R(θ) = −(θ₁ − 1)² − 2θ₂², from θ = (0, 0) with
 /// ν = 0.1, α = 0.05 and two fixed directions, drawn in this order:
@@ -231,7 +231,7 @@ fn ars_update_equals_a_hand_computed_step() {
     assert!((theta[0] - 0.0824466).abs() < 1e-7 && (theta[1] - 0.0290988).abs() < 1e-7);
 }
 
-/// CMA-ES minimises a 10-dimensional sphere f(x) = Σ xᵢ² from x₀ = (3, …, 3), σ₀ = 1, the
+/// BI.R35: CMA-ES minimises a 10-dimensional sphere f(x) = Σ xᵢ² from x₀ = (3, …, 3), σ₀ = 1, the
 /// crate's λ = 10: on each of seeds 1–5, the best value falls below 10⁻¹⁰ within 3 000
 /// evaluations and the mean ends within 10⁻⁴ of the optimum. A broken wrapper (wrong sign,
 /// objective not reaching the crate, a mean not read back) cannot get there.
@@ -255,7 +255,7 @@ fn cma_minimises_a_ten_dimensional_sphere() {
     }
 }
 
-/// The learning curve has its 10 points at jB/10 of the budget, each taken once the learning
+/// BI.R36: The learning curve has its 10 points at jB/10 of the budget, each taken once the learning
 /// seconds reach it (or, for the points a whole iteration cannot reach, at the stop with the
 /// final policy); the judged behaviour is the final policy's episode, equal to the last point;
 /// the budget is spent in whole iterations and never exceeded; RK4 steps are 10 per interval
@@ -300,7 +300,7 @@ fn learning_curves_and_the_budget_are_kept() {
     }
 }
 
-/// Measurements are not learning: with 1 curve point or 10, the same seed learns the same
+/// BI.R37: Measurements are not learning: with 1 curve point or 10, the same seed learns the same
 /// policy in the same number of episodes (the evaluation episodes neither count toward the
 /// budget nor feed ARS's state statistics nor CMA-ES's search).
 #[test]

@@ -21,6 +21,7 @@
 //!   outcome;
 //! * [`ars`] — Augmented Random Search (V2-t) on that policy;
 //! * [`cma`] — CMA-ES (the `cmaes` crate) on that policy;
+//! * [`policy_arm`] — a round-3 arm of either on the round-2 snake, and the row of one run;
 //! * [`snake`] — the round-2 snake runs: QDSEGA with its PD agents and (e), (f) on N-link
 //!   snakes under one per-N rule;
 //! * [`qdsega`] — (a) QDSEGA as shipped, the engine behind the same trait;
@@ -38,6 +39,7 @@ pub mod env;
 pub mod learner;
 pub mod limit;
 pub mod policy;
+pub mod policy_arm;
 pub mod policy_run;
 pub mod qdsega;
 pub mod random;

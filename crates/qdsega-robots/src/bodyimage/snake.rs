@@ -309,7 +309,7 @@ pub enum SnakeLearnerError {
 impl SnakeRunRow {
     /// The row of `learner`'s run on the `n`-link snake with `seed` under `torque_limit_nm`,
     /// before the run: every measurement empty.
-    fn before(learner: SnakeLearner, n: usize, seed: u64, torque_limit_nm: f64) -> Self {
+    pub fn before(learner: SnakeLearner, n: usize, seed: u64, torque_limit_nm: f64) -> Self {
         Self {
             learner: learner.label().to_owned(),
             n_links: n,
@@ -350,40 +350,7 @@ pub fn run_one(
     let mut row = SnakeRunRow::before(learner, n, seed, torque_limit(n)?);
     let curve = |c: &[(f64, f64)]| c.iter().map(|(_, p)| format!("{p:.4}")).collect::<Vec<_>>().join(";");
     match learner {
-        SnakeLearner::Qdsega => {
-            let body = setup.body()?;
-            let mut q = Qdsega::new(body, setup.task(), setup.qdsega.clone(), seed)?;
-            let mut greedy = Vec::new();
-            while !q.finished() {
-                let g = q.generation();
-                row.entries = row.entries.max(g.record.q_size as u64);
-                row.states = row.states.max(g.record.q_states as u64);
-                row.learning_s += g.record.steps as f64 * setup.lower.step_time;
-                greedy.push(g.behaviour);
-            }
-            // The per-generation greedy rollouts are learning time too.
-            row.learning_s += greedy
-                .iter()
-                .map(|b| b.rewards.len() + usize::from(b.penalised.is_some()))
-                .sum::<usize>() as f64
-                * setup.lower.step_time;
-            row.episodes = (setup.qdsega.learning.episodes * setup.qdsega.ga.generations) as u64;
-            row.generations = Some(setup.qdsega.ga.generations);
-            row.moves_simulated = Some(q.body.distinct_moves() as u64);
-            let behaviour = q
-                .final_behaviour()
-                .ok_or_else(|| RangeError::new("qdsega.ga.generations", 0, ">= 1"))?;
-            let (progress, realised, max_angle) = continuous_replay(&setup, &q.body, &behaviour.states)?;
-            row.progress_m = progress;
-            row.max_angle_deg = Some(max_angle);
-            row.behaviour_moves = Some(behaviour.states.len() - 1);
-            row.behaviour_realised = Some(realised);
-            row.curve = greedy
-                .iter()
-                .map(|b| format!("{:.4}", b.rewards.iter().sum::<f64>()))
-                .collect::<Vec<_>>()
-                .join(";");
-        }
+        SnakeLearner::Qdsega => run_qdsega(&setup, &mut row, seed)?,
         SnakeLearner::Torque => {
             let mut env = cfg.torque_env(&setup)?;
             let learning = cfg.torque_learning(&setup)?;
@@ -440,6 +407,47 @@ pub fn run_one(
     row.speed_m_per_s = row.progress_m / episode;
     row.success = row.progress_m >= cfg.success_progress;
     Ok(row)
+}
+
+/// QDSEGA's run with `seed` on `setup` (already carried to its N links), filling `row`'s
+/// QDSEGA fields and its progress; `run_one` sets the speed and success.
+///
+/// # Errors
+/// [`SnakeLearnerError`] when the engine refuses the set-up.
+pub fn run_qdsega(setup: &SnakeSetup, row: &mut SnakeRunRow, seed: u64) -> Result<(), SnakeLearnerError> {
+    let body = setup.body()?;
+    let mut q = Qdsega::new(body, setup.task(), setup.qdsega.clone(), seed)?;
+    let mut greedy = Vec::new();
+    while !q.finished() {
+        let g = q.generation();
+        row.entries = row.entries.max(g.record.q_size as u64);
+        row.states = row.states.max(g.record.q_states as u64);
+        row.learning_s += g.record.steps as f64 * setup.lower.step_time;
+        greedy.push(g.behaviour);
+    }
+    // The per-generation greedy rollouts are learning time too.
+    row.learning_s += greedy
+        .iter()
+        .map(|b| b.rewards.len() + usize::from(b.penalised.is_some()))
+        .sum::<usize>() as f64
+        * setup.lower.step_time;
+    row.episodes = (setup.qdsega.learning.episodes * setup.qdsega.ga.generations) as u64;
+    row.generations = Some(setup.qdsega.ga.generations);
+    row.moves_simulated = Some(q.body.distinct_moves() as u64);
+    let behaviour = q
+        .final_behaviour()
+        .ok_or_else(|| RangeError::new("qdsega.ga.generations", 0, ">= 1"))?;
+    let (progress, realised, max_angle) = continuous_replay(setup, &q.body, &behaviour.states)?;
+    row.progress_m = progress;
+    row.max_angle_deg = Some(max_angle);
+    row.behaviour_moves = Some(behaviour.states.len() - 1);
+    row.behaviour_realised = Some(realised);
+    row.curve = greedy
+        .iter()
+        .map(|b| format!("{:.4}", b.rewards.iter().sum::<f64>()))
+        .collect::<Vec<_>>()
+        .join(";");
+    Ok(())
 }
 
 fn fill_torque(row: &mut SnakeRunRow, out: &super::torque::TorqueOutcome, interval: f64) {
