@@ -33,7 +33,7 @@ use qdsega_robots::bodyimage::policy_arm::{run_policy, PolicyArm, PolicyRunRow};
 use qdsega_robots::bodyimage::snake::{run_one, run_qdsega, SnakeDevConfig, SnakeLearner, SnakeRunRow};
 use qdsega_robots::snake::body::JointLevels;
 use qdsega_robots::snake::setup::SnakeSetup;
-use qdsega_runset::stats::{fisher_greater, quantile};
+use qdsega_runset::stats::{beats_chance, fisher_greater, quantile};
 
 const LINKS: [usize; 4] = [3, 5, 7, 9];
 /// The arms' development seeds.
@@ -472,7 +472,7 @@ fn select(arms_file: &Path, out: &Path) -> anyhow::Result<()> {
                 random_successes: kr,
                 random_runs: r.len(),
                 fisher_p: p,
-                beats_chance: p < 0.05,
+                beats_chance: beats_chance((k, ARM_SEEDS.count()), (kr, r.len())),
             });
         }
     }

@@ -226,6 +226,8 @@ pub enum ReproductionStatus {
         pass: usize,
         /// Claims that fail.
         fail: usize,
+        /// Claims that are uninformative (their learner does not beat chance).
+        uninformative: usize,
         /// Wall time, seconds.
         seconds: f64,
     },
@@ -237,13 +239,22 @@ pub enum ReproductionStatus {
 /// skipped, then the total (and how many were skipped).
 pub fn summary_lines(rows: &[(&str, ReproductionStatus)], total_seconds: f64) -> Vec<String> {
     let mut out = vec!["summary:".to_owned()];
-    let (mut p, mut f, mut skipped) = (0, 0, 0);
+    let (mut p, mut f, mut u, mut skipped) = (0, 0, 0, 0);
     for (n, row) in rows {
         match row {
-            ReproductionStatus::Done { pass, fail, seconds } => {
-                out.push(format!("  {n:<10} {seconds:>7.1} s  {pass} pass, {fail} fail"));
+            ReproductionStatus::Done {
+                pass,
+                fail,
+                uninformative,
+                seconds,
+            } => {
+                out.push(format!(
+                    "  {n:<10} {seconds:>7.1} s  {}",
+                    verdicts(*pass, *fail, *uninformative)
+                ));
                 p += pass;
                 f += fail;
+                u += uninformative;
             }
             ReproductionStatus::Skipped(why) => {
                 out.push(format!("  {n:<10} SKIPPED: {}", short(why, 200)));
@@ -257,8 +268,9 @@ pub fn summary_lines(rows: &[(&str, ReproductionStatus)], total_seconds: f64) ->
         String::new()
     };
     out.push(format!(
-        "  {:<10} {total_seconds:>7.1} s  {p} pass, {f} fail{tail}",
-        "total"
+        "  {:<10} {total_seconds:>7.1} s  {}{tail}",
+        "total",
+        verdicts(p, f, u)
     ));
     out
 }
@@ -272,9 +284,23 @@ fn short(text: &str, max: usize) -> String {
     }
 }
 
-fn tally(claims: &[Claim]) -> (usize, usize) {
-    let fails = claims.iter().filter(|c| c.verdict == Verdict::Fail).count();
-    (claims.len() - fails, fails)
+/// Claims passing, failing and uninformative.
+fn tally(claims: &[Claim]) -> (usize, usize, usize) {
+    let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
+    (
+        count(Verdict::Pass),
+        count(Verdict::Fail),
+        count(Verdict::Uninformative),
+    )
+}
+
+/// "P pass, F fail", and ", U uninformative" when there are any.
+pub fn verdicts(pass: usize, fail: usize, uninformative: usize) -> String {
+    if uninformative > 0 {
+        format!("{pass} pass, {fail} fail, {uninformative} uninformative")
+    } else {
+        format!("{pass} pass, {fail} fail")
+    }
 }
 
 /// Runs the command line; the process exit code.
@@ -399,11 +425,12 @@ fn reproduce_command(name: &str, opts: RunOptions, jobs: Option<usize>, jobs_max
         let t = Instant::now();
         match n.reproduce(&opts) {
             Ok(Outcome::Finished(claims)) => {
-                let (pass, fail) = tally(&claims);
+                let (pass, fail, uninformative) = tally(&claims);
                 println!(
-                    "{}: {} claims, {pass} pass, {fail} fail → {} ({:.1} s)",
+                    "{}: {} claims, {} → {} ({:.1} s)",
                     n.name(),
                     claims.len(),
+                    verdicts(pass, fail, uninformative),
                     opts.dir(n.name()).join("claims.csv").display(),
                     t.elapsed().as_secs_f64()
                 );
@@ -412,15 +439,17 @@ fn reproduce_command(name: &str, opts: RunOptions, jobs: Option<usize>, jobs_max
                     ReproductionStatus::Done {
                         pass,
                         fail,
+                        uninformative,
                         seconds: t.elapsed().as_secs_f64(),
                     },
                 ));
             }
             Ok(Outcome::AlreadyFinished(claims)) => {
-                let (pass, fail) = tally(&claims);
+                let (pass, fail, uninformative) = tally(&claims);
                 println!(
-                    "{}: already finished, nothing to resume ({pass} claims pass, {fail} fail) → {}",
+                    "{}: already finished, nothing to resume (claims: {}) → {}",
                     n.name(),
+                    verdicts(pass, fail, uninformative),
                     opts.dir(n.name()).display()
                 );
             }
@@ -574,12 +603,13 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Vec<String>, ReproError> 
             .into());
         }
         let claims = n.merge(&found, out)?;
-        let (pass, fail) = tally(&claims);
+        let (pass, fail, uninformative) = tally(&claims);
         lines.push(format!(
-            "{}: merged {} shards → {} ({pass} claims pass, {fail} fail)",
+            "{}: merged {} shards → {} (claims: {})",
             n.name(),
             found.len(),
-            out.join(n.name()).display()
+            out.join(n.name()).display(),
+            verdicts(pass, fail, uninformative)
         ));
     }
     if lines.is_empty() {

@@ -363,7 +363,7 @@ fn a_partial_config_keeps_the_preset_everywhere() {
 #[test]
 fn reproduce_all_prints_a_summary() {
     // RUN.R10 (failure 11): the summary of several reproductions lists each one's time and
-    // claims and the total.
+    // claims and the total; uninformative claims are counted apart, never as passing.
     use qdsega_harness::cli::ReproductionStatus::Done;
     let lines = qdsega_harness::cli::summary_lines(
         &[
@@ -372,6 +372,7 @@ fn reproduce_all_prints_a_summary() {
                 Done {
                     pass: 6,
                     fail: 6,
+                    uninformative: 0,
                     seconds: 12.0,
                 },
             ),
@@ -380,6 +381,7 @@ fn reproduce_all_prints_a_summary() {
                 Done {
                     pass: 6,
                     fail: 1,
+                    uninformative: 2,
                     seconds: 3.5,
                 },
             ),
@@ -388,11 +390,12 @@ fn reproduce_all_prints_a_summary() {
     );
     assert_eq!(lines.len(), 4);
     assert!(
-        lines[1].contains("handstand") && lines[1].contains("6 pass, 6 fail"),
+        lines[1].contains("handstand") && lines[1].ends_with("6 pass, 6 fail"),
         "{lines:?}"
     );
+    assert!(lines[2].ends_with("6 pass, 1 fail, 2 uninformative"), "{lines:?}");
     assert!(
-        lines[3].contains("total") && lines[3].contains("12 pass, 7 fail"),
+        lines[3].contains("total") && lines[3].ends_with("12 pass, 7 fail, 2 uninformative"),
         "{lines:?}"
     );
 }

@@ -19,12 +19,14 @@
 //! | [`snake::RuleDiagnosisRun`] | the best wave cycle and undulation under one realisation rule | snake |
 //! | [`learner::LearnerRun`] | one learner of the body-image measurement | bodyimage |
 //! | [`snake_learner::SnakeLearnerRun`] | one snake learner of the body-image measurement's snake runs | bodyimage |
+//! | [`policy_learner::PolicyLearnerRun`] | one run of a round-3 policy learner (ARS, CMA-ES) on the snake | bodyimage |
 
 pub mod arm;
 pub mod arm_config;
 pub mod arm_row;
 pub mod crosscheck;
 pub mod learner;
+pub mod policy_learner;
 pub mod reduced;
 pub mod shaped_witness;
 pub mod snake;

@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::round2::BodyImageRound2Config;
+use super::round3::BodyImageRound3Config;
 use qdsega::config::{at_least, in_closed, in_open, require, RangeError, Validate};
 use qdsega_robots::bodyimage::learner::LearnerKind;
 use qdsega_robots::handstand::planner::WitnessParams;
@@ -138,6 +139,11 @@ pub struct BodyImageConfig {
     /// claims. `None` (the shipped config): no such runs, and nothing of it written.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub round2: Option<BodyImageRound2Config>,
+    /// Round 3 (spec/bodyimage.md, *Round 3*): the policy learners against QDSEGA with a
+    /// chance control. A run set with it runs round 3 only, none of the arm runs. `None` (the
+    /// shipped config): nothing of it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub round3: Option<BodyImageRound3Config>,
 }
 
 impl Default for BodyImageConfig {
@@ -168,6 +174,7 @@ impl Default for BodyImageConfig {
             stage: SeedStage::Heldout,
             claims: Thresholds::default(),
             round2: None,
+            round3: None,
         }
     }
 }
@@ -291,6 +298,15 @@ impl Validate for BodyImageConfig {
             "one of `links`",
         )?;
         if let Some(r) = &self.round2 {
+            r.validate()?;
+        }
+        if let Some(r) = &self.round3 {
+            require(
+                self.round2.is_none(),
+                "round3",
+                "Some(..)",
+                "None when `round2` is set: one round per run set",
+            )?;
             r.validate()?;
         }
         Ok(())

@@ -12,6 +12,7 @@
 //! * [`judge`] — the claims BI1–BI3, from the written rows alone;
 //! * [`write`](mod@write) — the CSV files and figures;
 //! * [`round2`] — round 2, shaped alike: the snake runs, the arm variants, their claims;
+//! * [`round3`] — round 3, shaped alike: the policy learners, QDSEGA and chance on the snake;
 //! * [`snake`] — the shipped snake the round-2 snake runs start from;
 //! * [`error`] — why the measurement cannot be planned.
 //!
@@ -23,6 +24,7 @@ pub mod error;
 pub mod judge;
 pub mod plan;
 pub mod round2;
+pub mod round3;
 pub mod rows;
 pub mod snake;
 pub mod write;
@@ -68,6 +70,9 @@ impl Reproduction for BodyImageReproduction {
 
 impl Plan for BodyImagePlan {
     fn groups(&self) -> Vec<&dyn Group> {
+        if let Some(r3) = &self.round3 {
+            return r3.groups();
+        }
         let mut groups: Vec<&dyn Group> = vec![&self.witness, &self.bfs, &self.runs];
         if let Some(r2) = &self.round2 {
             groups.extend(r2.groups());
@@ -76,6 +81,11 @@ impl Plan for BodyImagePlan {
     }
 
     fn write(&self, records: &Records, out: &mut Sink) -> Result<Vec<Claim>, ReproError> {
+        if let Some(r3) = &self.round3 {
+            let rows = round3::rows::BodyImageRound3Rows::of(r3, records)?;
+            round3::write::write(&r3.cfg, &rows, out)?;
+            return out.claims(round3::judge::judge(&r3.cfg, &rows.snake, &rows.chance));
+        }
         let rows = rows::BodyImageRows::of(self, records)?;
         write::write(&self.cfg, &rows, out)?;
         let Some(r2) = &self.round2 else {
@@ -92,6 +102,9 @@ impl Plan for BodyImagePlan {
     }
 
     fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
+        if let Some(r3) = &self.round3 {
+            return round3::judge::rejudge(&r3.cfg, dir);
+        }
         match &self.round2 {
             Some(r2) => round2::judge::rejudge(&r2.cfg, &self.bi3(), dir),
             None => judge::rejudge(&self.cfg, dir),

@@ -7,6 +7,7 @@
 use super::config::BodyImageConfig;
 use super::error::BodyImageError;
 use super::round2::BodyImageRound2Plan;
+use super::round3::BodyImageRound3Plan;
 use crate::runs::arm_config::{shipped_handstand, HandstandConfig};
 use crate::runs::learner::{LearnerRun, LearnerSetup};
 use crate::runs::reduced::BfsRun;
@@ -34,6 +35,8 @@ pub struct BodyImagePlan {
     pub runs: Runs<LearnerRun>,
     /// Round 2's runs (with a `round2` section).
     pub round2: Option<BodyImageRound2Plan>,
+    /// Round 3's runs (with a `round3` section: then the only runs).
+    pub round3: Option<BodyImageRound3Plan>,
 }
 
 impl BodyImagePlan {
@@ -48,6 +51,18 @@ impl BodyImagePlan {
             return Err(ReproError::domain(BodyImageError::NotEpsilonGreedy));
         }
         let mut order = Order::default();
+        if let Some(r3) = cfg.round3.clone() {
+            let round3 = BodyImageRound3Plan::new(r3, &mut order)?;
+            return Ok(Self {
+                cfg,
+                hs,
+                witness: Runs::new("witness"),
+                bfs: Runs::new("BFS"),
+                runs: Runs::new("learning"),
+                round2: None,
+                round3: Some(round3),
+            });
+        }
         let mut witness = Runs::new("witness");
         let mut bfs = Runs::new("BFS");
         let task = cfg.task_index(&cfg.claims.handstand_task).unwrap_or(0);
@@ -90,6 +105,7 @@ impl BodyImagePlan {
             bfs,
             runs: Runs::new("learning"),
             round2: None,
+            round3: None,
         };
         let setup = plan.learner_setup();
         let seeds = plan.cfg.seeds();
