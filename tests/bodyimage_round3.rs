@@ -105,3 +105,83 @@ fn round_three_is_wired_verified_and_sharded() {
     qdsega_harness::cli::merge(&merged, &shards).unwrap();
     assert_eq!(common::files(&merged.join("bodyimage")), common::files(&dir));
 }
+
+#[test]
+fn the_round_three_config_is_the_registered_one() {
+    // BI.R42: reproductions/bodyimage/variants/round3.ron, laid onto the shipped config, holds
+    // what spec/bodyimage.md *Round 3* registers and the development selection picked: N = 3,
+    // 5, 7, 9, held-out seeds 3000–3019, the three round-2 learners, the selected ARS
+    // (ars-n4-nu05) and CMA-ES (cma-s05-2l) arms with their clock variants at the base
+    // budget, the chance reference's seeds 100–199, the ×10 arm at N = 5 and 9 on 3000–3009,
+    // round 2's torque settings and threshold, the claims' thresholds; it plans 864 gaits,
+    // 400 chance runs, 240 snake runs and 360 policy runs.
+    use qdsega_harness::reproductions::bodyimage::{BodyImageConfig, BodyImagePlan, DEFAULT_CONFIG};
+    use qdsega_robots::bodyimage::policy::Inputs;
+    use qdsega_robots::bodyimage::policy_arm::{ArsArm, CmaArm, PolicyLearner};
+    use qdsega_robots::bodyimage::snake::SnakeLearner;
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/reproductions/bodyimage/variants/round3.ron")).unwrap();
+    let cfg: BodyImageConfig = qdsega_runset::config::parse_onto("round3.ron", &text, DEFAULT_CONFIG).unwrap();
+    let r3 = cfg.round3.clone().unwrap();
+    assert_eq!(r3.snake_links, [3, 5, 7, 9]);
+    assert_eq!(r3.seeds.seeds(), (3000..3020).collect::<Vec<u64>>());
+    assert_eq!(r3.chance_seeds.seeds(), (100..200).collect::<Vec<u64>>());
+    let snake: Vec<(&str, SnakeLearner)> = r3.snake_arms.iter().map(|a| (a.name.as_str(), a.learner)).collect();
+    assert_eq!(
+        snake,
+        [
+            ("snake-qdsega", SnakeLearner::Qdsega),
+            ("torque", SnakeLearner::Torque),
+            ("torque-random", SnakeLearner::TorqueRandom)
+        ]
+    );
+    assert!(r3.snake_arms.iter().all(|a| a.alpha.is_none() && a.epsilon.is_none()));
+    let ars = PolicyLearner::Ars(ArsArm {
+        step: 0.02,
+        noise: 0.05,
+        directions: 4,
+        top: 2,
+    });
+    let cma = PolicyLearner::Cma(CmaArm {
+        sigma0: 0.5,
+        population_scale: 2,
+    });
+    let policy: Vec<(&str, PolicyLearner, Inputs, f64)> = r3
+        .policy_arms
+        .iter()
+        .map(|a| (a.name.as_str(), a.learner, a.inputs, a.budget_factor))
+        .collect();
+    assert_eq!(
+        policy,
+        [
+            ("ars", ars, Inputs::State, 1.0),
+            ("cma", cma, Inputs::State, 1.0),
+            ("ars+clock", ars, Inputs::StateAndClock, 1.0),
+            ("cma+clock", cma, Inputs::StateAndClock, 1.0)
+        ]
+    );
+    // The selected arms are the development selection's.
+    let selection = std::fs::read_to_string(format!("{root}/reproductions/bodyimage/round3-dev/selection.csv")).unwrap();
+    let selected: Vec<&str> = selection
+        .lines()
+        .filter(|l| l.ends_with(",true"))
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(selected, ["ars-n4-nu05", "cma-s05-2l"]);
+    let x = r3.extra.clone().unwrap();
+    assert_eq!((x.links.as_slice(), x.seeds.seeds()), (&[5, 9][..], (3000..3010).collect::<Vec<u64>>()));
+    let extra: Vec<(&str, PolicyLearner, f64)> = x.arms.iter().map(|a| (a.name.as_str(), a.learner, a.budget_factor)).collect();
+    assert_eq!(extra, [("ars-x10", ars, 10.0), ("cma-x10", cma, 10.0)]);
+    let t = &r3.torque;
+    assert_eq!((t.interval, t.dt, t.angle_bins.count, t.rate_bins.count, t.evaluations), (0.05, 0.005, 3, 2, 10));
+    assert_eq!((r3.success_progress, r3.budget_factor), (0.1, 1.0));
+    let c = &r3.claims;
+    assert_eq!((c.qdsega.as_str(), c.random.as_str()), ("snake-qdsega", "torque-random"));
+    assert_eq!(c.judged, ["ars", "cma"]);
+    assert_eq!((c.share, c.chance_share_rate, c.bootstrap, c.bootstrap_seed), (0.5, 0.05, 10_000, 3000));
+    let plan = BodyImagePlan::new(cfg).unwrap();
+    let p = plan.round3.as_ref().unwrap();
+    let gaits: usize = p.gaits.iter().map(|(_, r)| r.len()).sum();
+    assert_eq!((gaits, p.chance.len(), p.snake.len(), p.policy.len()), (864, 400, 240, 360));
+    assert!(plan.runs.is_empty() && plan.witness.is_empty());
+}
