@@ -41,7 +41,8 @@ for name in "${names[@]}"; do
            sum[f] += n
          }
          END { for (f in sum) printf "%.0f\t%s\n", sum[f], f }' <<<"$ann" |
-      sort -t$'\t' -k1,1nr -k2,2 | head -10 |
+      # awk, not head: head's early exit would end sort with SIGPIPE, which pipefail makes fatal.
+      sort -t$'\t' -k1,1nr -k2,2 | awk 'NR <= 10' |
       awk -F'\t' -v total="$total" '{ printf "  %16.0f  %6.2f%%  %s\n", $1, 100 * $1 / total, $2 }'
   } | tee "$out/$name.top10.txt"
 done
