@@ -8,7 +8,13 @@
 //! cargo run --release --example round3_dev -- random OUT_DIR           # random.csv: torque-random, 100-199
 //! cargo run --release --example round3_dev -- fall   OUT_DIR           # fall.csv: QDSEGA at 9 links
 //! cargo run --release --example round3_dev -- select ARMS.ron OUT_DIR  # selection.csv, chance.csv, random_summary.csv
+//! cargo run --release --example round3_dev -- why    ARMS.ron OUT_DIR  # why.csv: where a selected arm did not beat chance
 //! ```
+//!
+//! `why` takes each (selected arm, N) of `chance.csv` that did not beat chance and runs it
+//! again two ways, each varying one suspected cause: on 20 more seeds (110–129) at the base
+//! budget (is ten seeds' test too weak?), and on the same seeds 100–109 at ten times the
+//! budget (does it need more experience?).
 //!
 //! The snake is round 2's (`reproductions/bodyimage/variants/round2.ron`: its torque
 //! settings and success threshold, on the shipped snake); N = 3, 5, 7, 9. Runs spread over
@@ -56,7 +62,8 @@ fn main() -> anyhow::Result<()> {
         ["random", out] => random(Path::new(out)),
         ["fall", out] => fall(Path::new(out)),
         ["select", arms, out] => select(Path::new(arms), Path::new(out)),
-        _ => bail!("usage: round3_dev gaits|random|fall OUT_DIR, or round3_dev arms|select ARMS.ron OUT_DIR"),
+        ["why", arms, out] => why(Path::new(arms), Path::new(out)),
+        _ => bail!("usage: round3_dev gaits|random|fall OUT_DIR, or round3_dev arms|select|why ARMS.ron OUT_DIR"),
     }
 }
 
@@ -500,4 +507,50 @@ fn select(arms_file: &Path, out: &Path) -> anyhow::Result<()> {
     write_rows(&out.join("selection.csv"), &sel)?;
     write_rows(&out.join("chance.csv"), &chance)?;
     write_rows(&out.join("random_summary.csv"), &summary)
+}
+
+/// A row of `chance.csv` as `why` reads it.
+#[derive(Debug, Deserialize)]
+struct ChanceIn {
+    arm: String,
+    n_links: usize,
+    beats_chance: bool,
+}
+
+/// `why`'s seeds: more seeds at the base budget, and the arms' seeds at ten times it.
+const WHY_SEEDS: std::ops::Range<u64> = 110..130;
+const WHY_FACTOR: f64 = 10.0;
+
+fn why(arms_file: &Path, out: &Path) -> anyhow::Result<()> {
+    development(&WHY_SEEDS)?;
+    let arms = load_arms(arms_file)?;
+    let cfg = round2_config()?;
+    let chance: Vec<ChanceIn> = read_rows(&out.join("chance.csv"))?;
+    let mut runs: Vec<(PolicyArm, usize, u64)> = Vec::new();
+    for c in chance.iter().filter(|c| !c.beats_chance) {
+        let arm = arms.iter().find(|a| a.name == c.arm).with_context(|| {
+            format!(
+                "chance.csv names arm {} that {} does not hold",
+                c.arm,
+                arms_file.display()
+            )
+        })?;
+        for seed in WHY_SEEDS {
+            runs.push((arm.clone(), c.n_links, seed));
+        }
+        let mut more = arm.clone();
+        more.name = format!("{}-x10", arm.name);
+        more.budget_factor = WHY_FACTOR;
+        for seed in ARM_SEEDS {
+            runs.push((more.clone(), c.n_links, seed));
+        }
+    }
+    let rows = run_resumable(
+        out,
+        "why",
+        &runs,
+        |(a, n, s)| format!("{} N {n} seed {s}", a.name),
+        |(a, n, s)| Ok(run_policy(&cfg, *n, a, *s)?),
+    )?;
+    finish(out, "why", rows)
 }
