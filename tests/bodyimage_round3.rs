@@ -161,7 +161,8 @@ fn the_round_three_config_is_the_registered_one() {
         ]
     );
     // The selected arms are the development selection's.
-    let selection = std::fs::read_to_string(format!("{root}/reproductions/bodyimage/round3-dev/selection.csv")).unwrap();
+    let selection =
+        std::fs::read_to_string(format!("{root}/reproductions/bodyimage/round3-dev/selection.csv")).unwrap();
     let selected: Vec<&str> = selection
         .lines()
         .filter(|l| l.ends_with(",true"))
@@ -169,19 +170,38 @@ fn the_round_three_config_is_the_registered_one() {
         .collect();
     assert_eq!(selected, ["ars-n4-nu05", "cma-s05-2l"]);
     let x = r3.extra.clone().unwrap();
-    assert_eq!((x.links.as_slice(), x.seeds.seeds()), (&[5, 9][..], (3000..3010).collect::<Vec<u64>>()));
-    let extra: Vec<(&str, PolicyLearner, f64)> = x.arms.iter().map(|a| (a.name.as_str(), a.learner, a.budget_factor)).collect();
+    assert_eq!(
+        (x.links.as_slice(), x.seeds.seeds()),
+        (&[5, 9][..], (3000..3010).collect::<Vec<u64>>())
+    );
+    let extra: Vec<(&str, PolicyLearner, f64)> = x
+        .arms
+        .iter()
+        .map(|a| (a.name.as_str(), a.learner, a.budget_factor))
+        .collect();
     assert_eq!(extra, [("ars-x10", ars, 10.0), ("cma-x10", cma, 10.0)]);
     let t = &r3.torque;
-    assert_eq!((t.interval, t.dt, t.angle_bins.count, t.rate_bins.count, t.evaluations), (0.05, 0.005, 3, 2, 10));
+    assert_eq!(
+        (t.interval, t.dt, t.angle_bins.count, t.rate_bins.count, t.evaluations),
+        (0.05, 0.005, 3, 2, 10)
+    );
     assert_eq!((r3.success_progress, r3.budget_factor), (0.1, 1.0));
     let c = &r3.claims;
-    assert_eq!((c.qdsega.as_str(), c.random.as_str()), ("snake-qdsega", "torque-random"));
+    assert_eq!(
+        (c.qdsega.as_str(), c.random.as_str()),
+        ("snake-qdsega", "torque-random")
+    );
     assert_eq!(c.judged, ["ars", "cma"]);
-    assert_eq!((c.share, c.chance_share_rate, c.bootstrap, c.bootstrap_seed), (0.5, 0.05, 10_000, 3000));
+    assert_eq!(
+        (c.share, c.chance_share_rate, c.bootstrap, c.bootstrap_seed),
+        (0.5, 0.05, 10_000, 3000)
+    );
     let plan = BodyImagePlan::new(cfg).unwrap();
     let p = plan.round3.as_ref().unwrap();
     let gaits: usize = p.gaits.iter().map(|(_, r)| r.len()).sum();
-    assert_eq!((gaits, p.chance.len(), p.snake.len(), p.policy.len()), (864, 400, 240, 360));
+    assert_eq!(
+        (gaits, p.chance.len(), p.snake.len(), p.policy.len()),
+        (864, 400, 240, 360)
+    );
     assert!(plan.runs.is_empty() && plan.witness.is_empty());
 }
