@@ -9,6 +9,7 @@
 //! cargo run --release --example round3_dev -- fall   OUT_DIR           # fall.csv: QDSEGA at 9 links
 //! cargo run --release --example round3_dev -- select ARMS.ron OUT_DIR  # selection.csv, chance.csv, random_summary.csv
 //! cargo run --release --example round3_dev -- why    ARMS.ron OUT_DIR  # why.csv: where a selected arm did not beat chance
+//! cargo run --release --example round3_dev -- why-chance OUT_DIR       # why_chance.csv: why.csv against chance
 //! ```
 //!
 //! `why` takes each (selected arm, N) of `chance.csv` that did not beat chance and runs it
@@ -63,6 +64,7 @@ fn main() -> anyhow::Result<()> {
         ["fall", out] => fall(Path::new(out)),
         ["select", arms, out] => select(Path::new(arms), Path::new(out)),
         ["why", arms, out] => why(Path::new(arms), Path::new(out)),
+        ["why-chance", out] => why_chance(Path::new(out)),
         _ => bail!("usage: round3_dev gaits|random|fall OUT_DIR, or round3_dev arms|select|why ARMS.ron OUT_DIR"),
     }
 }
@@ -553,4 +555,58 @@ fn why(arms_file: &Path, out: &Path) -> anyhow::Result<()> {
         |(a, n, s)| Ok(run_policy(&cfg, *n, a, *s)?),
     )?;
     finish(out, "why", rows)
+}
+
+/// One (arm, N) of `why.csv` against the chance reference on the same seeds.
+#[derive(Debug, Serialize)]
+struct WhyChance {
+    arm: String,
+    n_links: usize,
+    budget_s: f64,
+    first_seed: u64,
+    runs: usize,
+    successes: usize,
+    random_successes: usize,
+    random_runs: usize,
+    fisher_p: f64,
+    beats_chance: bool,
+}
+
+fn why_chance(out: &Path) -> anyhow::Result<()> {
+    let rows: Vec<PolicyRunRow> = read_rows(&out.join("why.csv"))?;
+    let random: Vec<SnakeRunRow> = read_rows(&out.join("random.csv"))?;
+    let mut keys: Vec<(String, usize)> = Vec::new();
+    for r in &rows {
+        if !keys.contains(&(r.arm.clone(), r.n_links)) {
+            keys.push((r.arm.clone(), r.n_links));
+        }
+    }
+    let mut table = Vec::new();
+    for (arm, n) in keys {
+        let mine: Vec<&PolicyRunRow> = rows.iter().filter(|r| r.arm == arm && r.n_links == n).collect();
+        let seeds: Vec<u64> = mine.iter().map(|r| r.seed).collect();
+        let chance: Vec<&SnakeRunRow> = random
+            .iter()
+            .filter(|r| r.n_links == n && seeds.contains(&r.seed))
+            .collect();
+        ensure!(
+            chance.len() == seeds.len(),
+            "random.csv lacks some of the seeds of {arm} at N = {n}"
+        );
+        let k = mine.iter().filter(|r| r.success).count();
+        let kr = chance.iter().filter(|r| r.success).count();
+        table.push(WhyChance {
+            arm,
+            n_links: n,
+            budget_s: mine[0].budget_s,
+            first_seed: seeds.iter().copied().min().unwrap_or(0),
+            runs: mine.len(),
+            successes: k,
+            random_successes: kr,
+            random_runs: chance.len(),
+            fisher_p: fisher_greater((k, mine.len()), (kr, chance.len())),
+            beats_chance: beats_chance((k, mine.len()), (kr, chance.len())),
+        });
+    }
+    write_rows(&out.join("why_chance.csv"), &table)
 }
