@@ -102,16 +102,32 @@ impl Validate for BodyImageRound3Config {
         self.chance_seeds
             .validate()
             .map_err(|e| e.within("round3.chance_seeds"))?;
-        let names = self.arm_names();
-        let extra_names: Vec<&str> = self
-            .extra
-            .iter()
-            .flat_map(|x| x.arms.iter().map(|a| a.name.as_str()))
-            .collect();
-        for (i, name) in names.iter().chain(&extra_names).enumerate() {
+        // Every arm's name, with the field it stands in, in file order.
+        let mut named: Vec<(String, &str)> = Vec::new();
+        named.extend(
+            self.snake_arms
+                .iter()
+                .enumerate()
+                .map(|(i, a)| (format!("round3.snake_arms[{i}].name"), a.name.as_str())),
+        );
+        named.extend(
+            self.policy_arms
+                .iter()
+                .enumerate()
+                .map(|(i, a)| (format!("round3.policy_arms[{i}].name"), a.name.as_str())),
+        );
+        if let Some(x) = &self.extra {
+            named.extend(
+                x.arms
+                    .iter()
+                    .enumerate()
+                    .map(|(i, a)| (format!("round3.extra.arms[{i}].name"), a.name.as_str())),
+            );
+        }
+        for (field, name) in &named {
             require(
-                !name.is_empty() && names.iter().chain(&extra_names).filter(|m| *m == name).count() == 1,
-                &format!("round3 arm {i} name"),
+                !name.is_empty() && named.iter().filter(|(_, m)| m == name).count() == 1,
+                field,
                 name,
                 "a unique, non-empty name over snake_arms, policy_arms and extra.arms",
             )?;

@@ -264,6 +264,20 @@ mod tests {
     }
 
     #[test]
+    fn a_repeated_arm_name_is_refused_naming_its_field() {
+        // BI.R43: two arms of one name are refused naming the field of the first of them,
+        // whichever lists hold them.
+        use qdsega::config::Validate;
+        let mut c = cfg();
+        c.validate().unwrap();
+        c.policy_arms[0].name = "q".into();
+        assert_eq!(c.validate().unwrap_err().field, "round3.snake_arms[0].name");
+        let mut c = cfg();
+        c.policy_arms.push(c.policy_arms[0].clone());
+        assert_eq!(c.validate().unwrap_err().field, "round3.policy_arms[0].name");
+    }
+
+    #[test]
     fn slopes_logits_and_the_bootstrap_by_hand() {
         // BI.R40: the slope is least squares (hand value), the logit has its 0.5 corrections,
         // the bootstrap is the seed's and brackets a clear difference.
