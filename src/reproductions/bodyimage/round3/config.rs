@@ -138,10 +138,10 @@ impl Validate for BodyImageRound3Config {
         }
         if let Some(x) = &self.extra {
             require(
-                links_ok(&x.links),
+                links_ok(&x.links) && x.links.iter().all(|n| self.snake_links.contains(n)),
                 "round3.extra.links",
                 &x.links,
-                "non-empty, ascending, each in [2, 12]",
+                "non-empty, ascending, each one of `snake_links` (v*(N) is measured there)",
             )?;
             x.seeds.validate().map_err(|e| e.within("round3.extra.seeds"))?;
             for (i, a) in x.arms.iter().enumerate() {

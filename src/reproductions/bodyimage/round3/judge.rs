@@ -115,17 +115,12 @@ pub fn judge(cfg: &BodyImageRound3Config, snake: &[Round3Row], chance: &[Round3R
         cfg.seeds.first,
         cfg.seeds.first + cfg.seeds.count as u64 - 1
     );
-    let per = |l: &str| -> String {
-        links
-            .iter()
-            .map(|&n| {
-                let r = rate(snake, l, n);
-                let p = row(l, n).and_then(|r| r.chance_p).unwrap_or(f64::NAN);
-                format!("N={n} {}/{} (chance p {p:.3})", r.successes, r.runs)
-            })
-            .collect::<Vec<_>>()
-            .join("; ")
+    let at_n = |l: &str, n: usize| -> String {
+        let r = rate(snake, l, n);
+        let p = row(l, n).and_then(|r| r.chance_p).unwrap_or(f64::NAN);
+        format!("N={n} {}/{} (chance p {p:.3})", r.successes, r.runs)
     };
+    let per = |l: &str| -> String { links.iter().map(|&n| at_n(l, n)).collect::<Vec<_>>().join("; ") };
     let mut out = Vec::new();
     for l in &c.judged {
         let (d, lo, hi) = slope_difference(
@@ -169,7 +164,7 @@ pub fn judge(cfg: &BodyImageRound3Config, snake: &[Round3Row], chance: &[Round3R
                     "§5 as a level: does a learner without a body image reach half the best gait's speed at N links? (§5 argues that more DOF make it harder)",
                     format!(
                         "{seeds}, {n} links: {l} median speed share {med:.3}; {}; chance runs reaching a share of {} on the development seeds: {}",
-                        per(l).split("; ").find(|s| s.starts_with(&format!("N={n} "))).unwrap_or(""),
+                        at_n(l, n),
                         c.share,
                         ch.map_or("none".to_owned(), |r| format!("{}/{}", r.share_reached, r.runs))
                     ),
@@ -266,7 +261,7 @@ mod tests {
     #[test]
     fn a_repeated_arm_name_is_refused_naming_its_field() {
         // BI.R43: two arms of one name are refused naming the field of the first of them,
-        // whichever lists hold them.
+        // whichever lists hold them; a ×10 arm at an N outside `snake_links` is refused.
         use qdsega::config::Validate;
         let mut c = cfg();
         c.validate().unwrap();
@@ -275,6 +270,14 @@ mod tests {
         let mut c = cfg();
         c.policy_arms.push(c.policy_arms[0].clone());
         assert_eq!(c.validate().unwrap_err().field, "round3.policy_arms[0].name");
+        // The ×10 arm runs only at N whose v*(N) the run set measures.
+        let mut c = cfg();
+        c.extra = Some(super::super::config::Round3Extra {
+            arms: vec![],
+            links: vec![4],
+            seeds: SeedRange { first: 100, count: 1 },
+        });
+        assert_eq!(c.validate().unwrap_err().field, "round3.extra.links");
     }
 
     #[test]
