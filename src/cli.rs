@@ -552,10 +552,23 @@ fn verify_command(dir: &Path, only: &[String], opts: VerifyOptions, report: Opti
             );
             return ExitCode::from(3);
         }
-        match claims::update_report(report, &claims::markdown(&sections)) {
+        match claims::update_report(report, dir, &claims::markdown(&sections)) {
             Ok(changed) => eprintln!(
                 "{}: claims table {}",
                 report.display(),
+                if changed { "regenerated" } else { "already up to date" }
+            ),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+        match qdsega_runset::tables::update(report, dir) {
+            Ok((0, _)) => {}
+            Ok((n, changed)) => eprintln!(
+                "{}: {n} tables from {} {}",
+                report.display(),
+                dir.display(),
                 if changed { "regenerated" } else { "already up to date" }
             ),
             Err(e) => {

@@ -19,6 +19,7 @@
 //! * [`verify`](mod@verify) — a directory checked and its claims re-judged;
 //! * [`provenance`] — where results were made, against where they are checked;
 //! * [`sink`] — the writers' only way to an output file;
+//! * [`tables`] — a report's tables generated from the results' CSV files;
 //! * [`manifest`] — the manifests and the work directory's files;
 //! * [`lock`] — one writer per directory;
 //! * [`options`] — the command line's options as the runner reads them;
@@ -79,6 +80,7 @@ pub mod ronfields;
 pub mod ronmerge;
 pub mod sink;
 pub mod stats;
+pub mod tables;
 pub mod verify;
 
 pub use budget::available_memory;
