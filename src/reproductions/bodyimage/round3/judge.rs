@@ -105,7 +105,7 @@ pub fn judge(cfg: &BodyImageRound3Config, snake: &[Round3Row], chance: &[Round3R
     let c = &cfg.claims;
     let links = &cfg.snake_links;
     let names: Vec<String> = cfg.arm_names().iter().map(|s| s.to_string()).collect();
-    let sum = summary(&names, &c.random, snake);
+    let sum = summary(&names, &c.random, c.share, snake);
     let chance_sum = chance_summary(chance, c.share);
     let row =
         |l: &str, n: usize| -> Option<&Round3SummaryRow> { sum.iter().find(|r| r.learner == l && r.n_links == n) };
@@ -256,6 +256,21 @@ mod tests {
             }
         }
         out
+    }
+
+    #[test]
+    fn the_summary_counts_runs_reaching_the_share_and_its_quartiles() {
+        // BI.R44: snake_summary.csv's share_reached counts the runs at or above BI7's share
+        // (spec: torque-random's rate on the held-out seeds is reported beside).
+        let mut r = rows("torque-random", [0; 4], 0.1);
+        for (i, x) in r.iter_mut().take(4).enumerate() {
+            x.speed_share = [0.5, 0.49, 0.9, 0.5][i];
+        }
+        let s = summary(&["torque-random".to_owned()], "torque-random", 0.5, &r);
+        assert_eq!(s[0].n_links, 3);
+        assert_eq!(s[0].share_reached, 3);
+        assert_eq!(s[1].share_reached, 0);
+        assert!(s[0].chance_p.is_none() && (s[1].share_median - 0.1).abs() < 1e-12);
     }
 
     #[test]

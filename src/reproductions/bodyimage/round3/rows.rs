@@ -86,6 +86,8 @@ pub struct Round3SummaryRow {
     pub share_median: f64,
     /// Its third quartile.
     pub share_q3: f64,
+    /// Runs whose speed share reaches BI7's level (`claims.share`).
+    pub share_reached: usize,
     /// Median progress \[m\].
     pub progress_median_m: f64,
     /// One-sided Fisher exact p of its successes against the chance reference's on the same
@@ -203,7 +205,7 @@ impl BodyImageRound3Rows {
         }
         let chance_summary = chance_summary(&chance, cfg.claims.share);
         Ok(Self {
-            summary: summary(&names, &cfg.claims.random, &snake),
+            summary: summary(&names, &cfg.claims.random, cfg.claims.share, &snake),
             best,
             chance,
             chance_summary,
@@ -225,7 +227,7 @@ pub fn rate(rows: &[Round3Row], learner: &str, n: usize) -> Rate {
 
 /// Per (learner, N) in `names` order: rates, speed shares, and the chance test against
 /// `random` on the same seeds.
-pub fn summary(names: &[String], random: &str, rows: &[Round3Row]) -> Vec<Round3SummaryRow> {
+pub fn summary(names: &[String], random: &str, share: f64, rows: &[Round3Row]) -> Vec<Round3SummaryRow> {
     let mut links: Vec<usize> = rows.iter().map(|r| r.n_links).collect();
     links.sort_unstable();
     links.dedup();
@@ -262,6 +264,7 @@ pub fn summary(names: &[String], random: &str, rows: &[Round3Row]) -> Vec<Round3
                 share_q1: q(0.25),
                 share_median: q(0.5),
                 share_q3: q(0.75),
+                share_reached: shares.iter().filter(|&&x| x >= share).count(),
                 progress_median_m: quantile(&progress, 0.5).unwrap_or(f64::NAN),
                 chance_p: p,
                 beats_chance: p.map(|p| p < CHANCE_P),
