@@ -11,7 +11,8 @@
 //!
 //! holds the columns `cols` of `FILE.csv` (a path relative to the report's folder), one row
 //! per CSV row in file order, kept where every `where=col:value` holds. The cells are the
-//! CSV's text, unchanged: a table formats what a writer recorded and computes nothing.
+//! CSV's text, unchanged, or with `sig=K` each fractional number shown to K significant
+//! digits: a table formats what a writer recorded and computes nothing.
 //! `qdsega verify DIR --report R` regenerates the blocks whose file lies under `DIR` once
 //! `DIR` has verified, and [`stale`] names every block that differs from its file.
 
@@ -51,6 +52,8 @@ pub struct Spec {
     pub cols: Vec<String>,
     /// `(column, value)`: a row is kept where every one holds.
     pub filters: Vec<(String, String)>,
+    /// Significant digits of a fractional number's cell (`None`: the text unchanged).
+    pub sig: Option<usize>,
 }
 
 impl Spec {
@@ -58,7 +61,7 @@ impl Spec {
     pub fn parse(text: &str) -> Result<Self, String> {
         let mut words = text.split_whitespace();
         let file = words.next().ok_or("no CSV file named")?;
-        let (mut cols, mut filters) = (Vec::new(), Vec::new());
+        let (mut cols, mut filters, mut sig) = (Vec::new(), Vec::new(), None);
         for w in words {
             if let Some(c) = w.strip_prefix("cols=") {
                 cols = c.split(',').map(str::to_owned).collect();
@@ -67,8 +70,15 @@ impl Spec {
                     .split_once(':')
                     .ok_or_else(|| format!("`{w}`: a filter is where=COLUMN:VALUE"))?;
                 filters.push((c.to_owned(), v.to_owned()));
+            } else if let Some(k) = w.strip_prefix("sig=") {
+                sig = Some(
+                    k.parse::<usize>()
+                        .ok()
+                        .filter(|k| (1..=17).contains(k))
+                        .ok_or_else(|| format!("`{w}`: sig=K takes K in 1..=17"))?,
+                );
             } else {
-                return Err(format!("`{w}`: expected cols=A,B,… or where=COLUMN:VALUE"));
+                return Err(format!("`{w}`: expected cols=A,B,…, where=COLUMN:VALUE or sig=K"));
             }
         }
         if cols.is_empty() || cols.iter().any(String::is_empty) {
@@ -78,6 +88,7 @@ impl Spec {
             file: PathBuf::from(file),
             cols,
             filters,
+            sig,
         })
     }
 
@@ -100,7 +111,13 @@ impl Spec {
             .iter()
             .map(|(c, v)| index(c).map(|i| (i, v.as_str())))
             .collect::<Result<Vec<_>, _>>()?;
-        let esc = |s: &str| s.replace('|', "\\|");
+        let esc = |s: &str| {
+            match self.sig {
+                Some(k) => significant(s, k),
+                None => s.to_owned(),
+            }
+            .replace('|', "\\|")
+        };
         let mut out = format!("| {} |\n|{}\n", self.cols.join(" | "), "---|".repeat(cols.len()));
         for (k, row) in r.records().enumerate() {
             let row = row.map_err(|e| format!("{} row {}: {e}", self.file.display(), k + 2))?;
@@ -110,6 +127,23 @@ impl Spec {
             }
         }
         Ok(out)
+    }
+}
+
+/// `cell` with `k` significant digits if it is a finite fractional number (it holds a `.`
+/// or an exponent); any other cell unchanged.
+fn significant(cell: &str, k: usize) -> String {
+    let fractional = cell.contains(['.', 'e', 'E']);
+    match cell.parse::<f64>() {
+        Ok(x) if fractional && x.is_finite() && x != 0.0 => {
+            // The exponent of x rounded to k digits, from Rust's exact formatting (no log10,
+            // whose last bit is the platform's).
+            let sci = format!("{:.*e}", k - 1, x);
+            let magnitude: i64 = sci[sci.find('e').map_or(sci.len(), |e| e + 1)..].parse().unwrap_or(0);
+            let decimals = (k as i64 - 1 - magnitude).max(0) as usize;
+            format!("{x:.decimals$}")
+        }
+        _ => cell.to_owned(),
     }
 }
 
@@ -250,6 +284,32 @@ mod tests {
         assert!(Spec::parse("t.csv cols=a where=b")
             .unwrap_err()
             .contains("where=COLUMN:VALUE"));
+        assert!(Spec::parse("t.csv cols=a sig=0").unwrap_err().contains("1..=17"));
+    }
+
+    #[test]
+    fn sig_shows_fractional_numbers_to_k_significant_digits_and_nothing_else() {
+        // TAB.R5: `sig=3` rounds 0.05524500615870888 to 0.0552 and 127.89 to 128; integers,
+        // words, empty cells and non-finite numbers stay as they are.
+        let csv = "x,y\n0.05524500615870888,a\n127.89210822900868,a\n59.99999999999999,a\n-0.0061,a\n36,a\ntrue,a\n,a\nNaN,a\n0.0,a\n1e-7,a\n0.09996,a\n";
+        let t = Spec::parse("t.csv cols=x sig=3").unwrap().render(csv).unwrap();
+        let cells: Vec<&str> = t.lines().skip(2).map(|l| l.trim_matches(['|', ' '])).collect();
+        assert_eq!(
+            cells,
+            [
+                "0.0552",
+                "128",
+                "60.0",
+                "-0.00610",
+                "36",
+                "true",
+                "",
+                "NaN",
+                "0.0",
+                "0.000000100",
+                "0.100"
+            ]
+        );
     }
 
     #[test]
