@@ -10,6 +10,7 @@
 //! cargo run --release --example round3_dev -- select ARMS.ron OUT_DIR  # selection.csv, chance.csv, random_summary.csv
 //! cargo run --release --example round3_dev -- why    ARMS.ron OUT_DIR  # why.csv: where a selected arm did not beat chance
 //! cargo run --release --example round3_dev -- why-chance OUT_DIR       # why_chance.csv: why.csv against chance
+//! cargo run --release --example round3_dev -- fall-summary OUT_DIR     # fall_summary.csv: fall.csv per variant
 //! ```
 //!
 //! `why` takes each (selected arm, N) of `chance.csv` that did not beat chance and runs it
@@ -65,7 +66,10 @@ fn main() -> anyhow::Result<()> {
         ["select", arms, out] => select(Path::new(arms), Path::new(out)),
         ["why", arms, out] => why(Path::new(arms), Path::new(out)),
         ["why-chance", out] => why_chance(Path::new(out)),
-        _ => bail!("usage: round3_dev gaits|random|fall OUT_DIR, or round3_dev arms|select|why ARMS.ron OUT_DIR"),
+        ["fall-summary", out] => fall_summary(Path::new(out)),
+        _ => bail!(
+            "usage: round3_dev gaits|random|fall|why-chance|fall-summary OUT_DIR, or round3_dev arms|select|why ARMS.ron OUT_DIR"
+        ),
     }
 }
 
@@ -344,6 +348,35 @@ fn fall(out: &Path) -> anyhow::Result<()> {
         },
     )?;
     finish(out, "fall", rows)
+}
+
+/// One variant of QDSEGA's fall at 9 links (`fall.csv`): its successes and median progress.
+#[derive(Debug, Serialize)]
+struct FallSummary {
+    learner: String,
+    n_links: usize,
+    runs: usize,
+    successes: usize,
+    progress_median_m: f64,
+}
+
+fn fall_summary(out: &Path) -> anyhow::Result<()> {
+    let rows: Vec<SnakeRunRow> = read_rows(&out.join("fall.csv"))?;
+    let mut table: Vec<FallSummary> = Vec::new();
+    for r in &rows {
+        if !table.iter().any(|t| t.learner == r.learner) {
+            let mine: Vec<&SnakeRunRow> = rows.iter().filter(|x| x.learner == r.learner).collect();
+            let progress: Vec<f64> = mine.iter().map(|x| x.progress_m).collect();
+            table.push(FallSummary {
+                learner: r.learner.clone(),
+                n_links: r.n_links,
+                runs: mine.len(),
+                successes: mine.iter().filter(|x| x.success).count(),
+                progress_median_m: quantile(&progress, 0.5).unwrap_or(f64::NAN),
+            });
+        }
+    }
+    write_rows(&out.join("fall_summary.csv"), &table)
 }
 
 /// One arm's development result: successes and median speed share at each N.
