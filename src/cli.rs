@@ -544,6 +544,22 @@ fn verify_command(dir: &Path, only: &[String], opts: VerifyOptions, report: Opti
     }
     print!("{}", claims::text_table(&sections));
     if let Some(report) = report {
+        // A table of the --only sections alone would drop the others' claims from REPORT.
+        let left_out: Vec<&str> = REPRODUCTIONS
+            .iter()
+            .map(|n| n.name())
+            .filter(|n| !sections.iter().any(|s| s.name == *n) && dir.join(n).join("claims.csv").is_file())
+            .collect();
+        if !left_out.is_empty() {
+            eprintln!(
+                "error: {} not updated: --only leaves out {} whose results are under {}, and the table would lose their claims; run --report without --only, or add --only {}",
+                report.display(),
+                left_out.join(", "),
+                dir.display(),
+                left_out.join(" --only ")
+            );
+            return ExitCode::from(2);
+        }
         if !broken.is_empty() {
             eprintln!(
                 "error: {} not updated: results are missing or broken:\n  {}",

@@ -252,6 +252,44 @@ fn verify_exit_codes_and_report_refusal() {
 }
 
 #[test]
+fn report_with_only_refuses_to_drop_the_other_reproductions_claims() {
+    // VER.R14: `verify DIR --only handstand --report R`, where DIR also holds the snake's
+    // claims, would write a table without them: it exits 2 naming the snake and leaves R as
+    // it was.
+    let root = tempfile::tempdir().unwrap();
+    let report = root.path().join("REPORT.md");
+    let text = format!(
+        "# R\n{}\nkeep me\n{}\n",
+        qdsega_runset::claims::BEGIN,
+        qdsega_runset::claims::END
+    );
+    std::fs::write(&report, &text).unwrap();
+    let dir = root.path().join("results");
+    for n in ["handstand", "snake"] {
+        std::fs::create_dir_all(dir.join(n)).unwrap();
+        std::fs::write(
+            dir.join(n).join("claims.csv"),
+            "id,source,paper,measured,tolerance,verdict\n",
+        )
+        .unwrap();
+    }
+    let (code, _, err) = qdsega(&[
+        "verify",
+        dir.to_str().unwrap(),
+        "--only",
+        "handstand",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--only leaves out snake") && err.contains("--only snake"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&report).unwrap(), text);
+}
+
+#[test]
 fn empty_or_impossible_work_is_refused() {
     // BAD.R1 (failure 7): a seed range that overflows and a zero torque limit are config
     // errors naming the field, not runs of nothing.
