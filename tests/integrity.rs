@@ -227,18 +227,24 @@ fn verify_rejudges_the_snake_claims() {
     broken("does not follow from the records");
 }
 
-#[test]
-fn verify_exit_codes_and_report_refusal() {
-    // VER.R2 (failure 6): `verify EMPTYDIR --report R` exits 3 and leaves R untouched; a
-    // failing claim exits 1; usage errors exit 2.
-    let root = tempfile::tempdir().unwrap();
-    let report = root.path().join("REPORT.md");
+/// A REPORT.md in `dir` holding only the default claims markers around "keep me", and its text.
+fn report_with_empty_claims_table(dir: &Path) -> (PathBuf, String) {
+    let report = dir.join("REPORT.md");
     let text = format!(
         "# R\n{}\nkeep me\n{}\n",
         qdsega_runset::claims::BEGIN,
         qdsega_runset::claims::END
     );
     std::fs::write(&report, &text).unwrap();
+    (report, text)
+}
+
+#[test]
+fn verify_exit_codes_and_report_refusal() {
+    // VER.R2 (failure 6): `verify EMPTYDIR --report R` exits 3 and leaves R untouched; a
+    // failing claim exits 1; usage errors exit 2.
+    let root = tempfile::tempdir().unwrap();
+    let (report, text) = report_with_empty_claims_table(root.path());
     let empty = root.path().join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     let (code, _, err) = qdsega(&["verify", empty.to_str().unwrap(), "--report", report.to_str().unwrap()]);
@@ -257,13 +263,7 @@ fn report_with_only_refuses_to_drop_the_other_reproductions_claims() {
     // claims, would write a table without them: it exits 2 naming the snake and leaves R as
     // it was.
     let root = tempfile::tempdir().unwrap();
-    let report = root.path().join("REPORT.md");
-    let text = format!(
-        "# R\n{}\nkeep me\n{}\n",
-        qdsega_runset::claims::BEGIN,
-        qdsega_runset::claims::END
-    );
-    std::fs::write(&report, &text).unwrap();
+    let (report, text) = report_with_empty_claims_table(root.path());
     let dir = root.path().join("results");
     for n in ["handstand", "snake"] {
         std::fs::create_dir_all(dir.join(n)).unwrap();

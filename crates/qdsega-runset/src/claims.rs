@@ -27,7 +27,7 @@ pub const DEFAULT_ROOT: &str = "reproductions";
 /// of several roots (a variant's run set beside the shipped one).
 pub fn markers(dir: &Path) -> (String, String) {
     let key = dir.to_string_lossy();
-    let key = key.trim_end_matches('/');
+    let key = key.trim_start_matches("./").trim_end_matches('/');
     if key == DEFAULT_ROOT {
         (BEGIN.to_owned(), END.to_owned())
     } else {
@@ -448,6 +448,10 @@ mod tests {
         let (b3, e3) = markers(variant);
         assert!(b3.contains("reproductions/bodyimage/variants/round3 ") && e3.ends_with("round3 -->"));
         assert_eq!(markers(Path::new("reproductions/")), (BEGIN.to_owned(), END.to_owned()));
+        assert_eq!(
+            markers(Path::new("./reproductions")),
+            (BEGIN.to_owned(), END.to_owned())
+        );
         let text = format!("{BEGIN}\nmain\n{END}\n{b3}\nold\n{e3}\n");
         std::fs::write(&p, &text).unwrap();
         assert!(update_report(&p, variant, "r3\n").unwrap());
