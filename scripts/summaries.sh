@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The summaries REPORT.md's tables format: medians, largest values and counts of committed
+# per-run CSV files, each made by `examples/summarise.rs` from the files named here.
+#
+#   scripts/summaries.sh           write them
+#   scripts/summaries.sh --check   exit 1 when a committed summary differs from its files (.ci/run)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+check=false
+[[ "${1:-}" == --check ]] && check=true
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+status=0
+summary() {
+  local out=$1
+  shift
+  if $check; then
+    cargo run --locked -q --example summarise -- "$tmp/out.csv" "$@" 2>/dev/null
+    if ! cmp -s "$tmp/out.csv" "$out"; then
+      echo "$out differs from what its files give: run scripts/summaries.sh" >&2
+      status=1
+    fi
+  else
+    cargo run --locked -q --release --example summarise -- "$out" "$@"
+  fi
+}
+snake=reproductions/snake
+dev=reproductions/bodyimage/round2-dev
+# Round 1's diagnosis of the snake's speed: medians over the 20 held-out seeds.
+summary $snake/summaries/diagnosis.csv --by round,rule --where round:1 \
+  --cols qdsega_rest_m,qdsega_continuous_m,population_beam_rest_m,best_wave_rest_m,best_wave_continuous_m,best_undulation_m \
+  shipped=$snake/diagnosis.csv paper-literal=$snake/variants/paper-literal/snake/diagnosis.csv
+# The best wave cycle of each period K.
+summary $snake/summaries/cycles.csv --by period --cols rest_progress_m,continuous_progress_m \
+  shipped=$snake/cycles.csv
+# Body image round 2's development runs (seeds 100-104) and its bang-bang gaits at 0.05 s.
+summary $dev/learn_summary.csv --by learner,n_links --cols success,progress_m,entries dev=$dev/learn.csv
+summary $dev/gaits_summary.csv --by n_links --cols progress_m --where interval_s:0.05 dev=$dev/gaits.csv
+exit $status
