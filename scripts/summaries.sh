@@ -21,7 +21,7 @@ summary() {
       status=1
     fi
   else
-    cargo run --locked -q --release --example summarise -- "$out" "$@"
+    cargo run --locked -q --example summarise -- "$out" "$@"
   fi
 }
 snake=reproductions/snake
@@ -33,6 +33,22 @@ summary $snake/summaries/diagnosis.csv --by round,rule --where round:1 \
 # The best wave cycle of each period K.
 summary $snake/summaries/cycles.csv --by period --cols rest_progress_m,continuous_progress_m \
   shipped=$snake/cycles.csv
+# The snake study of round 1 (development seeds 100-109), per arm.
+summary $snake/summaries/study.csv --by arm --cols s2,fraction_of_best_undulation \
+  dev=$snake/study/dev.csv continuous=$snake/study/dev-continuous.csv
+# What caps the snake's speed: the best wave cycle and the rule's undulation at each step time
+# and torque limit, best over the ramps (and via-point slopes), per rule and tolerance.
+summary $snake/summaries/grid.csv --by rule,tolerance_deg,step_time,torque_limit \
+  --cols best_wave_m_per_s,undulation_rule_m_per_s,undulation_free_m_per_s grid=$snake/rules/grid.csv
+# Snake round 2's screening: stage 1 (development seeds 110-119; the continuous arms 110-113)
+# and stage 2 (120-139), per arm.
+r2=$snake/round2
+stage1=(stage1=$r2/stage1.csv combinations=$r2/stage1-combinations.csv
+  combinations2=$r2/stage1-combinations2.csv continuous=$r2/stage1-continuous.csv)
+summary $r2/summaries/stage1.csv --by arm --cols s1,s2,s3 "${stage1[@]}"
+summary $r2/summaries/stage1_speed.csv --by arm --cols fraction_of_rule_undulation "${stage1[@]}"
+summary $r2/summaries/stage2.csv --by arm --cols s1,s2,s3 stage2=$r2/stage2.csv
+summary $r2/summaries/stage2_speed.csv --by arm --cols fraction_of_rule_undulation stage2=$r2/stage2.csv
 # Body image round 2's development runs (seeds 100-104) and its bang-bang gaits at 0.05 s.
 summary $dev/learn_summary.csv --by learner,n_links --cols success,progress_m,entries dev=$dev/learn.csv
 summary $dev/gaits_summary.csv --by n_links --cols progress_m --where interval_s:0.05 dev=$dev/gaits.csv

@@ -49,3 +49,24 @@ fn every_claims_table_of_the_report_matches_its_claims_files() {
         );
     }
 }
+
+#[test]
+fn every_front_page_row_links_a_section_of_the_report() {
+    // FRONT.R3: each row's section is a heading of REPORT.md, so its link resolves.
+    let text = std::fs::read_to_string(root().join("REPORT.md")).unwrap();
+    let file = root().join("reproductions/front.ron");
+    let front = qdsega_runset::front::Front::parse(&file, &std::fs::read_to_string(&file).unwrap()).unwrap();
+    assert!(text.contains("<!-- table:begin front reproductions/front.ron -->"));
+    let headings: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix('#').map(|h| h.trim_start_matches('#').trim()))
+        .collect();
+    for r in &front.rows {
+        assert!(
+            headings.contains(&r.section.as_str()),
+            "front.ron's row `{}` links `{}`, which is no heading of REPORT.md",
+            r.result,
+            r.section
+        );
+    }
+}

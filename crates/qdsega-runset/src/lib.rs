@@ -20,6 +20,8 @@
 //! * [`provenance`] — where results were made, against where they are checked;
 //! * [`sink`] — the writers' only way to an output file;
 //! * [`tables`] — a report's tables generated from the results' CSV files;
+//! * [`front`] — a report's front page: a row per result of the paper, its status from the
+//!   verdicts;
 //! * [`manifest`] — the manifests and the work directory's files;
 //! * [`lock`] — one writer per directory;
 //! * [`options`] — the command line's options as the runner reads them;
@@ -68,6 +70,7 @@ pub mod claims;
 pub mod config;
 pub mod error;
 pub mod execute;
+pub mod front;
 pub mod guide;
 pub mod lock;
 pub mod manifest;

@@ -56,7 +56,8 @@ pub enum Kind {
     },
     /// `FILE.csv pivot=ROW,COL,CELL`: a row per distinct `ROW` value and a column per
     /// distinct `COL` value (each in order of first appearance), the cell `CELL` of the CSV
-    /// row that holds both (`—` where none does; the last one where several do).
+    /// row that holds both (`—` where none does; the last one where several do). `CELL`
+    /// may name several columns joined by `/` (`trues/n`), shown so joined.
     Pivot {
         /// The column whose values name the rows.
         row: String,
@@ -81,6 +82,9 @@ pub enum Kind {
         /// heading already states, such as the arm and its seeds).
         trim: bool,
     },
+    /// `front FILE.ron`: the report's front page, a row per result of the paper
+    /// ([`crate::front`]).
+    Front,
 }
 
 /// One block's spec: its kind, its CSV file(s), its filters and its digits.
@@ -136,6 +140,20 @@ impl Spec {
         let words = words(text)?;
         let mut words = words.iter();
         let file = words.next().ok_or("no CSV file named")?;
+        if file == "front" {
+            let ron = words
+                .next()
+                .ok_or("a front page names its rows' file: front FILE.ron")?;
+            if let Some(w) = words.next() {
+                return Err(format!("`{w}`: a front page takes only its rows' file"));
+            }
+            return Ok(Self {
+                file: PathBuf::from(ron),
+                kind: Kind::Front,
+                filters: Vec::new(),
+                sig: None,
+            });
+        }
         let lookup = file == "lookup";
         let (mut cols, mut filters, mut sig, mut pivot) = (Vec::new(), Vec::new(), None, None);
         let (mut rows, mut lcols, mut lead, mut tail, mut trim) =
@@ -258,6 +276,7 @@ impl Spec {
                 tail,
                 trim,
             } => self.render_lookup(read, rows, cols, lead, tail, *trim),
+            Kind::Front => crate::front::Front::parse(&self.file, &read(&self.file)?)?.render(read),
             _ => {
                 let csv = Csv::parse(&self.file, &read(&self.file)?)?;
                 let filters = self
@@ -280,7 +299,9 @@ impl Spec {
                         Ok(markdown(cols, &body))
                     }
                     Kind::Pivot { row, col, cell } => {
-                        let (r, c, v) = (csv.index(row)?, csv.index(col)?, csv.index(cell)?);
+                        let (r, c) = (csv.index(row)?, csv.index(col)?);
+                        // `CELL` may join columns with `/` (`trues/n`): their texts so joined.
+                        let v = cell.split('/').map(|x| csv.index(x)).collect::<Result<Vec<_>, _>>()?;
                         let mut heads: Vec<&str> = Vec::new();
                         let mut keys: Vec<&str> = Vec::new();
                         for x in &kept {
@@ -299,7 +320,9 @@ impl Spec {
                                     kept.iter()
                                         .rev()
                                         .find(|x| x[r] == *k && x[c] == *h)
-                                        .map_or("—".to_owned(), |x| self.cell(&x[v]))
+                                        .map_or("—".to_owned(), |x| {
+                                            v.iter().map(|&i| self.cell(&x[i])).collect::<Vec<_>>().join("/")
+                                        })
                                 }));
                                 line
                             })
@@ -308,7 +331,7 @@ impl Spec {
                         head.extend(heads.iter().map(|h| h.to_string()));
                         Ok(markdown(&head, &body))
                     }
-                    Kind::Lookup { .. } => unreachable!("handled above"),
+                    Kind::Lookup { .. } | Kind::Front => unreachable!("handled above"),
                 }
             }
         }
@@ -596,6 +619,8 @@ mod tests {
             spec.render(&serve(CSV)).unwrap(),
             "| learner \\ n_links | 3 | 5 |\n|---|---|---|\n| ars | 12 | 7 |\n| cma | 9 | — |\n"
         );
+        let spec = Spec::parse("t.csv pivot=learner,n_links,successes/n_links").unwrap();
+        assert!(spec.render(&serve(CSV)).unwrap().contains("| ars | 12/3 | 7/5 |"));
         let spec = Spec::parse("t.csv pivot=n_links,learner,note where=n_links:3").unwrap();
         assert_eq!(
             spec.render(&serve(CSV)).unwrap(),
