@@ -477,9 +477,10 @@ fn tune_help_documents_the_command() {
 }
 
 #[test]
-fn the_handstand_is_nameable_and_refused_until_a_study_registers_its_objective() {
-    // TUNE.R10: `qdsega tune handstand` names the family, and with no objective registered
-    // every space of it is refused before anything runs (no trial touches a handstand seed).
+fn the_handstand_is_nameable_and_refuses_an_objective_it_does_not_have() {
+    // TUNE.R10: `qdsega tune handstand` names the family, and a space naming an objective
+    // other than its registered F7 is refused before anything runs (no trial touches a
+    // handstand seed), the message listing F7.
     let root = tempfile::tempdir().unwrap();
     let text = space("()")
         .replace("point.x", "qdsega.ga.population")
@@ -497,9 +498,36 @@ fn the_handstand_is_nameable_and_refused_until_a_study_registers_its_objective()
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("space.ron:2:") && err.contains("objective") && err.contains("none yet"),
+        err.contains("space.ron:2:") && err.contains("objective") && err.contains("handstand: F7"),
         "{err}"
     );
     assert!(!out.join("handstand").exists(), "something was written");
     assert!(find_tune("handstand").is_some());
+}
+
+#[test]
+fn the_registered_f7_space_is_valid_and_varies_what_the_paper_leaves_open() {
+    // TUNE.R12: reproductions/study/tune/f7.ron (spec/study.md, *Round 3*) loads against the
+    // handstand family: objective F7, the registered budget, rungs, fraction and seeds, and
+    // none of what the paper states (the arm, its levels, the torque limit's pose) among
+    // its parameters.
+    use qdsega_harness::tune::handstand::HandstandFamily;
+    use qdsega_harness::tune::space::SearchSpace;
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reproductions/study/tune/f7.ron");
+    let space = SearchSpace::load::<HandstandFamily>(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(space.objective, "F7");
+    assert!(space.trials >= 300);
+    assert_eq!(space.rungs, [10, 20, 40]);
+    assert_eq!(space.keep, (1, 3));
+    assert_eq!(space.random_trials * 10, space.trials);
+    assert_eq!((space.seeds.first, space.seeds.count), (100, 40));
+    for p in &space.parameters {
+        assert!(
+            !["arm", "reference", "task", "max_step_deg"]
+                .iter()
+                .any(|fixed| p.name.starts_with(fixed)),
+            "{} is not open",
+            p.name
+        );
+    }
 }

@@ -3,16 +3,78 @@
 //! the study's chosen arm); one run is an [`ArmRun`] of its arm, task and upper agent under
 //! its reference pose's torque limit, not checkpointed.
 //!
-//! Its objectives are a study's: they are registered in spec/study.md before any trial is
-//! run, and the family has none until then, so every space of it is refused.
+//! Its objective is the study's, registered in spec/study.md (*Round 3*) before any trial:
+//! **F7**, Fig. 7's whole shape in one run ([`f7`]).
 
 use std::ops::Range;
 
-use super::{Family, Objective};
+use super::{Family, Objective, RunVerdict};
 use crate::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG};
 use crate::reproductions::study::DEVELOPMENT_END;
-use crate::runs::arm::ArmRun;
+use crate::runs::arm::{first_success, ArmRecord, ArmRun};
+use crate::runs::arm_row::ArmRunRow;
+use qdsega::engine::GenerationRecord;
 use qdsega_runset::Shared;
+
+/// F7's items as registered (spec/study.md, *Round 3*): the growth to generation 2.
+pub const F7_MIN_GROWTH: f64 = 1.2;
+/// The generation of the first goal episode.
+pub const F7_FIRST_SUCCESS: usize = 2;
+/// Item 4's first generation.
+pub const F7_FROM: usize = 3;
+/// Item 4: the last table against the largest from generation 3 on.
+pub const F7_MAX_FINAL_RATIO: f64 = 0.7;
+/// Item 4: the mean gain from generation 3 on against the run's largest.
+pub const F7_MIN_GAIN_RATIO: f64 = 0.5;
+/// Item 5: the largest table from generation 2 on.
+pub const F7_PEAK: (usize, usize) = (8_000, 12_000);
+
+/// F7's claims, in the order of the registration: the whole shape, then items 1–6.
+pub const F7_CLAIMS: &[&str] = &[
+    "F7",
+    "gain0_gen1",
+    "grows_to_gen2",
+    "first_success_gen2",
+    "shrinks_gain_kept",
+    "peak_8k_12k",
+    "greedy_realised",
+];
+
+/// F7's items 1–6 of one run (spec/study.md, *Round 3*; dense table sizes).
+pub fn f7_items(record: &ArmRecord) -> [bool; 6] {
+    let r = &record.records;
+    let at = |g: usize| r.iter().find(|x| x.generation == g);
+    let size = |g: usize| at(g).map(|x| x.q_size);
+    let item1 = at(1).is_some_and(|x| x.gain == 0.0 && x.goal_episodes == 0);
+    let item2 = matches!((size(1), size(2)), (Some(a), Some(b)) if b as f64 >= F7_MIN_GROWTH * a as f64);
+    let item3 = first_success(r) == Some(F7_FIRST_SUCCESS);
+    let later: Vec<&GenerationRecord> = r.iter().filter(|x| x.generation >= F7_FROM).collect();
+    let max_gain = r.iter().map(|x| x.gain).fold(0.0, f64::max);
+    let item4 = match (later.iter().map(|x| x.q_size).max(), r.last()) {
+        (Some(peak), Some(last)) if max_gain > 0.0 => {
+            let mean = later.iter().map(|x| x.gain).sum::<f64>() / later.len() as f64;
+            last.q_size as f64 <= F7_MAX_FINAL_RATIO * peak as f64 && mean >= F7_MIN_GAIN_RATIO * max_gain
+        }
+        _ => false,
+    };
+    let peak2 = r.iter().filter(|x| x.generation >= 2).map(|x| x.q_size).max();
+    let item5 = peak2.is_some_and(|p| (F7_PEAK.0..=F7_PEAK.1).contains(&p));
+    let item6 = ArmRunRow::of(0, "", 0, 0.0, record).success();
+    [item1, item2, item3, item4, item5, item6]
+}
+
+/// F7 of one run: all six items; the measure is minus the run's learning steps (fewer
+/// break ties).
+pub fn f7(_run: &ArmRun, record: &ArmRecord) -> RunVerdict {
+    let items = f7_items(record);
+    let mut passes = vec![items.iter().all(|&x| x)];
+    passes.extend(items);
+    let steps: u64 = record.records.iter().map(|x| x.steps).sum();
+    RunVerdict {
+        passes,
+        measure: -(steps as f64),
+    }
+}
 
 /// The handstand family (module docs).
 pub struct HandstandFamily;
@@ -20,12 +82,16 @@ pub struct HandstandFamily;
 impl Family for HandstandFamily {
     const NAME: &'static str = "handstand";
     const ABOUT: &'static str =
-        "The handstand arm on the shipped config; its objectives are registered by a study (none yet).";
+        "The handstand arm on the shipped config; objective F7 (Fig. 7's whole shape in one run, spec/study.md Round 3).";
     const BASE: &'static str = DEFAULT_CONFIG;
     const DEV_SEEDS: Range<u64> = 100..DEVELOPMENT_END;
     type Config = HandstandConfig;
     type Run = ArmRun;
-    const OBJECTIVES: &'static [Objective<ArmRun>] = &[];
+    const OBJECTIVES: &'static [Objective<ArmRun>] = &[Objective {
+        name: "F7",
+        claims: F7_CLAIMS,
+        judge: f7,
+    }];
 
     fn run(config: &Shared<HandstandConfig>, seed: u64) -> ArmRun {
         ArmRun {
@@ -40,6 +106,106 @@ impl Family for HandstandFamily {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use qdsega::engine::Behaviour;
+
+    /// A run whose generations have these (table size, gain, goal episodes).
+    fn run_of(gens: &[(usize, f64, u64)], reached: bool) -> ArmRecord {
+        let records = gens
+            .iter()
+            .enumerate()
+            .map(|(i, &(q_size, gain, goal_episodes))| GenerationRecord {
+                generation: i + 1,
+                gain,
+                greedy_gain: 0.0,
+                greedy_goal: false,
+                greedy_steps: 0,
+                q_states: 0,
+                q_actions: 0,
+                q_size,
+                steps: 100,
+                penalties: 0,
+                goal_episodes,
+                best_fitness: 0.0,
+                mean_fitness: 0.0,
+                subset: None,
+            })
+            .collect();
+        ArmRecord {
+            records,
+            behaviour: Behaviour {
+                states: vec![vec![0], vec![1]],
+                rewards: vec![1.0],
+                reached_goal: reached,
+                penalised: None,
+            },
+            moves_realisable: true,
+        }
+    }
+
+    #[test]
+    fn f7_is_figure_7s_whole_shape_in_one_run() {
+        // TUNE.R11: F7 passes when all six registered items hold: gain 0 and no goal in
+        // generation 1; generation 2's table ≥ 1.2 × generation 1's; the first goal episode
+        // in generation 2; from generation 3 the last table ≤ 0.7 × the largest and the mean
+        // gain ≥ 0.5 × the largest gain; the largest table from generation 2 in
+        // [8 000, 12 000]; the final greedy behaviour realised. Each item fails alone.
+        let shape = [
+            (6000, 0.0, 0),
+            (9000, 0.2, 5),
+            (9500, 0.3, 9),
+            (8000, 0.3, 9),
+            (5000, 0.25, 8),
+        ];
+        let ok = run_of(&shape, true);
+        assert_eq!(f7_items(&ok), [true; 6]);
+        let v = f7(&dummy_run(), &ok);
+        assert_eq!(v.passes, vec![true; 7]);
+        assert_eq!(v.measure, -500.0);
+        let broken = |i: usize, gens: &[(usize, f64, u64)], reached: bool| {
+            let items = f7_items(&run_of(gens, reached));
+            assert!(!items[i], "item {} should fail: {items:?}", i + 1);
+            assert_eq!(
+                items.iter().filter(|&&x| !x).count(),
+                1,
+                "only item {}: {items:?}",
+                i + 1
+            );
+        };
+        let mut g = shape;
+        g[0].1 = 0.01;
+        broken(0, &g, true);
+        let mut g = shape;
+        g[1].0 = 7000; // 7000 < 1.2 × 6000
+        broken(1, &g, true);
+        let mut g = shape;
+        g[1].2 = 0;
+        g[1].1 = 0.0; // first goal in generation 3
+        broken(2, &g, true);
+        let mut g = shape;
+        g[4].0 = 7000; // 7000 > 0.7 × 9500
+        broken(3, &g, true);
+        let mut g = shape;
+        for x in &mut g[1..] {
+            x.0 = (x.0 as f64 * 1.3) as usize; // peak 12 350
+        }
+        g[0].0 = 6000;
+        broken(4, &g, true);
+        broken(5, &shape, false);
+        // A uniform first population's largest table in generation 1 does not count.
+        let mut g = shape;
+        g[0].0 = 10_100;
+        g[1].0 = 3000;
+        g[2].0 = 4000;
+        g[3].0 = 3500;
+        g[4].0 = 2000;
+        let items = f7_items(&run_of(&g, true));
+        assert!(!items[1] && !items[4], "{items:?}");
+    }
+
+    fn dummy_run() -> ArmRun {
+        let cfg: HandstandConfig = qdsega_runset::config::parse("shipped", DEFAULT_CONFIG).unwrap();
+        HandstandFamily::run(&Shared::new(cfg), 100)
+    }
     use crate::tune::space::{Kind, Parameter, SearchSpace};
     use qdsega_runset::config::SeedRange;
     use qdsega_runset::ronmerge;
@@ -49,7 +215,7 @@ mod tests {
         // TUNE.R10: the base is the shipped handstand config; a trial's value changes its
         // field alone; one run is an ArmRun of that config's setup and reference on the
         // seed, not checkpointed; the development seeds end where the study's held-out
-        // seeds begin; no objective is registered. Nothing is run.
+        // seeds begin; its one objective is F7. Nothing is run.
         let space = SearchSpace {
             objective: "none".into(),
             base: "()".into(),
@@ -83,6 +249,7 @@ mod tests {
         assert_eq!(*run.setup, *cfg.setup());
         assert_eq!((run.reference, run.seed, run.checkpointed), (cfg.reference, 123, false));
         assert_eq!(HandstandFamily::DEV_SEEDS, 100..1000);
-        assert!(HandstandFamily::OBJECTIVES.is_empty());
+        assert_eq!(HandstandFamily::OBJECTIVES.len(), 1);
+        assert_eq!(HandstandFamily::OBJECTIVES[0].claims, F7_CLAIMS);
     }
 }

@@ -273,6 +273,15 @@ fn at_line(path: &str, line: usize, error: RangeError) -> ConfigError {
     }
 }
 
+/// The base's value of the dotted field `name`: its text, or `None` for an optional field the
+/// base's text leaves out.
+fn base_value(base: &str, name: &str) -> String {
+    ronmerge::field(base, name)
+        .ok()
+        .flatten()
+        .unwrap_or_else(|| "None".to_owned())
+}
+
 impl SearchSpace {
     /// The seeds of rung `r`: the first `rungs[r]` of `seeds`.
     pub fn rung_seeds(&self, r: usize) -> std::ops::Range<u64> {
@@ -319,6 +328,30 @@ impl SearchSpace {
             })?;
         }
         runset_config::parse(label, &text)
+    }
+
+    /// Whether parameter `i`, which names no field of `base`'s text, sets a field of the
+    /// config: some value of it other than `None`, the others at the base's values, parses
+    /// to a config whose text holds the field.
+    fn sets_absent_field<F: Family>(&self, base: &str, i: usize, label: &str) -> bool {
+        let name = &self.parameters[i].name;
+        let kind = &self.parameters[i].kind;
+        kind.extremes()
+            .into_iter()
+            .map(|x| kind.value(x))
+            .filter(|v| v != "None")
+            .any(|v| {
+                let values: Vec<String> = self
+                    .parameters
+                    .iter()
+                    .enumerate()
+                    .map(|(j, q)| if j == i { v.clone() } else { base_value(base, &q.name) })
+                    .collect();
+                self.trial_config::<F>(base, &values, label).is_ok_and(|cfg| {
+                    let text = runset_config::config_text(&cfg);
+                    matches!(ronmerge::field(&text, name), Ok(Some(_)))
+                })
+            })
     }
 
     /// Reads the space file `path` and checks it against family `F`: its own ranges, the
@@ -419,7 +452,9 @@ impl SearchSpace {
                 column: 0,
                 message: e.to_string(),
             })?;
-            if exists.is_none() {
+            // An optional field at `None` is left out of the base's text: it is a field when
+            // one of the parameter's values sets it (the parsed config shows it).
+            if exists.is_none() && !self.sets_absent_field::<F>(&base, i, path) {
                 return Err(at_line(
                     path,
                     line,
@@ -439,11 +474,7 @@ impl SearchSpace {
                 let mut values: Vec<String> = Vec::new();
                 // Every other parameter at its base value: only this one changes.
                 for (j, q) in self.parameters.iter().enumerate() {
-                    values.push(if j == i {
-                        v.clone()
-                    } else {
-                        ronmerge::field(&base, &q.name).ok().flatten().unwrap_or_default()
-                    });
+                    values.push(if j == i { v.clone() } else { base_value(&base, &q.name) });
                 }
                 if let Err(e) = self.trial_config::<F>(&base, &values, path) {
                     let why = match e {

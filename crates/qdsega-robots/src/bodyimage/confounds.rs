@@ -73,7 +73,8 @@ impl ArmVariant {
 /// `0..levels`): [`InitialPopulation::Uniform`] uniform; `AroundInitial { gene_rate }`
 /// every gene of `initial` mutated with probability `gene_rate` by `ga.mutation`;
 /// `Mixed { uniform, gene_rate }` uniform with probability `uniform`, else around `initial`
-/// (the population's exact split, as a probability per draw).
+/// (the population's exact split, as a probability per draw); `Repeated` uniform (each of
+/// its few individuals is a uniform draw).
 pub fn first_population_draw(ga: &GaParams, initial: &[u8], levels: usize, rng: &mut Rng) -> Levels {
     let uniform = |rng: &mut Rng| -> Levels { initial.iter().map(|_| rng.random_range(0..levels) as u8).collect() };
     let around = |gene_rate: f64, rng: &mut Rng| -> Levels {
@@ -89,7 +90,7 @@ pub fn first_population_draw(ga: &GaParams, initial: &[u8], levels: usize, rng: 
             .collect()
     };
     match ga.initial {
-        InitialPopulation::Uniform => uniform(rng),
+        InitialPopulation::Uniform | InitialPopulation::Repeated { .. } => uniform(rng),
         InitialPopulation::AroundInitial { gene_rate } => around(gene_rate, rng),
         InitialPopulation::Mixed {
             uniform: share,

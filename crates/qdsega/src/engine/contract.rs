@@ -94,11 +94,13 @@ pub fn check_new<B: Body>(body: &B, params: &QdsegaParams) -> Result<(), QdsegaE
     Ok(())
 }
 
-/// [`check_new`], and a saved `state` that fits: `ga.population` individuals, each an
+/// [`check_new`], and a saved `state` that fits: `ga.population` individuals (up to
+/// `ga.grow`'s `max` with a growing population), each an
 /// action of the body, and with `QInit::Inherit` a previous table of its space's size.
 pub fn check_resume<B: Body>(body: &B, params: &QdsegaParams, state: &RunState) -> Result<(), QdsegaError> {
     check_new(body, params)?;
-    if state.population.len() != params.ga.population {
+    let sizes = params.ga.population..=params.ga.grow.map_or(params.ga.population, |g| g.max);
+    if !sizes.contains(&state.population.len()) {
         return Err(QdsegaError::Population {
             len: state.population.len(),
             expected: params.ga.population,

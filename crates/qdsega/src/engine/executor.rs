@@ -15,7 +15,7 @@ use super::explore::choose;
 use super::ga;
 use super::lens::Lens;
 use super::observers::{Observer, ObserverError};
-use super::params::{QInit, QdsegaParams};
+use super::params::{GaParams, QInit, QdsegaParams};
 use super::record::{GenerationOutcome, GenerationRecord, RunState};
 use super::space::{Behaviour, Space};
 use super::state;
@@ -217,8 +217,28 @@ impl<B: Body, T: Task<B>> Qdsega<B, T> {
         } else {
             &[]
         };
+        // The next population's size: `ga.population`, or as `ga.grow` says.
+        let ga = &self.params.ga;
+        let size = ga.grow.map_or(ga.population, |g| {
+            g.next_size(
+                self.state.population.len(),
+                ga.population,
+                record.gain,
+                record.goal_episodes,
+            )
+        });
+        let sized;
+        let ga = if size == ga.population {
+            ga
+        } else {
+            sized = GaParams {
+                population: size,
+                ..ga.clone()
+            };
+            &sized
+        };
         let next = ga::next_population(
-            &self.params.ga,
+            ga,
             &self.state.population,
             &individual_fitness,
             self.body.levels(),
@@ -439,6 +459,96 @@ mod tests {
         fn is_goal(&self, _levels: &[u8], _p: &()) -> bool {
             false
         }
+    }
+
+    #[test]
+    fn a_growing_population_grows_while_the_gain_is_0_and_then_keeps_or_returns() {
+        // ENG.R28: with `ga.grow`, after a generation with gain 0 and no goal episode the
+        // next population is ⌈factor × size⌉ up to `max`; after one with a goal episode it
+        // keeps its size (`keep`) or returns to `population`; a saved state of a size in
+        // [population, max] resumes. Without `grow` the size never changes.
+        let grow = |keep| GaParams {
+            population: 4,
+            elite: 1,
+            initial: InitialPopulation::Uniform,
+            grow: Some(crate::engine::params::Growth {
+                factor: 1.5,
+                max: 10,
+                keep,
+            }),
+            ..Default::default()
+        };
+        let params = |ga| QdsegaParams {
+            learning: LearningParams {
+                episodes: 5,
+                ..Default::default()
+            },
+            ga,
+        };
+        let mut q = Qdsega::new(Wide(19, vec![0]), ToTwo, params(grow(false)), 3).unwrap();
+        let sizes: Vec<usize> = (0..5)
+            .map(|_| {
+                q.generation();
+                q.state.population.len()
+            })
+            .collect();
+        assert_eq!(sizes, [6, 9, 10, 10, 10]);
+        let state = q.state.clone();
+        assert!(Qdsega::resume(Wide(19, vec![0]), ToTwo, params(grow(false)), state.clone()).is_ok());
+        assert!(Qdsega::resume(
+            Wide(19, vec![0]),
+            ToTwo,
+            params(GaParams {
+                grow: None,
+                ..grow(false)
+            }),
+            state
+        )
+        .is_err());
+        for (keep, after) in [(false, 4), (true, 6)] {
+            let mut q = Qdsega::new(Line, ToTwo, params(grow(keep)), 1).unwrap();
+            q.state.population = vec![vec![1]; 6];
+            q.state.population[0] = vec![2];
+            let out = q.generation();
+            assert!(out.record.goal_episodes > 0);
+            assert_eq!(q.state.population.len(), after, "keep {keep}");
+        }
+        let mut fixed = Qdsega::new(
+            Wide(19, vec![0]),
+            ToTwo,
+            params(GaParams {
+                grow: None,
+                ..grow(false)
+            }),
+            3,
+        )
+        .unwrap();
+        fixed.generation();
+        assert_eq!(fixed.state.population.len(), 4);
+        let bad = GaParams {
+            grow: Some(crate::engine::params::Growth {
+                factor: 1.0,
+                max: 10,
+                keep: false,
+            }),
+            ..grow(false)
+        };
+        assert!(crate::config::Validate::validate(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("grow.factor"));
+        let small = GaParams {
+            grow: Some(crate::engine::params::Growth {
+                factor: 2.0,
+                max: 3,
+                keep: false,
+            }),
+            ..grow(false)
+        };
+        assert!(crate::config::Validate::validate(&small)
+            .unwrap_err()
+            .to_string()
+            .contains("grow.max"));
     }
 
     #[test]

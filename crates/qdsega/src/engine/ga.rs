@@ -43,6 +43,10 @@ pub fn initial_population(params: &GaParams, initial: &[u8], levels: usize, rng:
             pop.extend((n_around..params.population).map(|_| uniform(rng)));
             pop
         }
+        InitialPopulation::Repeated { distinct } => {
+            let drawn: Vec<Levels> = (0..distinct.min(params.population)).map(|_| uniform(rng)).collect();
+            (0..params.population).map(|i| drawn[i % drawn.len()].clone()).collect()
+        }
     }
 }
 
@@ -182,6 +186,7 @@ pub fn select(selection: Selection, fitness: &[f64], rng: &mut Rng) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::Validate as _;
     use crate::rng::stream;
 
     #[test]
@@ -280,6 +285,40 @@ mod tests {
     }
 
     #[test]
+    fn a_repeated_first_population_holds_a_few_random_individuals_in_turn() {
+        // GA.R9: min(d, P) uniform draws, repeated in turn; the draws are the uniform
+        // population's first min(d, P); d = 0 is refused.
+        let params = GaParams {
+            population: 7,
+            initial: InitialPopulation::Repeated { distinct: 3 },
+            ..Default::default()
+        };
+        let pop = initial_population(&params, &[5; 6], 19, &mut stream(4, 0));
+        let uniform = GaParams {
+            initial: InitialPopulation::Uniform,
+            ..params.clone()
+        };
+        let drawn = initial_population(&uniform, &[5; 6], 19, &mut stream(4, 0));
+        assert_eq!(pop.len(), 7);
+        for (i, g) in pop.iter().enumerate() {
+            assert_eq!(g, &drawn[i % 3], "individual {i}");
+        }
+        assert_ne!(pop[0], pop[1]);
+        let more = GaParams {
+            population: 2,
+            initial: InitialPopulation::Repeated { distinct: 5 },
+            ..Default::default()
+        };
+        assert_eq!(initial_population(&more, &[5; 6], 19, &mut stream(4, 0)), drawn[..2]);
+        let zero = GaParams {
+            initial: InitialPopulation::Repeated { distinct: 0 },
+            ..Default::default()
+        };
+        let err = zero.validate().unwrap_err().to_string();
+        assert!(err.contains("initial.distinct"), "{err}");
+    }
+
+    #[test]
     fn immigrants_are_drawn_as_the_first_population() {
         // GA.R6: with `immigrants` u, the last round(u · P) individuals of the next population
         // are a fresh first population (here: copies of the initial state, gene rate 0); with
@@ -309,7 +348,7 @@ mod tests {
 
     #[test]
     fn a_mixed_first_population_splits_by_share() {
-        // GA.R7: `Mixed { uniform: u, gene_rate }` draws P − round(u · P) individuals around the
+        // GA.R8: `Mixed { uniform: u, gene_rate }` draws P − round(u · P) individuals around the
         // initial state, then round(u · P) uniformly.
         let params = GaParams {
             population: 10,

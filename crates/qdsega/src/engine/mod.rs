@@ -38,7 +38,9 @@ pub use contract::QdsegaError;
 pub use executor::Qdsega;
 pub use lens::{Lens, MoveOracle, RunDiagnosis, SubsetDiagnosis};
 pub use observers::{Checkpoint, CheckpointError, Observer, ObserverError, Progress, Saved};
-pub use params::{Exploration, GaParams, InitialPopulation, LearningParams, Mutation, QInit, QdsegaParams, Selection};
+pub use params::{
+    Exploration, GaParams, Growth, InitialPopulation, LearningParams, Mutation, QInit, QdsegaParams, Selection,
+};
 pub use record::{GenerationOutcome, GenerationRecord, RunState};
 pub use space::{Behaviour, Space};
 pub use state::QState;

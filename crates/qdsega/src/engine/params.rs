@@ -168,6 +168,13 @@ pub enum InitialPopulation {
         /// Per-gene mutation probability of the others, in [0, 1].
         gene_rate: f64,
     },
+    /// `distinct` individuals drawn [`InitialPopulation::Uniform`] (at most the population),
+    /// repeated in turn until the population is full: a few random actions, each held by
+    /// several individuals (another reading of "structured randomly").
+    Repeated {
+        /// Distinct individuals drawn, ≥ 1.
+        distinct: usize,
+    },
 }
 
 /// How a gene mutates.
@@ -230,6 +237,40 @@ pub struct GaParams {
     /// immigrants drawn uniformly.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub immigrant_initial: Option<InitialPopulation>,
+    /// The population's growth while the gain is 0 (`None`, the default: its size is
+    /// always `population`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grow: Option<Growth>,
+}
+
+/// A population that grows while the gain is 0: one reading of §6.3's "the number of
+/// individuals means the size of the subset" and "the size of subset increase
+/// automatically". After a generation with gain 0 and no goal episode the next population
+/// has ⌈`factor` × the current size⌉ individuals, at most `max`; after any other generation
+/// it has the current size (`keep`) or `population`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Growth {
+    /// The factor on the size after a generation with gain 0, > 1.
+    pub factor: f64,
+    /// The largest size, ≥ `population`.
+    pub max: usize,
+    /// Whether the size reached is kept once the gain is not 0 (else back to `population`).
+    pub keep: bool,
+}
+
+impl Growth {
+    /// The next population's size after a generation of `current` individuals, gain
+    /// `gain` and `goals` goal episodes, with base size `population`.
+    pub fn next_size(&self, current: usize, population: usize, gain: f64, goals: u64) -> usize {
+        if gain == 0.0 && goals == 0 {
+            ((current as f64 * self.factor).ceil() as usize).clamp(population, self.max)
+        } else if self.keep {
+            current
+        } else {
+            population
+        }
+    }
 }
 
 impl Default for GaParams {
@@ -246,6 +287,7 @@ impl Default for GaParams {
             keep_greedy: false,
             immigrants: 0.0,
             immigrant_initial: None,
+            grow: None,
         }
     }
 }
@@ -264,6 +306,7 @@ impl Validate for GaParams {
                     in_closed(&format!("{field}.uniform"), uniform, 0.0, 1.0)?;
                     in_closed(&format!("{field}.gene_rate"), gene_rate, 0.0, 1.0)
                 }
+                InitialPopulation::Repeated { distinct } => at_least(&format!("{field}.distinct"), distinct, 1),
             }
         };
         initial("initial", self.initial)?;
@@ -279,6 +322,15 @@ impl Validate for GaParams {
         in_closed("mutation_rate", self.mutation_rate, 0.0, 1.0)?;
         if let Mutation::Step { max } = self.mutation {
             require(max >= 1, "mutation.max", max, ">= 1")?;
+        }
+        if let Some(g) = self.grow {
+            require(
+                g.factor.is_finite() && g.factor > 1.0,
+                "grow.factor",
+                g.factor,
+                "> 1 and finite",
+            )?;
+            require(g.max >= self.population, "grow.max", g.max, ">= population")?;
         }
         Ok(())
     }
