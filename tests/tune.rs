@@ -293,8 +293,9 @@ fn a_batch_in_shards_merges_and_the_tune_continues() {
 
 #[test]
 fn verify_replans_every_batch_and_rederives_trials_csv() {
-    // TUNE.R8: `verify` passes a finished tune (also rerunning runs) and catches an edited
-    // trials.csv, an edited runs.csv, a missing batch; the command exits 3 on broken results.
+    // TUNE.R8: `verify` passes a finished tune (also rerunning runs), with or without --only
+    // on a tune's root, and catches an edited trials.csv, an edited runs.csv, a missing
+    // batch; the command exits 3 on broken results.
     let root = tempfile::tempdir().unwrap();
     let sp = space_file(root.path(), &space(BASE));
     tune(&options(&sp, root.path()));
@@ -322,6 +323,10 @@ fn verify_replans_every_batch_and_rederives_trials_csv() {
         err.contains("toy tune:") && err.contains("trials.csv re-derived"),
         "{err}"
     );
+    // A tune's root needs no --only: the reproductions' absence there is no error.
+    let (code, _, err) = qdsega(&["verify", root.path().to_str().unwrap(), "--allow-dirty"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("holds tunes and no reproduction's results"), "{err}");
 
     let dir = tune_dir(root.path());
     let broken = |why: &str| match entry.verify(

@@ -106,6 +106,23 @@ pub struct HandstandConfig {
     pub witness: WitnessParams,
     /// Claim thresholds.
     pub claims: ClaimThresholds,
+    /// F7 judged over the seeds of the rates (spec/study.md, *Round 3*): `None`, the
+    /// default, judges none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub f7: Option<F7Claims>,
+}
+
+/// Round 3's held-out claim F7-r3 on the seeds of the rates (its items are
+/// [`crate::runs::f7`]'s, registered before any trial).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct F7Claims {
+    /// What the configuration is (e.g. the selected trial), for the claim's text.
+    pub configuration: String,
+    /// The claim's id (`F7-r3`, `F7-r3-literal`).
+    pub id: String,
+    /// F7-r3 passes when its 95% Wilson lower end is at least this.
+    pub min_rate: f64,
 }
 
 /// The first-reading configuration (`reproductions/handstand/variants/first-reading.ron`);
@@ -123,6 +140,7 @@ impl Default for HandstandConfig {
             sweep: Sweep::default(),
             witness: WitnessParams::default(),
             claims: ClaimThresholds::default(),
+            f7: None,
         }
     }
 }
@@ -165,7 +183,12 @@ impl Validate for HandstandConfig {
             c.h5_size_range,
             "finite, 0 <= lo <= hi",
         )?;
-        in_closed("claims.min_rate", c.min_rate, 0.0, 1.0)
+        in_closed("claims.min_rate", c.min_rate, 0.0, 1.0)?;
+        if let Some(f) = &self.f7 {
+            in_closed("f7.min_rate", f.min_rate, 0.0, 1.0)?;
+            require(!f.id.is_empty(), "f7.id", &f.id, "a claim id")?;
+        }
+        Ok(())
     }
 }
 

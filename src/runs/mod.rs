@@ -25,6 +25,7 @@ pub mod arm;
 pub mod arm_config;
 pub mod arm_row;
 pub mod crosscheck;
+pub mod f7;
 pub mod learner;
 pub mod policy_learner;
 pub mod reduced;

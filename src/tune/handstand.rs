@@ -11,68 +11,17 @@ use std::ops::Range;
 use super::{Family, Objective, RunVerdict};
 use crate::reproductions::handstand::{HandstandConfig, DEFAULT_CONFIG};
 use crate::reproductions::study::DEVELOPMENT_END;
-use crate::runs::arm::{first_success, ArmRecord, ArmRun};
-use crate::runs::arm_row::ArmRunRow;
-use qdsega::engine::GenerationRecord;
+use crate::runs::arm::{ArmRecord, ArmRun};
+pub use crate::runs::f7::{f7_items, F7_CLAIMS};
 use qdsega_runset::Shared;
-
-/// F7's items as registered (spec/study.md, *Round 3*): the growth to generation 2.
-pub const F7_MIN_GROWTH: f64 = 1.2;
-/// The generation of the first goal episode.
-pub const F7_FIRST_SUCCESS: usize = 2;
-/// Item 4's first generation.
-pub const F7_FROM: usize = 3;
-/// Item 4: the last table against the largest from generation 3 on.
-pub const F7_MAX_FINAL_RATIO: f64 = 0.7;
-/// Item 4: the mean gain from generation 3 on against the run's largest.
-pub const F7_MIN_GAIN_RATIO: f64 = 0.5;
-/// Item 5: the largest table from generation 2 on.
-pub const F7_PEAK: (usize, usize) = (8_000, 12_000);
-
-/// F7's claims, in the order of the registration: the whole shape, then items 1–6.
-pub const F7_CLAIMS: &[&str] = &[
-    "F7",
-    "gain0_gen1",
-    "grows_to_gen2",
-    "first_success_gen2",
-    "shrinks_gain_kept",
-    "peak_8k_12k",
-    "greedy_realised",
-];
-
-/// F7's items 1–6 of one run (spec/study.md, *Round 3*; dense table sizes).
-pub fn f7_items(record: &ArmRecord) -> [bool; 6] {
-    let r = &record.records;
-    let at = |g: usize| r.iter().find(|x| x.generation == g);
-    let size = |g: usize| at(g).map(|x| x.q_size);
-    let item1 = at(1).is_some_and(|x| x.gain == 0.0 && x.goal_episodes == 0);
-    let item2 = matches!((size(1), size(2)), (Some(a), Some(b)) if b as f64 >= F7_MIN_GROWTH * a as f64);
-    let item3 = first_success(r) == Some(F7_FIRST_SUCCESS);
-    let later: Vec<&GenerationRecord> = r.iter().filter(|x| x.generation >= F7_FROM).collect();
-    let max_gain = r.iter().map(|x| x.gain).fold(0.0, f64::max);
-    let item4 = match (later.iter().map(|x| x.q_size).max(), r.last()) {
-        (Some(peak), Some(last)) if max_gain > 0.0 => {
-            let mean = later.iter().map(|x| x.gain).sum::<f64>() / later.len() as f64;
-            last.q_size as f64 <= F7_MAX_FINAL_RATIO * peak as f64 && mean >= F7_MIN_GAIN_RATIO * max_gain
-        }
-        _ => false,
-    };
-    let peak2 = r.iter().filter(|x| x.generation >= 2).map(|x| x.q_size).max();
-    let item5 = peak2.is_some_and(|p| (F7_PEAK.0..=F7_PEAK.1).contains(&p));
-    let item6 = ArmRunRow::of(0, "", 0, 0.0, record).success();
-    [item1, item2, item3, item4, item5, item6]
-}
 
 /// F7 of one run: all six items; the measure is minus the run's learning steps (fewer
 /// break ties).
-pub fn f7(_run: &ArmRun, record: &ArmRecord) -> RunVerdict {
-    let items = f7_items(record);
-    let mut passes = vec![items.iter().all(|&x| x)];
-    passes.extend(items);
-    let steps: u64 = record.records.iter().map(|x| x.steps).sum();
+pub fn f7(run: &ArmRun, record: &ArmRecord) -> RunVerdict {
+    let row = crate::runs::f7::F7Row::of(run.seed, record);
     RunVerdict {
-        passes,
-        measure: -(steps as f64),
+        passes: row.passes().to_vec(),
+        measure: -(row.learning_steps as f64),
     }
 }
 
@@ -106,7 +55,7 @@ impl Family for HandstandFamily {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use qdsega::engine::Behaviour;
+    use qdsega::engine::{Behaviour, GenerationRecord};
 
     /// A run whose generations have these (table size, gain, goal episodes).
     fn run_of(gens: &[(usize, f64, u64)], reached: bool) -> ArmRecord {

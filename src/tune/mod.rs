@@ -23,6 +23,7 @@ pub mod drive;
 pub mod halving;
 pub mod handstand;
 pub mod sampler;
+pub mod select;
 pub mod space;
 pub mod toy;
 pub mod trials;

@@ -60,10 +60,14 @@ impl Plan for HandstandPlan {
         let rows = rows::HandstandRows::of(self, records)?;
         let judged = judge::judge(&self.cfg.claims, &rows.runs)?;
         write::write(self, &rows, &judged.seed_verdicts, out)?;
-        out.claims(judged.claims)
+        let mut claims = judged.claims;
+        if let Some(f) = &self.cfg.f7 {
+            claims.push(judge::f7_claim(f, &rows.f7));
+        }
+        out.claims(claims)
     }
 
     fn rejudge(&self, dir: &Path) -> Result<Vec<Claim>, ReproError> {
-        judge::rejudge(&self.cfg.claims, dir)
+        judge::rejudge(&self.cfg.claims, self.cfg.f7.as_ref(), dir)
     }
 }

@@ -8,6 +8,7 @@ use serde::Serialize;
 use super::plan::HandstandPlan;
 use crate::runs::arm::{ArmRecord, ArmRun};
 use crate::runs::arm_row::ArmRunRow;
+use crate::runs::f7::F7Row;
 use qdsega::engine::{Behaviour, GenerationRecord};
 use qdsega_robots::handstand::arm::Arm;
 use qdsega_runset::stats::Rate;
@@ -25,6 +26,8 @@ pub struct HandstandRows {
     pub runs: Vec<ArmRunRow>,
     /// One row per sweep limit, in sweep order.
     pub sweep: Vec<SweepRow>,
+    /// F7 of every seed of the rates, in seed order (empty without an `f7` section).
+    pub f7: Vec<F7Row>,
 }
 
 impl HandstandRows {
@@ -58,7 +61,13 @@ impl HandstandRows {
             });
             runs.extend(rows_k);
         }
+        let f7 = if plan.cfg.f7.is_some() {
+            seeds.iter().map(|r| F7Row::of(r.run.seed, &r.record)).collect()
+        } else {
+            Vec::new()
+        };
         Ok(Self {
+            f7,
             figure: figure.record,
             seed_generations: seeds.into_iter().map(|r| r.record.records).collect(),
             runs,

@@ -3,7 +3,8 @@
 //! `fig6.svg`, `fig7.svg`, `runs.csv` (one summary row per run: what every claim is judged
 //! from), `seeds.csv` (every seed's verdicts and diagnosis), `fig7_seeds.svg` (median and
 //! interquartile band across seeds), `sweep.csv` and `sweep.svg` (success and witness
-//! against the torque limit). They format the rows and the judge's verdicts; `claims.csv`
+//! against the torque limit), and with an `f7` section `f7.csv` (every seed's F7 and its
+//! items). They format the rows and the judge's verdicts; `claims.csv`
 //! is the judge's.
 
 use super::plan::HandstandPlan;
@@ -37,6 +38,9 @@ pub fn write(
         &gain_size_bands(&format!("Fig. 7 across {} seeds", seed_runs.len()), &seed_runs)?,
     )?;
     out.csv("sweep.csv", &rows.sweep)?;
+    if plan.cfg.f7.is_some() {
+        out.csv("f7.csv", &rows.f7)?;
+    }
     out.text("sweep.svg", &sweep_figure(&rows.sweep)?)
 }
 
