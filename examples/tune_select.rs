@@ -7,8 +7,9 @@
 //! ```
 //!
 //! CLAIM,… are the objective's claim columns, the objective's first. With CONFIG.ron, the
-//! selected trial's values (the columns from the one after `runs` up to the first claim) as
-//! a partial config, with the partial config EXTRA merged over them, are written there too.
+//! selected trial's config for the handstand family is written there too: the built-in
+//! handstand config (the family's base) with the trial's values (the columns after `runs` up
+//! to the first claim) and then the partial config EXTRA merged over it.
 //! Files are written whole (temporary file, renamed).
 
 use std::path::Path;
@@ -20,8 +21,8 @@ use qdsega_harness::tune::select::{rank, trial_config};
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     ensure!(
-        args.len() == 4,
-        "usage: tune_select TRIALS.csv LAST_RUNG CLAIM,… OUT.csv"
+        args.len() == 4 || args.len() == 6,
+        "usage: tune_select TRIALS.csv LAST_RUNG CLAIM,… OUT.csv [CONFIG.ron EXTRA]"
     );
     let text = std::fs::read_to_string(&args[0]).with_context(|| args[0].clone())?;
     let last: usize = args[1].parse().context("LAST_RUNG is a rung's index")?;
@@ -46,7 +47,10 @@ fn main() -> anyhow::Result<()> {
     );
     if let [.., config, extra] = &args[..] {
         if args.len() == 6 {
-            let cfg = trial_config(&text, ranked[0].trial, claims[0], extra)
+            let shipped: qdsega_harness::reproductions::handstand::HandstandConfig =
+                qdsega_runset::config::parse("built-in", qdsega_harness::reproductions::handstand::DEFAULT_CONFIG)?;
+            let base = qdsega_runset::config::config_text(&shipped);
+            let cfg = trial_config(&text, ranked[0].trial, claims[0], &base, extra)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", args[0]))?;
             let tmp = Path::new(config).with_extension("ron.tmp");
             std::fs::write(&tmp, format!("{cfg}\n")).with_context(|| tmp.display().to_string())?;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The summaries REPORT.md's tables format: medians, largest values and counts of committed
-# per-run CSV files, each made by `examples/summarise.rs` from the files named here.
+# per-run CSV files, each made by `examples/summarise.rs` from the files named here, and
+# round 3's selection (`examples/tune_select.rs`).
 #
 #   scripts/summaries.sh           write them
 #   scripts/summaries.sh --check   exit 1 when a committed summary differs from its files (.ci/run)
@@ -52,4 +53,21 @@ summary $r2/summaries/stage2_speed.csv --by arm --cols fraction_of_rule_undulati
 # Body image round 2's development runs (seeds 100-104) and its bang-bang gaits at 0.05 s.
 summary $dev/learn_summary.csv --by learner,n_links --cols success,progress_m,entries dev=$dev/learn.csv
 summary $dev/gaits_summary.csv --by n_links --cols progress_m --where interval_s:0.05 dev=$dev/gaits.csv
+# Round 3's F7 search: per rung and promotion, the trials' learning steps (minus the
+# measure), runs realising the handstand and episodes a generation.
+summary reproductions/study/round3/summaries/trials.csv --by rung,promoted \
+  --cols measure,greedy_realised,qdsega.learning.episodes,qdsega.ga.population \
+  f7=reproductions/study/round3/handstand/tune/trials.csv
+# Round 3's selection: the registered rule applied to the F7 search's trials.csv.
+r3=reproductions/study/round3
+f7_claims=F7,gain0_gen1,grows_to_gen2,first_success_gen2,shrinks_gain_kept,peak_8k_12k,greedy_realised
+if $check; then
+  cargo run --locked -q --example tune_select -- $r3/handstand/tune/trials.csv 2 $f7_claims "$tmp/selection.csv" 2>/dev/null
+  if ! cmp -s "$tmp/selection.csv" $r3/selection.csv; then
+    echo "$r3/selection.csv differs from what trials.csv gives: run scripts/summaries.sh" >&2
+    status=1
+  fi
+else
+  cargo run --locked -q --example tune_select -- $r3/handstand/tune/trials.csv 2 $f7_claims $r3/selection.csv
+fi
 exit $status

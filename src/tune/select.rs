@@ -82,11 +82,11 @@ pub fn rank(trials: &str, claims: &[&str], last: usize) -> Result<Vec<Ranked>, S
     Ok(out)
 }
 
-/// The partial config (RON) that sets trial `trial`'s values, from its first row of
-/// `trials` (a `trials.csv`'s text): every column after `runs` up to the first claim column
-/// `first_claim` is a parameter (its dotted field) and its value, merged as a tune merges
-/// them onto its base; `extra`, a partial config, is merged last.
-pub fn trial_config(trials: &str, trial: usize, first_claim: &str, extra: &str) -> Result<String, String> {
+/// The config (RON) of trial `trial`: `base` (the tune's base, a whole config's text) with the
+/// trial's values from its first row of `trials` (a `trials.csv`'s text) merged as a tune
+/// merges them (every column after `runs` up to the first claim column `first_claim` is a
+/// parameter, its dotted field, and its value), then `extra`, a partial config.
+pub fn trial_config(trials: &str, trial: usize, first_claim: &str, base: &str, extra: &str) -> Result<String, String> {
     let mut r = csv::Reader::from_reader(trials.as_bytes());
     let header = r.headers().map_err(|e| e.to_string())?.clone();
     let col = |c: &str| {
@@ -99,7 +99,7 @@ pub fn trial_config(trials: &str, trial: usize, first_claim: &str, extra: &str) 
     for row in r.records() {
         let row = row.map_err(|e| e.to_string())?;
         if row.get(trial_i) == Some(trial.to_string().as_str()) {
-            let mut text = "()".to_owned();
+            let mut text = base.to_owned();
             for i in from..to {
                 let nested = qdsega_runset::ronmerge::nest(&header[i], row.get(i).unwrap_or(""));
                 text = qdsega_runset::ronmerge::merge(&text, &nested).map_err(|e| e.to_string())?;
@@ -137,16 +137,26 @@ mod tests {
 
     #[test]
     fn the_selected_trials_config_sets_its_values_and_then_the_extra() {
-        // TUNE.R13: the trial's parameter columns nested at their fields and merged, then
-        // the extra partial config over them.
+        // TUNE.R13: the trial's parameter columns nested at their fields and merged onto the
+        // base (a struct variant's field reached in it), then the extra partial config over
+        // them.
         let csv = "trial,rung,runs,ga.population,ga.selection,learning.eps,A,objective\n\
                    3,0,10,40,Tournament(size: 4),0.25,1,0.1\n";
-        let text = trial_config(csv, 3, "A", "(seed: 7, ga: (population: 50))").unwrap();
+        let text = trial_config(
+            csv,
+            3,
+            "A",
+            "(ga: (selection: Tournament(size: 2)))",
+            "(seed: 7, ga: (population: 50))",
+        )
+        .unwrap();
         let field = |f| qdsega_runset::ronmerge::field(&text, f).unwrap();
         assert_eq!(field("ga.population").as_deref(), Some("50"));
         assert_eq!(field("ga.selection.size").as_deref(), Some("4"));
         assert_eq!(field("learning.eps").as_deref(), Some("0.25"));
         assert_eq!(field("seed").as_deref(), Some("7"));
-        assert!(trial_config(csv, 4, "A", "()").unwrap_err().contains("no trial 4"));
+        assert!(trial_config(csv, 4, "A", "()", "()")
+            .unwrap_err()
+            .contains("no trial 4"));
     }
 }
