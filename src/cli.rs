@@ -496,10 +496,17 @@ fn verify_command(dir: &Path, only: &[String], opts: VerifyOptions, report: Opti
     // A tune's root (a tune's directory and no reproduction's results) checks its tunes
     // alone: the reproductions' absence there is not an error.
     let tune_root = only.is_empty()
-        && TUNES.iter().any(|t| dir.join(t.name()).join(crate::tune::drive::TUNE_DIR).is_dir())
-        && REPRODUCTIONS.iter().all(|n| !dir.join(n.name()).join(qdsega_runset::MANIFEST).exists());
+        && TUNES
+            .iter()
+            .any(|t| dir.join(t.name()).join(crate::tune::drive::TUNE_DIR).is_dir())
+        && REPRODUCTIONS
+            .iter()
+            .all(|n| !dir.join(n.name()).join(qdsega_runset::MANIFEST).exists());
     if tune_root {
-        eprintln!("verify: {} holds tunes and no reproduction's results: checking the tunes", dir.display());
+        eprintln!(
+            "verify: {} holds tunes and no reproduction's results: checking the tunes",
+            dir.display()
+        );
     }
     for n in REPRODUCTIONS
         .iter()
