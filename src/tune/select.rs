@@ -24,17 +24,20 @@ pub struct Ranked {
     pub measure: f64,
 }
 
+/// The index of `trials.csv`'s column `c`.
+fn column(header: &csv::StringRecord, c: &str) -> Result<usize, String> {
+    header
+        .iter()
+        .position(|h| h == c)
+        .ok_or_else(|| format!("trials.csv has no column `{c}`"))
+}
+
 /// The trials of `trials` (a `trials.csv`'s text) that reached rung `last`, ranked by the rule;
 /// `claims` are the objective's claim columns, the objective's first.
 pub fn rank(trials: &str, claims: &[&str], last: usize) -> Result<Vec<Ranked>, String> {
     let mut r = csv::Reader::from_reader(trials.as_bytes());
     let header = r.headers().map_err(|e| e.to_string())?.clone();
-    let col = |c: &str| {
-        header
-            .iter()
-            .position(|h| h == c)
-            .ok_or_else(|| format!("trials.csv has no column `{c}`"))
-    };
+    let col = |c: &str| column(&header, c);
     let (trial_i, rung_i, runs_i, objective_i, measure_i) = (
         col("trial")?,
         col("rung")?,
@@ -89,12 +92,7 @@ pub fn rank(trials: &str, claims: &[&str], last: usize) -> Result<Vec<Ranked>, S
 pub fn trial_config(trials: &str, trial: usize, first_claim: &str, base: &str, extra: &str) -> Result<String, String> {
     let mut r = csv::Reader::from_reader(trials.as_bytes());
     let header = r.headers().map_err(|e| e.to_string())?.clone();
-    let col = |c: &str| {
-        header
-            .iter()
-            .position(|h| h == c)
-            .ok_or_else(|| format!("trials.csv has no column `{c}`"))
-    };
+    let col = |c: &str| column(&header, c);
     let (from, to, trial_i) = (col("runs")? + 1, col(first_claim)?, col("trial")?);
     for row in r.records() {
         let row = row.map_err(|e| e.to_string())?;

@@ -203,39 +203,17 @@ struct Claim {
 
 impl Claim {
     fn cell(&self) -> String {
-        match self.verdict.as_str() {
-            "pass" => format!("{} · pass", self.measured),
-            v => format!("{} · **{v}**", self.measured),
-        }
+        format!("{}{}", self.measured, crate::tables::verdict_mark(&self.verdict))
     }
 }
 
 fn claim(read: &dyn Fn(&Path) -> Result<String, String>, file: &Path, id: &str, trim: bool) -> Result<Claim, String> {
-    let text = read(file)?;
-    let mut r = csv::Reader::from_reader(text.as_bytes());
-    let header = r.headers().map_err(|e| format!("{}: {e}", file.display()))?.clone();
-    let col = |c: &str| {
-        header
-            .iter()
-            .position(|h| h == c)
-            .ok_or_else(|| format!("{} has no column `{c}`", file.display()))
-    };
-    let (i, m, v) = (col("id")?, col("measured")?, col("verdict")?);
-    for row in r.records() {
-        let row = row.map_err(|e| format!("{}: {e}", file.display()))?;
-        if row.get(i) == Some(id) {
-            let measured = row.get(m).unwrap_or("");
-            let measured = match measured.find(": ") {
-                Some(at) if trim => &measured[at + 2..],
-                _ => measured,
-            };
-            return Ok(Claim {
-                measured: measured.to_owned(),
-                verdict: row.get(v).unwrap_or("").to_owned(),
-            });
-        }
-    }
-    Err(format!("{} has no claim `{id}`", file.display()))
+    let csv = crate::tables::Csv::parse(file, &read(file)?)?;
+    let (measured, verdict) = csv.claim(id, trim)?;
+    Ok(Claim {
+        measured,
+        verdict: verdict.ok_or_else(|| format!("{} has no column `verdict`", file.display()))?,
+    })
 }
 
 #[cfg(test)]
@@ -285,7 +263,7 @@ mod tests {
             .unwrap()
             .render(&read)
             .unwrap_err();
-        assert!(err.contains("c.csv has no claim `Z`"), "{err}");
+        assert!(err.contains("c.csv has no row with id `Z`"), "{err}");
         let err = Front::parse(
             Path::new("front.ron"),
             r#"(rows: [(result: "r", section: "s", config: "c")])"#,

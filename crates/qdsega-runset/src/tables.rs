@@ -352,14 +352,7 @@ impl Spec {
             files.push((f, csv));
         }
         let csv_of = |f: &PathBuf| &files.iter().find(|(g, _)| g == f).expect("every file read").1;
-        let find = |f: &PathBuf, id: &str| -> Result<&Vec<String>, String> {
-            let csv = csv_of(f);
-            let i = csv.index("id")?;
-            csv.rows
-                .iter()
-                .find(|r| r[i] == id)
-                .ok_or_else(|| format!("{} has no row with id `{id}`", f.display()))
-        };
+        let find = |f: &PathBuf, id: &str| csv_of(f).row_by_id(id);
         let mut head = vec!["claim".to_owned()];
         head.extend(lead.iter().cloned());
         head.extend(cols.iter().map(|(l, _, _)| l.clone()));
@@ -374,19 +367,13 @@ impl Spec {
                 line.push(self.cell(&first_row[csv_of(&first.1).index(c)?]));
             }
             for (_, f, pattern) in cols {
-                let row = find(f, &pattern.replace("{}", key))?;
                 let csv = csv_of(f);
-                let measured = &row[csv.index("measured")?];
-                let shown = match measured.find(": ") {
-                    Some(at) if trim => &measured[at + 2..],
-                    _ => measured.as_str(),
+                let (shown, verdict) = csv.claim(&pattern.replace("{}", key), trim)?;
+                let mark = match verdict.as_deref() {
+                    Some(v) => verdict_mark(v),
+                    None => String::new(),
                 };
-                let verdict = match csv.index("verdict") {
-                    Ok(i) if row[i] == "pass" => " · pass".to_owned(),
-                    Ok(i) => format!(" · **{}**", row[i]),
-                    Err(_) => String::new(),
-                };
-                line.push(format!("{}{verdict}", self.cell(shown)));
+                line.push(format!("{}{mark}", self.cell(&shown)));
             }
             for c in tail {
                 line.push(self.cell(&first_row[csv_of(&first.1).index(c)?]));
@@ -397,15 +384,25 @@ impl Spec {
     }
 }
 
+/// A claim's verdict as a cell shows it after its text: ` · pass`, or the other verdicts in
+/// bold.
+pub(crate) fn verdict_mark(verdict: &str) -> String {
+    match verdict {
+        "pass" => " · pass".to_owned(),
+        v => format!(" · **{v}**"),
+    }
+}
+
 /// A CSV file's header and rows, every row as long as the header.
-struct Csv {
+pub(crate) struct Csv {
     name: PathBuf,
     header: Vec<String>,
     rows: Vec<Vec<String>>,
 }
 
 impl Csv {
-    fn parse(name: &Path, text: &str) -> Result<Self, String> {
+    /// Parses `text`, the file `name`'s.
+    pub(crate) fn parse(name: &Path, text: &str) -> Result<Self, String> {
         let mut r = csv::Reader::from_reader(text.as_bytes());
         let header: Vec<String> = r
             .headers()
@@ -427,7 +424,30 @@ impl Csv {
         })
     }
 
-    fn index(&self, c: &str) -> Result<usize, String> {
+    /// The row whose `id` is `id`.
+    pub(crate) fn row_by_id(&self, id: &str) -> Result<&Vec<String>, String> {
+        let i = self.index("id")?;
+        self.rows
+            .iter()
+            .find(|r| r[i] == id)
+            .ok_or_else(|| format!("{} has no row with id `{id}`", self.name.display()))
+    }
+
+    /// Claim `id`'s `measured` text (with `trim`, after its first `": "`) and its `verdict`
+    /// (`None` where the file has no such column).
+    pub(crate) fn claim(&self, id: &str, trim: bool) -> Result<(String, Option<String>), String> {
+        let row = self.row_by_id(id)?;
+        let measured = &row[self.index("measured")?];
+        let shown = match measured.find(": ") {
+            Some(at) if trim => &measured[at + 2..],
+            _ => measured.as_str(),
+        };
+        let verdict = self.index("verdict").ok().map(|i| row[i].clone());
+        Ok((shown.to_owned(), verdict))
+    }
+
+    /// The index of column `c`.
+    pub(crate) fn index(&self, c: &str) -> Result<usize, String> {
         self.header.iter().position(|h| h == c).ok_or_else(|| {
             format!(
                 "{} has no column `{c}` (it has {})",
