@@ -20,6 +20,8 @@
 //! * [`provenance`] — where results were made, against where they are checked;
 //! * [`sink`] — the writers' only way to an output file;
 //! * [`tables`] — a report's tables generated from the results' CSV files;
+//! * [`summary`] — per-run CSV files summarised (medians, largest values, counts) before
+//!   a report shows them;
 //! * [`front`] — a report's front page: a row per result of the paper, its status from the
 //!   verdicts;
 //! * [`manifest`] — the manifests and the work directory's files;
@@ -83,6 +85,7 @@ pub mod ronfields;
 pub mod ronmerge;
 pub mod sink;
 pub mod stats;
+pub mod summary;
 pub mod tables;
 pub mod verify;
 
