@@ -513,14 +513,26 @@ fn the_handstand_is_nameable_and_refuses_an_objective_it_does_not_have() {
 #[test]
 fn the_registered_f7_space_is_valid_and_varies_what_the_paper_leaves_open() {
     // TUNE.R12: reproductions/study/tune/f7.ron (spec/study.md, *Round 3*) loads against the
-    // handstand family: objective F7, the registered budget, rungs, fraction and seeds, and
+    // handstand family, and f7g.ron (*Round 3b*) is the same but for its objective F7g and
+    // its sampler's seed: objective F7, the registered budget, rungs, fraction and seeds, and
     // none of what the paper states (the arm, its levels, the torque limit's pose) among
     // its parameters.
     use qdsega_harness::tune::handstand::HandstandFamily;
     use qdsega_harness::tune::space::SearchSpace;
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reproductions/study/tune/f7.ron");
-    let space = SearchSpace::load::<HandstandFamily>(&path).unwrap_or_else(|e| panic!("{e}"));
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("reproductions/study/tune");
+    let space = SearchSpace::load::<HandstandFamily>(&dir.join("f7.ron")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(space.objective, "F7");
+    // TUNE.R14: round 3b's space is f7.ron's but for its objective and the sampler's seed.
+    let graded = SearchSpace::load::<HandstandFamily>(&dir.join("f7g.ron")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((graded.objective.as_str(), graded.seed), ("F7g", 4));
+    assert_eq!(
+        SearchSpace {
+            objective: space.objective.clone(),
+            seed: space.seed,
+            ..graded.clone()
+        },
+        space
+    );
     assert!(space.trials >= 300);
     assert_eq!(space.rungs, [10, 20, 40]);
     assert_eq!(space.keep, (1, 3));

@@ -3,8 +3,9 @@
 //! the study's chosen arm); one run is an [`ArmRun`] of its arm, task and upper agent under
 //! its reference pose's torque limit, not checkpointed.
 //!
-//! Its objective is the study's, registered in spec/study.md (*Round 3*) before any trial:
-//! **F7**, Fig. 7's whole shape in one run ([`f7`]).
+//! Its objectives are the study's, registered in spec/study.md before any of their trials:
+//! **F7**, Fig. 7's whole shape in one run ([`f7`], *Round 3*), and **F7g**, the same with
+//! the number of its items passed as the measure ([`f7g`], *Round 3b*).
 
 use std::ops::Range;
 
@@ -14,6 +15,17 @@ use crate::reproductions::study::DEVELOPMENT_END;
 use crate::runs::arm::{ArmRecord, ArmRun};
 pub use crate::runs::f7::{f7_items, F7_CLAIMS};
 use qdsega_runset::Shared;
+
+/// F7g of one run (spec/study.md, *Round 3b*): F7's claims, the measure the number of F7's
+/// six items the run passes.
+pub fn f7g(run: &ArmRun, record: &ArmRecord) -> RunVerdict {
+    let row = crate::runs::f7::F7Row::of(run.seed, record);
+    let passes = row.passes();
+    RunVerdict {
+        measure: passes[1..].iter().filter(|&&x| x).count() as f64,
+        passes: passes.to_vec(),
+    }
+}
 
 /// F7 of one run: all six items; the measure is minus the run's learning steps (fewer
 /// break ties).
@@ -36,11 +48,18 @@ impl Family for HandstandFamily {
     const DEV_SEEDS: Range<u64> = 100..DEVELOPMENT_END;
     type Config = HandstandConfig;
     type Run = ArmRun;
-    const OBJECTIVES: &'static [Objective<ArmRun>] = &[Objective {
-        name: "F7",
-        claims: F7_CLAIMS,
-        judge: f7,
-    }];
+    const OBJECTIVES: &'static [Objective<ArmRun>] = &[
+        Objective {
+            name: "F7",
+            claims: F7_CLAIMS,
+            judge: f7,
+        },
+        Objective {
+            name: "F7g",
+            claims: F7_CLAIMS,
+            judge: f7g,
+        },
+    ];
 
     fn run(config: &Shared<HandstandConfig>, seed: u64) -> ArmRun {
         ArmRun {
@@ -97,7 +116,8 @@ mod tests {
         // generation 1; generation 2's table ≥ 1.2 × generation 1's; the first goal episode
         // in generation 2; from generation 3 the last table ≤ 0.7 × the largest and the mean
         // gain ≥ 0.5 × the largest gain; the largest table from generation 2 in
-        // [8 000, 12 000]; the final greedy behaviour realised. Each item fails alone.
+        // [8 000, 12 000]; the final greedy behaviour realised. Each item fails alone. F7g
+        // (TUNE.R14) has the same claims and counts the items passed as its measure.
         let shape = [
             (6000, 0.0, 0),
             (9000, 0.2, 5),
@@ -110,6 +130,19 @@ mod tests {
         let v = f7(&dummy_run(), &ok);
         assert_eq!(v.passes, vec![true; 7]);
         assert_eq!(v.measure, -500.0);
+        // F7g: the same claims; the measure counts the items passed.
+        assert_eq!(
+            f7g(&dummy_run(), &ok),
+            RunVerdict {
+                passes: vec![true; 7],
+                measure: 6.0
+            }
+        );
+        let mut g = shape;
+        g[1].0 = 7000;
+        let two_short = run_of(&g, false);
+        let v = f7g(&dummy_run(), &two_short);
+        assert_eq!((v.passes[0], v.measure), (false, 4.0));
         let broken = |i: usize, gens: &[(usize, f64, u64)], reached: bool| {
             let items = f7_items(&run_of(gens, reached));
             assert!(!items[i], "item {} should fail: {items:?}", i + 1);
@@ -198,7 +231,8 @@ mod tests {
         assert_eq!(*run.setup, *cfg.setup());
         assert_eq!((run.reference, run.seed, run.checkpointed), (cfg.reference, 123, false));
         assert_eq!(HandstandFamily::DEV_SEEDS, 100..1000);
-        assert_eq!(HandstandFamily::OBJECTIVES.len(), 1);
-        assert_eq!(HandstandFamily::OBJECTIVES[0].claims, F7_CLAIMS);
+        let names: Vec<&str> = HandstandFamily::OBJECTIVES.iter().map(|o| o.name).collect();
+        assert_eq!(names, ["F7", "F7g"]);
+        assert!(HandstandFamily::OBJECTIVES.iter().all(|o| o.claims == F7_CLAIMS));
     }
 }
