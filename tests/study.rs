@@ -604,27 +604,29 @@ fn the_chosen_variant_is_the_chosen_arm_on_its_own_seeds() {
 
 #[test]
 fn round_3s_held_out_literal_run_is_the_literal_config_on_fresh_seeds_with_f7() {
-    // STUDY.R14: reproductions/study/round3/heldout-literal.ron, laid onto the built-in
-    // handstand config, is variants/literal.ron with only its figure seed, its seeds (the
-    // held-out 3000–3039), no sweep and the F7 claim changed.
+    // STUDY.R14: reproductions/study/round3/heldout-literal.ron (and round 3b's), laid onto
+    // the built-in handstand config, is variants/literal.ron with only its figure seed, its
+    // seeds (the round's held-out 40), no sweep and the F7 claim changed.
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let load =
         |p: &str| -> HandstandConfig { config::load_onto(&root.join(p), SHIPPED).unwrap_or_else(|e| panic!("{e}")) };
-    let heldout = load("reproductions/study/round3/heldout-literal.ron");
     let literal = load("reproductions/handstand/variants/literal.ron");
-    assert_eq!(heldout.seed, 3000);
-    assert_eq!((heldout.seeds.first, heldout.seeds.count), (3000, 40));
-    assert!(heldout.sweep.references.is_empty());
-    let f7 = heldout.f7.clone().expect("an f7 section");
-    assert_eq!((f7.id.as_str(), f7.min_rate), ("F7-r3-literal", 0.5));
-    let back = HandstandConfig {
-        seed: literal.seed,
-        seeds: literal.seeds.clone(),
-        sweep: literal.sweep.clone(),
-        f7: None,
-        ..heldout
-    };
-    assert_eq!(back, literal);
+    for (round, first, id) in [("round3", 3000, "F7-r3-literal"), ("round3b", 3040, "F7-r3b-literal")] {
+        let heldout = load(&format!("reproductions/study/{round}/heldout-literal.ron"));
+        assert_eq!(heldout.seed, first, "{round}");
+        assert_eq!((heldout.seeds.first, heldout.seeds.count), (first, 40), "{round}");
+        assert!(heldout.sweep.references.is_empty());
+        let f7 = heldout.f7.clone().expect("an f7 section");
+        assert_eq!((f7.id.as_str(), f7.min_rate), (id, 0.5));
+        let back = HandstandConfig {
+            seed: literal.seed,
+            seeds: literal.seeds.clone(),
+            sweep: literal.sweep.clone(),
+            f7: None,
+            ..heldout
+        };
+        assert_eq!(back, literal, "{round}");
+    }
 }
 
 #[test]
