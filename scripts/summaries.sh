@@ -58,16 +58,20 @@ summary $dev/gaits_summary.csv --by n_links --cols progress_m --where interval_s
 summary reproductions/study/round3/summaries/trials.csv --by rung,promoted \
   --cols measure,greedy_realised,qdsega.learning.episodes,qdsega.ga.population \
   f7=reproductions/study/round3/handstand/tune/trials.csv
-# Round 3's selection: the registered rule applied to the F7 search's trials.csv.
-r3=reproductions/study/round3
+summary reproductions/study/round3b/summaries/trials.csv --by rung,promoted \
+  --cols measure,greedy_realised,qdsega.learning.episodes,qdsega.ga.population \
+  f7g=reproductions/study/round3b/handstand/tune/trials.csv
+# Rounds 3 and 3b's selections: the registered rule applied to each search's trials.csv.
 f7_claims=F7,gain0_gen1,grows_to_gen2,first_success_gen2,shrinks_gain_kept,peak_8k_12k,greedy_realised
-if $check; then
-  cargo run --locked -q --example tune_select -- $r3/handstand/tune/trials.csv 2 $f7_claims "$tmp/selection.csv" 2>/dev/null
-  if ! cmp -s "$tmp/selection.csv" $r3/selection.csv; then
-    echo "$r3/selection.csv differs from what trials.csv gives: run scripts/summaries.sh" >&2
-    status=1
+for r3 in reproductions/study/round3 reproductions/study/round3b; do
+  if $check; then
+    cargo run --locked -q --example tune_select -- $r3/handstand/tune/trials.csv 2 $f7_claims "$tmp/selection.csv" 2>/dev/null
+    if ! cmp -s "$tmp/selection.csv" $r3/selection.csv; then
+      echo "$r3/selection.csv differs from what trials.csv gives: run scripts/summaries.sh" >&2
+      status=1
+    fi
+  else
+    cargo run --locked -q --example tune_select -- $r3/handstand/tune/trials.csv 2 $f7_claims $r3/selection.csv
   fi
-else
-  cargo run --locked -q --example tune_select -- $r3/handstand/tune/trials.csv 2 $f7_claims $r3/selection.csv
-fi
+done
 exit $status

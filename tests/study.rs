@@ -631,59 +631,66 @@ fn round_3s_held_out_literal_run_is_the_literal_config_on_fresh_seeds_with_f7() 
 
 #[test]
 fn round_3s_held_out_chosen_run_is_the_selected_trial_on_fresh_seeds_with_f7() {
-    // STUDY.R15: reproductions/study/round3/heldout-chosen.ron, laid onto the built-in
-    // handstand config, is the config the search ran for selection.csv's rank-1 trial (its
-    // values of trials.csv set on the space's base) with only its figure seed, its seeds
-    // (3000–3039), no sweep and the claim F7-r3 changed.
+    // STUDY.R15: reproductions/study/round3/heldout-chosen.ron (and round 3b's), laid onto
+    // the built-in handstand config, is the config the search ran for selection.csv's
+    // rank-1 trial (its values of trials.csv set on the space's base) with only its figure
+    // seed, its seeds (the round's held-out 40), no sweep and the round's F7 claim changed.
     use qdsega_harness::tune::handstand::HandstandFamily;
     use qdsega_harness::tune::space::SearchSpace;
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let r3 = root.join("reproductions/study/round3");
-    let selection = std::fs::read_to_string(r3.join("selection.csv")).unwrap();
-    let trial: usize = selection
-        .lines()
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .nth(1)
-        .unwrap()
-        .parse()
-        .unwrap();
-    let space = SearchSpace::load::<HandstandFamily>(&root.join("reproductions/study/tune/f7.ron")).unwrap();
-    let mut r = csv::Reader::from_path(r3.join("handstand/tune/trials.csv")).unwrap();
-    let header = r.headers().unwrap().clone();
-    let row = r
-        .records()
-        .map(Result::unwrap)
-        .find(|x| x.get(0) == Some(trial.to_string().as_str()))
-        .unwrap();
-    let values: Vec<String> = space
-        .parameters
-        .iter()
-        .map(|p| {
-            row.get(header.iter().position(|h| h == p.name).unwrap())
-                .unwrap()
-                .to_owned()
-        })
-        .collect();
-    let base = space.base_text::<HandstandFamily>("base").unwrap();
-    let searched: HandstandConfig = space.trial_config::<HandstandFamily>(&base, &values, "trial").unwrap();
-    let heldout: HandstandConfig =
-        config::load_onto(&r3.join("heldout-chosen.ron"), SHIPPED).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(
-        (heldout.seed, heldout.seeds.first, heldout.seeds.count),
-        (3000, 3000, 40)
-    );
-    assert!(heldout.sweep.references.is_empty());
-    let f7 = heldout.f7.clone().expect("an f7 section");
-    assert_eq!((f7.id.as_str(), f7.min_rate), ("F7-r3", 0.5));
-    assert!(f7.configuration.contains(&format!("trial {trial}")));
-    let back = HandstandConfig {
-        seed: searched.seed,
-        seeds: searched.seeds.clone(),
-        sweep: searched.sweep.clone(),
-        f7: None,
-        ..heldout
-    };
-    assert_eq!(back, searched);
+    for (round, space_file, first, id) in [
+        ("round3", "f7.ron", 3000, "F7-r3"),
+        ("round3b", "f7g.ron", 3040, "F7-r3b"),
+    ] {
+        let r3 = root.join("reproductions/study").join(round);
+        let selection = std::fs::read_to_string(r3.join("selection.csv")).unwrap();
+        let trial: usize = selection
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap();
+        let space =
+            SearchSpace::load::<HandstandFamily>(&root.join("reproductions/study/tune").join(space_file)).unwrap();
+        let mut r = csv::Reader::from_path(r3.join("handstand/tune/trials.csv")).unwrap();
+        let header = r.headers().unwrap().clone();
+        let row = r
+            .records()
+            .map(Result::unwrap)
+            .find(|x| x.get(0) == Some(trial.to_string().as_str()))
+            .unwrap();
+        let values: Vec<String> = space
+            .parameters
+            .iter()
+            .map(|p| {
+                row.get(header.iter().position(|h| h == p.name).unwrap())
+                    .unwrap()
+                    .to_owned()
+            })
+            .collect();
+        let base = space.base_text::<HandstandFamily>("base").unwrap();
+        let searched: HandstandConfig = space.trial_config::<HandstandFamily>(&base, &values, "trial").unwrap();
+        let heldout: HandstandConfig =
+            config::load_onto(&r3.join("heldout-chosen.ron"), SHIPPED).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            (heldout.seed, heldout.seeds.first, heldout.seeds.count),
+            (first, first, 40),
+            "{round}"
+        );
+        assert!(heldout.sweep.references.is_empty());
+        let f7 = heldout.f7.clone().expect("an f7 section");
+        assert_eq!((f7.id.as_str(), f7.min_rate), (id, 0.5));
+        assert!(f7.configuration.contains(&format!("trial {trial}")));
+        let back = HandstandConfig {
+            seed: searched.seed,
+            seeds: searched.seeds.clone(),
+            sweep: searched.sweep.clone(),
+            f7: None,
+            ..heldout
+        };
+        assert_eq!(back, searched, "{round}");
+    }
 }
