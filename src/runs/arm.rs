@@ -169,3 +169,24 @@ impl Run for ArmRun {
 pub fn first_success(records: &[GenerationRecord]) -> Option<usize> {
     records.iter().find(|r| r.goal_episodes > 0).map(|r| r.generation)
 }
+
+/// A generation's record with only the fields the claims read (tests of the judges).
+#[cfg(test)]
+pub(crate) fn test_generation(generation: usize, gain: f64, q_size: usize, goal_episodes: u64) -> GenerationRecord {
+    GenerationRecord {
+        generation,
+        gain,
+        greedy_gain: 0.0,
+        greedy_goal: false,
+        greedy_steps: 0,
+        q_states: 0,
+        q_actions: 0,
+        q_size,
+        steps: 100,
+        penalties: 0,
+        goal_episodes,
+        best_fitness: 0.0,
+        mean_fitness: 0.0,
+        subset: None,
+    }
+}

@@ -74,28 +74,15 @@ impl Family for HandstandFamily {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use qdsega::engine::{Behaviour, GenerationRecord};
+    use qdsega::engine::Behaviour;
 
     /// A run whose generations have these (table size, gain, goal episodes).
     fn run_of(gens: &[(usize, f64, u64)], reached: bool) -> ArmRecord {
         let records = gens
             .iter()
             .enumerate()
-            .map(|(i, &(q_size, gain, goal_episodes))| GenerationRecord {
-                generation: i + 1,
-                gain,
-                greedy_gain: 0.0,
-                greedy_goal: false,
-                greedy_steps: 0,
-                q_states: 0,
-                q_actions: 0,
-                q_size,
-                steps: 100,
-                penalties: 0,
-                goal_episodes,
-                best_fitness: 0.0,
-                mean_fitness: 0.0,
-                subset: None,
+            .map(|(i, &(q_size, gain, goal_episodes))| {
+                crate::runs::arm::test_generation(i + 1, gain, q_size, goal_episodes)
             })
             .collect();
         ArmRecord {

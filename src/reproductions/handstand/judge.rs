@@ -88,21 +88,8 @@ mod tests {
     fn row(role: &str, records: &[(usize, f64, usize)], reached: bool) -> ArmRunRow {
         let recs: Vec<GenerationRecord> = records
             .iter()
-            .map(|&(generation, gain, q_size)| GenerationRecord {
-                generation,
-                gain,
-                greedy_gain: 0.0,
-                greedy_goal: false,
-                greedy_steps: 0,
-                q_states: 0,
-                q_actions: 0,
-                q_size,
-                steps: 100,
-                penalties: 0,
-                goal_episodes: u64::from(gain > 0.0),
-                best_fitness: 0.0,
-                mean_fitness: 0.0,
-                subset: None,
+            .map(|&(generation, gain, q_size)| {
+                crate::runs::arm::test_generation(generation, gain, q_size, u64::from(gain > 0.0))
             })
             .collect();
         let arm = qdsega_robots::handstand::arm::Arm::new(&HandstandConfig::default().arm);
