@@ -203,12 +203,12 @@ struct Claim {
 
 impl Claim {
     fn cell(&self) -> String {
-        format!("{}{}", self.measured, crate::tables::verdict_mark(&self.verdict))
+        format!("{}{}", self.measured, crate::reportcsv::verdict_mark(&self.verdict))
     }
 }
 
 fn claim(read: &dyn Fn(&Path) -> Result<String, String>, file: &Path, id: &str, trim: bool) -> Result<Claim, String> {
-    let csv = crate::tables::Csv::parse(file, &read(file)?)?;
+    let csv = crate::reportcsv::Csv::parse(file, &read(file)?)?;
     let (measured, verdict) = csv.claim(id, trim)?;
     Ok(Claim {
         measured,

@@ -22,6 +22,7 @@
 //! * [`tables`] — a report's tables generated from the results' CSV files;
 //! * [`summary`] — per-run CSV files summarised (medians, largest values, counts) before
 //!   a report shows them;
+//! * [`reportcsv`] — a committed CSV file as the report's generators read it;
 //! * [`front`] — a report's front page: a row per result of the paper, its status from the
 //!   verdicts;
 //! * [`manifest`] — the manifests and the work directory's files;
@@ -80,6 +81,7 @@ pub mod merge;
 pub mod options;
 pub mod plan;
 pub mod provenance;
+pub mod reportcsv;
 pub mod reproduction;
 pub mod ronfields;
 pub mod ronmerge;
